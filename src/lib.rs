@@ -1,0 +1,8 @@
+//! quadbal: whole-body balance control of a quadruped by optimal regulation of contact forces
+//! and body accelerations (Moosavian & Khorram 2015), on generated rigid-body dynamics.
+
+pub mod model;
+pub mod numeric;
+
+pub use model::{Model, ModelError};
+pub use quadbal_generated::{ContactSet, Joint, Leg, UnknownLeg, JOINTS_PER_LEG, NQ, NV, N_BASE, N_LEGS};

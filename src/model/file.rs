@@ -1,0 +1,348 @@
+//! The model file format (TOML, `format_version = 1`) and its validation.
+//!
+//! Parsing is strict: unknown keys are errors (a typo must not silently fall back to a default)
+//! and every error carries the dotted path of the field, e.g. `legs.LF.thigh.mass`.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use nalgebra::{Matrix3, Vector3};
+use serde::Deserialize;
+use sha2::{Digest, Sha256};
+
+use super::{BodyModel, Inertial, LegModel, Model, ModelSource, Nominal};
+use crate::{Leg, JOINTS_PER_LEG};
+
+/// The only file format this runtime reads.
+pub const FORMAT_VERSION: u32 = 1;
+
+/// Why a model file was rejected.
+#[derive(Debug, thiserror::Error)]
+pub enum ModelError {
+    #[error("{path}: cannot read model file: {source}")]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    /// Not TOML, a missing or unknown key, or a value of the wrong type.
+    #[error("{path}: field `{field}`: {message}")]
+    Syntax {
+        path: PathBuf,
+        field: String,
+        message: String,
+    },
+    /// Well-formed TOML whose values are not a valid robot.
+    #[error("{path}: field `{field}`: {message}")]
+    Invalid {
+        path: PathBuf,
+        field: String,
+        message: String,
+    },
+}
+
+impl ModelError {
+    /// The dotted path of the offending field (empty for I/O errors).
+    pub fn field(&self) -> &str {
+        match self {
+            ModelError::Io { .. } => "",
+            ModelError::Syntax { field, .. } | ModelError::Invalid { field, .. } => field,
+        }
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawModel {
+    format_version: u32,
+    name: String,
+    gravity: f64,
+    contact: RawContact,
+    nominal: RawNominal,
+    body: RawBody,
+    legs: BTreeMap<String, RawLeg>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawContact {
+    friction_coefficient: f64,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawNominal {
+    base_height: f64,
+    kfe_sign: f64,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawBody {
+    mass: f64,
+    size: [f64; 3],
+    com: [f64; 3],
+    inertia: [[f64; 3]; 3],
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawInertial {
+    mass: f64,
+    com: [f64; 3],
+    inertia: [[f64; 3]; 3],
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawLeg {
+    origins: [[f64; 3]; JOINTS_PER_LEG],
+    axes: [[f64; 3]; JOINTS_PER_LEG],
+    foot: [f64; 3],
+    position_limits: [[f64; 2]; JOINTS_PER_LEG],
+    torque_limits: [f64; JOINTS_PER_LEG],
+    hip: RawInertial,
+    thigh: RawInertial,
+    shank: RawInertial,
+}
+
+pub(super) fn load(path: &Path) -> Result<Model, ModelError> {
+    let text = std::fs::read_to_string(path).map_err(|source| ModelError::Io {
+        path: path.to_owned(),
+        source,
+    })?;
+    parse(&text, path)
+}
+
+pub(super) fn parse(text: &str, path: &Path) -> Result<Model, ModelError> {
+    let syntax = |field: String, message: String| ModelError::Syntax {
+        path: path.to_owned(),
+        field,
+        message,
+    };
+    let de = toml::Deserializer::new(text);
+    let raw: RawModel = serde_path_to_error::deserialize(de).map_err(|e| {
+        let field = e.path().to_string();
+        // toml's message starts with a location banner; keep its last line, the reason.
+        let inner = e.into_inner();
+        let reason = inner
+            .message()
+            .lines()
+            .last()
+            .unwrap_or("invalid TOML")
+            .to_owned();
+        let at = inner
+            .span()
+            .map(|s| {
+                let line = text[..s.start].matches('\n').count() + 1;
+                format!(" (line {line})")
+            })
+            .unwrap_or_default();
+        syntax(
+            if field == "." { String::new() } else { field },
+            format!("{reason}{at}"),
+        )
+    })?;
+    let sha256 = format!("{:x}", Sha256::digest(text.as_bytes()));
+    Validator { path }.model(raw, sha256)
+}
+
+struct Validator<'a> {
+    path: &'a Path,
+}
+
+impl Validator<'_> {
+    fn fail(&self, field: impl Into<String>, message: impl Into<String>) -> ModelError {
+        ModelError::Invalid {
+            path: self.path.to_owned(),
+            field: field.into(),
+            message: message.into(),
+        }
+    }
+
+    fn finite(&self, field: &str, values: &[f64]) -> Result<(), ModelError> {
+        match values.iter().find(|x| !x.is_finite()) {
+            Some(x) => Err(self.fail(field, format!("{x} is not a finite number"))),
+            None => Ok(()),
+        }
+    }
+
+    fn positive(&self, field: &str, x: f64) -> Result<f64, ModelError> {
+        self.finite(field, &[x])?;
+        if x > 0.0 {
+            Ok(x)
+        } else {
+            Err(self.fail(field, format!("must be positive, got {x}")))
+        }
+    }
+
+    fn vector(&self, field: &str, v: [f64; 3]) -> Result<Vector3<f64>, ModelError> {
+        self.finite(field, &v)?;
+        Ok(Vector3::from(v))
+    }
+
+    fn inertia(
+        &self,
+        field: &str,
+        rows: [[f64; 3]; 3],
+        massless: bool,
+    ) -> Result<Matrix3<f64>, ModelError> {
+        self.finite(field, rows.as_flattened())?;
+        let m = Matrix3::from_fn(|r, c| rows[r][c]);
+        let scale = m.abs().max().max(f64::MIN_POSITIVE);
+        if (m - m.transpose()).abs().max() > 1e-12 * scale {
+            return Err(self.fail(field, "inertia matrix is not symmetric"));
+        }
+        if massless {
+            if m.abs().max() != 0.0 {
+                return Err(self.fail(field, "a massless link must have zero inertia"));
+            }
+            return Ok(m);
+        }
+        let min_eig = m.symmetric_eigenvalues().min();
+        if min_eig <= 0.0 {
+            return Err(self.fail(
+                field,
+                format!("inertia matrix is not positive definite (smallest eigenvalue {min_eig:e})"),
+            ));
+        }
+        // A physical inertia satisfies the triangle inequality on its principal moments.
+        let e = m.symmetric_eigenvalues();
+        let (a, b, c) = (e[0], e[1], e[2]);
+        let tol = 1e-9 * (a + b + c);
+        if a > b + c + tol || b > a + c + tol || c > a + b + tol {
+            return Err(self.fail(
+                field,
+                "principal moments violate the triangle inequality (no rigid body has this inertia)",
+            ));
+        }
+        Ok(m)
+    }
+
+    fn inertial(&self, field: &str, raw: RawInertial) -> Result<Inertial, ModelError> {
+        let mass_field = format!("{field}.mass");
+        self.finite(&mass_field, &[raw.mass])?;
+        if raw.mass < 0.0 {
+            return Err(self.fail(mass_field, format!("must not be negative, got {}", raw.mass)));
+        }
+        Ok(Inertial {
+            mass: raw.mass,
+            com: self.vector(&format!("{field}.com"), raw.com)?,
+            inertia: self.inertia(&format!("{field}.inertia"), raw.inertia, raw.mass == 0.0)?,
+        })
+    }
+
+    fn leg(&self, name: &str, raw: RawLeg) -> Result<LegModel, ModelError> {
+        let f = |k: &str| format!("legs.{name}.{k}");
+        let mut origins = [Vector3::zeros(); JOINTS_PER_LEG];
+        let mut axes = [Vector3::zeros(); JOINTS_PER_LEG];
+        for j in 0..JOINTS_PER_LEG {
+            origins[j] = self.vector(&f("origins"), raw.origins[j])?;
+            let axis = self.vector(&f("axes"), raw.axes[j])?;
+            if (axis.norm() - 1.0).abs() > 1e-9 {
+                return Err(self.fail(
+                    f("axes"),
+                    format!("axis {j} must be a unit vector, its norm is {}", axis.norm()),
+                ));
+            }
+            axes[j] = axis;
+        }
+        for (j, [lo, hi]) in raw.position_limits.iter().enumerate() {
+            self.finite(&f("position_limits"), &[*lo, *hi])?;
+            if lo >= hi {
+                return Err(self.fail(
+                    f("position_limits"),
+                    format!("joint {j}: lower limit {lo} is not below upper limit {hi}"),
+                ));
+            }
+        }
+        for t in raw.torque_limits {
+            self.positive(&f("torque_limits"), t)?;
+        }
+        Ok(LegModel {
+            origins,
+            axes,
+            foot: self.vector(&f("foot"), raw.foot)?,
+            links: [
+                self.inertial(&f("hip"), raw.hip)?,
+                self.inertial(&f("thigh"), raw.thigh)?,
+                self.inertial(&f("shank"), raw.shank)?,
+            ],
+            position_limits: raw.position_limits,
+            torque_limits: raw.torque_limits,
+        })
+    }
+
+    fn model(&self, raw: RawModel, sha256: String) -> Result<Model, ModelError> {
+        if raw.format_version != FORMAT_VERSION {
+            return Err(self.fail(
+                "format_version",
+                format!(
+                    "this runtime reads format {FORMAT_VERSION}, the file has {}",
+                    raw.format_version
+                ),
+            ));
+        }
+        if raw.name.trim().is_empty() {
+            return Err(self.fail("name", "must not be empty"));
+        }
+        let gravity = self.positive("gravity", raw.gravity)?;
+        let mu = self.positive("contact.friction_coefficient", raw.contact.friction_coefficient)?;
+        let base_height = self.positive("nominal.base_height", raw.nominal.base_height)?;
+        if raw.nominal.kfe_sign != 1.0 && raw.nominal.kfe_sign != -1.0 {
+            return Err(self.fail("nominal.kfe_sign", "must be 1 or -1"));
+        }
+        let body_mass = self.positive("body.mass", raw.body.mass)?;
+        for s in raw.body.size {
+            self.positive("body.size", s)?;
+        }
+        let body = BodyModel {
+            inertial: Inertial {
+                mass: body_mass,
+                com: self.vector("body.com", raw.body.com)?,
+                inertia: self.inertia("body.inertia", raw.body.inertia, false)?,
+            },
+            size: Vector3::from(raw.body.size),
+        };
+
+        let expected: Vec<&str> = Leg::ALL.iter().map(|l| l.name()).collect();
+        if let Some(unknown) = raw.legs.keys().find(|k| !expected.contains(&k.as_str())) {
+            return Err(self.fail(
+                format!("legs.{unknown}"),
+                format!(
+                    "unknown leg (a model has exactly the legs {})",
+                    expected.join(", ")
+                ),
+            ));
+        }
+        let mut raw_legs = raw.legs;
+        let mut legs = Vec::with_capacity(Leg::ALL.len());
+        for leg in Leg::ALL {
+            let name = leg.name();
+            let raw_leg = raw_legs.remove(name).ok_or_else(|| {
+                self.fail(
+                    format!("legs.{name}"),
+                    format!("missing (a model has exactly the legs {})", expected.join(", ")),
+                )
+            })?;
+            legs.push(self.leg(name, raw_leg)?);
+        }
+        let legs: [LegModel; 4] = legs.try_into().unwrap_or_else(|_| unreachable!());
+
+        Ok(Model {
+            name: raw.name,
+            gravity,
+            friction_coefficient: mu,
+            body,
+            legs,
+            nominal: Nominal {
+                base_height,
+                kfe_sign: raw.nominal.kfe_sign,
+            },
+            source: ModelSource {
+                path: self.path.to_owned(),
+                sha256,
+            },
+        })
+    }
+}
