@@ -1,0 +1,59 @@
+# quadbal: build-time code generation, tests and benchmarks.
+#
+#   make codegen        model file -> CasADi (Python) -> IR JSON -> Rust emitter -> generated/src
+#   make codegen-check  regenerate into target/ and fail if generated/src differs (CI)
+#   make test           everything CI checks: freshness, Rust tests, Python tests vs Pinocchio
+#   make bench          criterion benchmarks
+#
+# Python is needed only for codegen and its tests; it lives in a virtual environment made here.
+
+PYTHON ?= python3
+VENV   := .venv
+PY     := $(VENV)/bin/python
+MODEL  ?= models/starleth.toml
+IR     := target/codegen/ir.json
+CHECK  := target/codegen-check
+PYPATH := PYTHONPATH=codegen/python
+
+.PHONY: venv codegen codegen-check test test-rust test-python lint bench clean-venv
+
+$(VENV)/.stamp: codegen/python/requirements.txt
+	$(PYTHON) -m venv $(VENV)
+	$(VENV)/bin/pip install --quiet --upgrade pip
+	$(VENV)/bin/pip install --quiet -r codegen/python/requirements.txt
+	touch $@
+
+venv: $(VENV)/.stamp
+
+codegen: venv
+	@mkdir -p $(dir $(IR))
+	$(PYPATH) $(PY) -m quadbal_codegen derive --model $(MODEL) --out $(IR)
+	cargo run --quiet -p quadbal-codegen -- --ir $(IR) --out generated/src
+
+codegen-check: venv
+	@mkdir -p $(CHECK)
+	$(PYPATH) $(PY) -m quadbal_codegen derive --model $(MODEL) --out $(CHECK)/ir.json
+	cargo run --quiet -p quadbal-codegen -- --ir $(CHECK)/ir.json --out $(CHECK)/src
+	@diff -r -q generated/src $(CHECK)/src >/dev/null || { \
+	  diff -r generated/src $(CHECK)/src | head -40; \
+	  echo "generated/ is stale: run 'make codegen' and commit the result"; exit 1; }
+	rustfmt --edition 2021 --check $$(find generated/src -name '*.rs')
+	@echo "generated/ is up to date with $(MODEL)"
+
+test-rust:
+	cargo test --workspace --release
+
+test-python: venv
+	$(PYPATH) $(PY) -m pytest codegen/python/tests -q
+
+lint:
+	cargo fmt --all -- --check
+	cargo clippy --workspace --all-targets -- -D warnings
+
+test: codegen-check lint test-rust test-python
+
+bench:
+	cargo bench --bench dynamics
+
+clean-venv:
+	rm -rf $(VENV)

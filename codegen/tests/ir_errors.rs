@@ -1,0 +1,168 @@
+//! The emitter rejects malformed IR with a typed error instead of rendering wrong code.
+
+use quadbal_codegen::ir::Ir;
+use quadbal_codegen::lower::{literal, lower};
+use quadbal_codegen::EmitError;
+use serde_json::{json, Value};
+
+/// A one-function IR: gravity(q) = [sin(q0) * 2.5, 0, ...] with CasADi's instruction layout.
+fn ir() -> Value {
+    let dense = |n: usize| json!({"name": "x", "nrow": n, "ncol": 1, "colind": [0, n], "row": (0..n).collect::<Vec<_>>()});
+    json!({
+        "format": "quadbal-ir",
+        "version": 1,
+        "model": {"name": "toy", "path": "models/toy.toml", "sha256": "00"},
+        "generator": {"casadi": "3.8.2"},
+        "dims": {"nq": 18, "nv": 18, "n_base": 6, "n_legs": 4, "joints_per_leg": 3},
+        "legs": [{"name": "LF", "doc": ""}, {"name": "RF", "doc": ""}, {"name": "LH", "doc": ""}, {"name": "RH", "doc": ""}],
+        "joints": [{"name": "HAA", "doc": ""}, {"name": "HFE", "doc": ""}, {"name": "KFE", "doc": ""}],
+        "op_names": {"1": "OP_INPUT", "2": "OP_OUTPUT", "3": "OP_CONST", "4": "OP_SIN", "5": "OP_MUL"},
+        "functions": [{
+            "name": "gravity", "module": "dynamics", "doc": "toy", "kind": "gravity", "contact_set": null,
+            "inputs": [dense(18)],
+            "outputs": [{"name": "g", "nrow": 18, "ncol": 1, "colind": [0, 1], "row": [0]}],
+            "n_instructions": 5,
+            "instruction_id": [1, 4, 3, 5, 2],
+            "instruction_input": [[0, 0], [0], [], [0, 1], [1]],
+            "instruction_output": [[0], [0], [1], [1], [0, 0]],
+            "instruction_constant": [0.0, 0.0, 2.5, 0.0, 0.0]
+        }]
+    })
+}
+
+fn parse(v: &Value) -> Result<Ir, EmitError> {
+    Ir::parse(&v.to_string())
+}
+
+#[test]
+fn a_valid_stream_lowers_to_ssa_with_structural_zeros() {
+    let ir = parse(&ir()).unwrap();
+    let mut f = ir.functions[0].clone();
+    f.inputs[0].name = "q".into();
+    let body = lower(&ir, &f).unwrap();
+    assert_eq!(body.n_ops, 2);
+    assert_eq!(body.lines[0], "let q0 = q[0];");
+    assert_eq!(body.lines[1], "let sin_q0 = q0.sin();");
+    assert_eq!(body.lines[2], "let t0 = sin_q0 * 2.5;");
+    assert_eq!(body.lines[3], "g[0] = t0;");
+    assert_eq!(body.lines.len(), 4 + 17, "17 structural zeros written");
+    assert!(body.lines[4..].iter().all(|l| l.ends_with("= 0.0;")));
+}
+
+#[test]
+fn unknown_op_is_rejected() {
+    let mut v = ir();
+    v["op_names"]["4"] = json!("OP_BSPLINE");
+    let ir = parse(&v).unwrap();
+    let err = lower(&ir, &ir.functions[0]).unwrap_err();
+    assert!(
+        matches!(&err, EmitError::UnknownOp { op, index: 1, .. } if op == "OP_BSPLINE"),
+        "{err}"
+    );
+}
+
+#[test]
+fn op_id_missing_from_the_name_table_is_rejected() {
+    let mut v = ir();
+    v["functions"][0]["instruction_id"][1] = json!(99);
+    let ir = parse(&v).unwrap();
+    assert!(matches!(
+        lower(&ir, &ir.functions[0]),
+        Err(EmitError::UnknownOp { .. })
+    ));
+}
+
+#[test]
+fn wrong_output_shape_is_rejected() {
+    let mut v = ir();
+    v["functions"][0]["outputs"][0]["nrow"] = json!(17);
+    let err = parse(&v).unwrap_err();
+    assert!(
+        matches!(&err, EmitError::Shape { function, .. } if function == "gravity"),
+        "{err}"
+    );
+}
+
+#[test]
+fn wrong_input_count_is_rejected() {
+    let mut v = ir();
+    let q = v["functions"][0]["inputs"][0].clone();
+    v["functions"][0]["inputs"] = json!([q.clone(), q]);
+    assert!(matches!(parse(&v), Err(EmitError::Shape { .. })));
+}
+
+#[test]
+fn invalid_sparsity_is_rejected() {
+    let mut v = ir();
+    v["functions"][0]["outputs"][0]["row"] = json!([18]);
+    assert!(matches!(parse(&v), Err(EmitError::Shape { .. })));
+}
+
+#[test]
+fn instruction_arrays_of_unequal_length_are_rejected() {
+    let mut v = ir();
+    v["functions"][0]["instruction_constant"] = json!([0.0]);
+    assert!(matches!(parse(&v), Err(EmitError::Shape { .. })));
+}
+
+#[test]
+fn reading_an_unwritten_slot_is_rejected() {
+    let mut v = ir();
+    v["functions"][0]["instruction_input"][3] = json!([0, 7]);
+    let ir = parse(&v).unwrap();
+    assert!(matches!(
+        lower(&ir, &ir.functions[0]),
+        Err(EmitError::Instruction { index: 3, .. })
+    ));
+}
+
+#[test]
+fn non_finite_constant_is_rejected() {
+    // JSON has no NaN, but a huge exponent overflows to infinity when parsed.
+    let text = ir().to_string().replace("2.5", "1e999");
+    match Ir::parse(&text) {
+        Err(EmitError::Json(_)) => {}
+        Ok(ir) => assert!(matches!(
+            lower(&ir, &ir.functions[0]),
+            Err(EmitError::Instruction { .. })
+        )),
+        Err(e) => panic!("unexpected error {e}"),
+    }
+}
+
+#[test]
+fn other_ir_versions_are_rejected() {
+    let mut v = ir();
+    v["version"] = json!(2);
+    assert!(matches!(parse(&v), Err(EmitError::Version { .. })));
+}
+
+#[test]
+fn unknown_keys_are_rejected() {
+    let mut v = ir();
+    v["functions"][0]["surprise"] = json!(1);
+    assert!(matches!(parse(&v), Err(EmitError::Json(_))));
+}
+
+#[test]
+fn literals_round_trip_exactly() {
+    for x in [
+        0.1,
+        1.0 / 3.0,
+        -2.5e-300,
+        6.02214076e23,
+        f64::MIN_POSITIVE,
+        0.0,
+        -0.0,
+        1e-5,
+    ] {
+        let s = literal(x).unwrap();
+        assert_eq!(s.parse::<f64>().unwrap().to_bits(), x.to_bits(), "{s}");
+        assert!(
+            s.contains('.') || s.contains('e'),
+            "{s} must be a float literal"
+        );
+    }
+    assert!(literal(f64::NAN).is_none());
+    assert!(literal(f64::INFINITY).is_none());
+}
