@@ -60,7 +60,8 @@ struct RawModel {
     contact: RawContact,
     nominal: RawNominal,
     body: RawBody,
-    legs: BTreeMap<String, RawLeg>,
+    // Kept as raw tables so that leg names are checked before their contents.
+    legs: BTreeMap<String, toml::Value>,
 }
 
 #[derive(Deserialize)]
@@ -203,7 +204,9 @@ impl Validator<'_> {
         if min_eig <= 0.0 {
             return Err(self.fail(
                 field,
-                format!("inertia matrix is not positive definite (smallest eigenvalue {min_eig:e})"),
+                format!(
+                    "inertia matrix is not positive definite (smallest eigenvalue {min_eig:e})"
+                ),
             ));
         }
         // A physical inertia satisfies the triangle inequality on its principal moments.
@@ -223,7 +226,10 @@ impl Validator<'_> {
         let mass_field = format!("{field}.mass");
         self.finite(&mass_field, &[raw.mass])?;
         if raw.mass < 0.0 {
-            return Err(self.fail(mass_field, format!("must not be negative, got {}", raw.mass)));
+            return Err(self.fail(
+                mass_field,
+                format!("must not be negative, got {}", raw.mass),
+            ));
         }
         Ok(Inertial {
             mass: raw.mass,
@@ -242,7 +248,10 @@ impl Validator<'_> {
             if (axis.norm() - 1.0).abs() > 1e-9 {
                 return Err(self.fail(
                     f("axes"),
-                    format!("axis {j} must be a unit vector, its norm is {}", axis.norm()),
+                    format!(
+                        "axis {j} must be a unit vector, its norm is {}",
+                        axis.norm()
+                    ),
                 ));
             }
             axes[j] = axis;
@@ -287,7 +296,10 @@ impl Validator<'_> {
             return Err(self.fail("name", "must not be empty"));
         }
         let gravity = self.positive("gravity", raw.gravity)?;
-        let mu = self.positive("contact.friction_coefficient", raw.contact.friction_coefficient)?;
+        let mu = self.positive(
+            "contact.friction_coefficient",
+            raw.contact.friction_coefficient,
+        )?;
         let base_height = self.positive("nominal.base_height", raw.nominal.base_height)?;
         if raw.nominal.kfe_sign != 1.0 && raw.nominal.kfe_sign != -1.0 {
             return Err(self.fail("nominal.kfe_sign", "must be 1 or -1"));
@@ -319,11 +331,26 @@ impl Validator<'_> {
         let mut legs = Vec::with_capacity(Leg::ALL.len());
         for leg in Leg::ALL {
             let name = leg.name();
-            let raw_leg = raw_legs.remove(name).ok_or_else(|| {
+            let table = raw_legs.remove(name).ok_or_else(|| {
                 self.fail(
                     format!("legs.{name}"),
-                    format!("missing (a model has exactly the legs {})", expected.join(", ")),
+                    format!(
+                        "missing (a model has exactly the legs {})",
+                        expected.join(", ")
+                    ),
                 )
+            })?;
+            let raw_leg: RawLeg = serde_path_to_error::deserialize(table).map_err(|e| {
+                let inner = e.path().to_string();
+                ModelError::Syntax {
+                    path: self.path.to_owned(),
+                    field: if inner == "." {
+                        format!("legs.{name}")
+                    } else {
+                        format!("legs.{name}.{inner}")
+                    },
+                    message: e.into_inner().message().to_owned(),
+                }
             })?;
             legs.push(self.leg(name, raw_leg)?);
         }

@@ -1,0 +1,82 @@
+//! The rigid-body terms the controller and the simulator consume, behind one trait with two
+//! implementations: the generated code ([`GeneratedDynamics`](crate::GeneratedDynamics)) and the
+//! hand-written numeric reference ([`NumericDynamics`](crate::numeric::NumericDynamics)).
+//!
+//! Coordinates are those of SPEC section 2: q = [x, y, z, yaw, pitch, roll, q_LF, q_RF, q_LH,
+//! q_RH], v = dq/dt. Every Jacobian is in the world frame (rows: world-frame foot-tip velocity).
+
+use nalgebra::{SMatrix, SVector};
+
+use crate::{ContactSet, Model, NV, N_LEGS};
+
+pub type VectorQ = SVector<f64, NV>;
+pub type MatrixV = SMatrix<f64, NV, NV>;
+/// Foot positions in the world frame, column j = `Leg::ALL[j]`.
+pub type FootPositions = SMatrix<f64, 3, N_LEGS>;
+/// Stacked foot Jacobians, rows 3j..3j+3 = `Leg::ALL[j]`.
+pub type FootJacobians = SMatrix<f64, { 3 * N_LEGS }, NV>;
+pub type FootVector = SVector<f64, { 3 * N_LEGS }>;
+
+/// Rigid-body dynamics and contact kinematics of the model.
+///
+/// Implementations write every element of their outputs and never allocate.
+pub trait Dynamics {
+    /// The model these dynamics were built from.
+    fn model(&self) -> &Model;
+    /// Joint-space inertia matrix M(q).
+    fn mass_matrix(&self, q: &VectorQ, m: &mut MatrixV);
+    /// h(q, v) = V(q, v) + G(q): Coriolis, centrifugal and gravity forces.
+    fn nonlinear_effects(&self, q: &VectorQ, v: &VectorQ, h: &mut VectorQ);
+    /// G(q) = h(q, 0).
+    fn gravity(&self, q: &VectorQ, g: &mut VectorQ);
+    /// World positions of the four feet.
+    fn foot_positions(&self, q: &VectorQ, p: &mut FootPositions);
+    /// World-frame foot-tip velocity Jacobian of all four feet.
+    fn foot_jacobians(&self, q: &VectorQ, j: &mut FootJacobians);
+    /// Jdot(q, v) v: the foot-tip acceleration at zero qdd.
+    fn foot_jdot_v(&self, q: &VectorQ, v: &VectorQ, a: &mut FootVector);
+    /// det J_L,j for each leg: J_L,j = dP_tip,j / dq_L,j (3x3). Near zero = singular leg.
+    fn leg_jacobian_determinants(&self, q: &VectorQ) -> [f64; N_LEGS];
+    /// chi(q) of eq. (8)-(10) for `set`: qd = chi qd_ind. Writes the first `set.n_ind()`
+    /// columns and zeroes the rest. The stance legs must not be singular.
+    fn chi(&self, set: ContactSet, q: &VectorQ, chi: &mut MatrixV);
+    /// chidot(q, qd) qd_ind with qd = chi(q) qd_ind, of eq. (13). Reads the first `set.n_ind()`
+    /// entries of `v_ind`.
+    fn chidot_v(&self, set: ContactSet, q: &VectorQ, v_ind: &VectorQ, out: &mut VectorQ);
+}
+
+/// |det J_L,j| (m^3) below which a stance leg counts as singular and chi is not formed. A leg of
+/// the StarlETH model has |det J_L| of about 1e-2 m^3 in its nominal stance and 0 with the
+/// knee straight.
+pub const SINGULAR_DET: f64 = 1e-9;
+
+/// The first stance leg whose Jacobian determinant is below `tolerance` in magnitude (or not
+/// finite), with that determinant.
+pub fn singular_stance_leg(
+    set: ContactSet,
+    det: &[f64; N_LEGS],
+    tolerance: f64,
+) -> Option<(crate::Leg, f64)> {
+    set.stance_legs()
+        .map(|leg| (leg, det[leg.index()]))
+        .find(|(_, d)| !(d.abs() >= tolerance))
+}
+
+/// The independent velocities of `set` taken from a full velocity: the 6 body rates, then the
+/// joint rates of the swing legs in leg order. Entries past `set.n_ind()` are zero.
+pub fn independent_velocity(set: ContactSet, v: &VectorQ) -> VectorQ {
+    let mut v_ind = VectorQ::zeros();
+    v_ind
+        .fixed_rows_mut::<{ crate::N_BASE }>(0)
+        .copy_from(&v.fixed_rows::<{ crate::N_BASE }>(0));
+    for leg in set.swing_legs() {
+        let col = set
+            .independent_index(leg)
+            .expect("a swing leg has independent coordinates");
+        let first = leg.first_coordinate();
+        for k in 0..crate::JOINTS_PER_LEG {
+            v_ind[col + k] = v[first + k];
+        }
+    }
+    v_ind
+}

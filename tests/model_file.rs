@@ -1,0 +1,198 @@
+//! A malformed model file is rejected with an error that names the file and the field.
+
+use quadbal::{Model, ModelError};
+
+const GOOD: &str = include_str!("../models/starleth.toml");
+
+fn load(text: &str) -> Result<Model, ModelError> {
+    Model::from_toml_str(text, "models/broken.toml")
+}
+
+/// Replaces the only occurrence of `from` after the line `[after]`.
+fn edit(after: &str, from: &str, to: &str) -> String {
+    let start = GOOD
+        .find(after)
+        .unwrap_or_else(|| panic!("no `{after}` in the model"));
+    let at = start
+        + GOOD[start..]
+            .find(from)
+            .unwrap_or_else(|| panic!("no `{from}` after `{after}`"));
+    format!("{}{}{}", &GOOD[..at], to, &GOOD[at + from.len()..])
+}
+
+fn expect(text: &str, field: &str, message_part: &str) {
+    let err = load(text).expect_err("the model must be rejected");
+    assert_eq!(err.field(), field, "{err}");
+    let shown = err.to_string();
+    assert!(shown.starts_with("models/broken.toml: field `"), "{shown}");
+    assert!(
+        shown.contains(message_part),
+        "`{shown}` lacks `{message_part}`"
+    );
+}
+
+#[test]
+fn the_shipped_model_loads() {
+    let m = Model::from_file("models/starleth.toml").unwrap();
+    assert_eq!(m.name, "starleth");
+    assert!((m.total_mass() - 50.0).abs() < 1e-12);
+    assert_eq!(m.source.sha256.len(), 64);
+}
+
+#[test]
+fn missing_field() {
+    expect(
+        &edit("[legs.RF.thigh]", "mass = 2.0\n", ""),
+        "legs.RF.thigh",
+        "missing field `mass`",
+    );
+}
+
+#[test]
+fn unknown_field() {
+    expect(
+        &edit("[body]", "mass = 40.0", "mas = 40.0"),
+        "body.mas",
+        "unknown field `mas`",
+    );
+}
+
+#[test]
+fn wrong_type() {
+    expect(
+        &edit("[contact]", "0.25", "\"low\""),
+        "contact.friction_coefficient",
+        "",
+    );
+}
+
+#[test]
+fn wrong_vector_length() {
+    expect(
+        &edit(
+            "[legs.LH]",
+            "foot = [0.0, 0.0, -0.22]",
+            "foot = [0.0, -0.22]",
+        ),
+        "legs.LH.foot",
+        "",
+    );
+}
+
+#[test]
+fn negative_mass() {
+    expect(
+        &edit("[legs.LH.shank]", "mass = 0.5", "mass = -0.5"),
+        "legs.LH.shank.mass",
+        "negative",
+    );
+}
+
+#[test]
+fn not_a_number() {
+    expect(
+        &edit("[body]", "mass = 40.0", "mass = nan"),
+        "body.mass",
+        "not a finite number",
+    );
+}
+
+#[test]
+fn inertia_not_positive_definite() {
+    let text = edit(
+        "[legs.LF.thigh]",
+        "[0.0, 0.0, 1.0e-4]",
+        "[0.0, 0.0, -1.0e-4]",
+    );
+    expect(&text, "legs.LF.thigh.inertia", "not positive definite");
+}
+
+#[test]
+fn inertia_not_symmetric() {
+    let text = edit(
+        "[body]",
+        "[[0.4896666666666667, 0.0, 0.0]",
+        "[[0.4896666666666667, 0.1, 0.0]",
+    );
+    expect(&text, "body.inertia", "not symmetric");
+}
+
+#[test]
+fn inertia_violating_the_triangle_inequality() {
+    let text = edit(
+        "[body]",
+        "[0.0, 0.0, 1.2896666666666667]",
+        "[0.0, 0.0, 9.0]",
+    );
+    expect(&text, "body.inertia", "triangle inequality");
+}
+
+#[test]
+fn massless_link_with_inertia() {
+    let text = edit("[legs.RH.hip]", "[[0.0, 0.0, 0.0]", "[[1.0, 0.0, 0.0]");
+    expect(&text, "legs.RH.hip.inertia", "massless");
+}
+
+#[test]
+fn missing_leg() {
+    let start = GOOD
+        .find("# ---------------------------------------------------------------- RH")
+        .unwrap();
+    expect(&GOOD[..start], "legs.RH", "exactly the legs LF, RF, LH, RH");
+}
+
+#[test]
+fn unknown_leg() {
+    let text = GOOD.replace("[legs.RH", "[legs.XX");
+    expect(&text, "legs.XX", "unknown leg");
+}
+
+#[test]
+fn a_fifth_leg() {
+    let start = GOOD
+        .find("# ---------------------------------------------------------------- RH")
+        .unwrap();
+    let fifth = GOOD[start..].replace("legs.RH", "legs.RM");
+    expect(&format!("{GOOD}{fifth}"), "legs.RM", "unknown leg");
+}
+
+#[test]
+fn axis_not_unit() {
+    let text = edit(
+        "[legs.RF]",
+        "axes = [[1.0, 0.0, 0.0]",
+        "axes = [[2.0, 0.0, 0.0]",
+    );
+    expect(&text, "legs.RF.axes", "unit vector");
+}
+
+#[test]
+fn limits_reversed() {
+    let text = edit("[legs.LF]", "[-0.8, 0.8]", "[0.8, -0.8]");
+    expect(&text, "legs.LF.position_limits", "not below");
+}
+
+#[test]
+fn unsupported_format_version() {
+    expect(
+        &GOOD.replace("format_version = 1", "format_version = 7"),
+        "format_version",
+        "reads format 1",
+    );
+}
+
+#[test]
+fn not_toml() {
+    let err = load("this is [ not toml").unwrap_err();
+    assert!(matches!(err, ModelError::Syntax { .. }), "{err}");
+}
+
+#[test]
+fn unreadable_file_names_the_path() {
+    let err = Model::from_file("models/does-not-exist.toml").unwrap_err();
+    assert!(matches!(err, ModelError::Io { .. }));
+    assert!(
+        err.to_string().contains("models/does-not-exist.toml"),
+        "{err}"
+    );
+}
