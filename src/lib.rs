@@ -1,8 +1,11 @@
 //! quadbal: whole-body balance control of a quadruped by optimal regulation of contact forces
 //! and body accelerations (Moosavian & Khorram 2015), on generated rigid-body dynamics.
 
+pub mod dynamics;
 pub mod model;
 pub mod numeric;
 
+pub use dynamics::Dynamics;
 pub use model::{Model, ModelError};
+pub use numeric::NumericDynamics;
 pub use quadbal_generated::{ContactSet, Joint, Leg, UnknownLeg, JOINTS_PER_LEG, NQ, NV, N_BASE, N_LEGS};
