@@ -1,0 +1,134 @@
+//! The paper's baseline (eq. 20-21): the PD accelerations applied as they are, the contact
+//! forces from the Moore-Penrose inverse of the unactuated rows, no constraint at all.
+
+use std::time::{Duration, Instant};
+
+use nalgebra::{SMatrix, SVector};
+
+use crate::controller::error::ControlError;
+use crate::controller::pd::desired_accelerations;
+use crate::controller::polygon::{centre_of_pressure, SupportPolygon};
+use crate::controller::reference::{Command, QpStatus, Reference, State};
+use crate::controller::settings::Settings;
+use crate::controller::terms::{check_inputs, Terms};
+use crate::controller::BalanceController;
+use crate::dynamics::{Dynamics, FootPositions, FootVector, VectorQ};
+use crate::{ContactSet, Leg, N_BASE, N_LEGS};
+
+/// Relative threshold on the eigenvalues of J_ua^T J_ua below which a direction is treated as
+/// outside the range of the contact forces (the pseudo-inverse's cut-off).
+pub const PINV_RELATIVE_TOLERANCE: f64 = 1e-12;
+
+/// The pseudo-inverse controller: F_leg = (J_ua^T)^# (M_1 (chi qdd_ind^d + chidot qd_ind) + h_1),
+/// computed as J_ua (J_ua^T J_ua)^+ b, and tau from the actuated rows as in the QP controller.
+/// Uses the same settings (gains, margins for the reported polygon, singular-leg ratio).
+pub struct PseudoInverseController<D: Dynamics> {
+    dynamics: D,
+    settings: Settings,
+    nominal_det: [f64; N_LEGS],
+    terms: Terms,
+    desired: VectorQ,
+}
+
+impl<D: Dynamics> PseudoInverseController<D> {
+    pub fn new(dynamics: D, settings: Settings) -> Result<Self, ControlError> {
+        settings.validate()?;
+        let nominal = crate::numeric::ik::nominal_configuration(dynamics.model())
+            .map_err(|e| ControlError::Nominal(e.to_string()))?;
+        let nominal_det = dynamics.leg_jacobian_determinants(&nominal);
+        Ok(PseudoInverseController {
+            dynamics,
+            settings,
+            nominal_det,
+            terms: Terms::default(),
+            desired: VectorQ::zeros(),
+        })
+    }
+
+    pub fn dynamics(&self) -> &D {
+        &self.dynamics
+    }
+
+    pub fn settings(&self) -> &Settings {
+        &self.settings
+    }
+}
+
+impl<D: Dynamics> BalanceController for PseudoInverseController<D> {
+    fn step(
+        &mut self,
+        state: &State,
+        reference: &Reference,
+        contacts: ContactSet,
+    ) -> Result<Command, ControlError> {
+        let start = Instant::now();
+        check_inputs(state, reference)?;
+        self.terms.evaluate(
+            &self.dynamics,
+            contacts,
+            state,
+            reference,
+            &self.nominal_det,
+            self.settings.singular_leg_ratio,
+        )?;
+        desired_accelerations(
+            &self.settings,
+            contacts,
+            state,
+            reference,
+            &self.terms,
+            &mut self.desired,
+        );
+        let t = &self.terms;
+        let qdd_ind = self.desired;
+        let qdd = t.full_acceleration(&qdd_ind);
+        let b: SVector<f64, N_BASE> =
+            t.m.fixed_rows::<N_BASE>(0) * qdd + t.h.fixed_rows::<N_BASE>(0);
+        // J_ua of the stance feet (rows of swing feet zero): 12 x 6.
+        let mut jua = SMatrix::<f64, { 3 * N_LEGS }, N_BASE>::zeros();
+        for leg in contacts.stance_legs() {
+            let r = 3 * leg.index();
+            jua.fixed_view_mut::<3, N_BASE>(r, 0)
+                .copy_from(&t.jac.fixed_view::<3, N_BASE>(r, 0));
+        }
+        let gram = jua.tr_mul(&jua);
+        let eig = gram.symmetric_eigen();
+        let top = eig.eigenvalues.abs().max();
+        let mut inv_vals = SVector::<f64, N_BASE>::zeros();
+        for i in 0..N_BASE {
+            let l = eig.eigenvalues[i];
+            if top > 0.0 && l > PINV_RELATIVE_TOLERANCE * top {
+                inv_vals[i] = 1.0 / l;
+            }
+        }
+        let y = eig.eigenvectors * inv_vals.component_mul(&eig.eigenvectors.tr_mul(&b));
+        let f: FootVector = jua * y;
+        let mut forces = FootPositions::from_column_slice(f.as_slice());
+        for leg in Leg::ALL {
+            if !contacts.contains(leg) {
+                forces.column_mut(leg.index()).fill(0.0);
+            }
+        }
+        let tau = t.torques(&qdd, &forces);
+        if !tau.iter().all(|v| v.is_finite()) {
+            return Err(ControlError::NonFiniteDynamics("torques"));
+        }
+        let support =
+            SupportPolygon::new(contacts, &t.feet, self.settings.margin(contacts.n_stance()));
+        Ok(Command {
+            tau,
+            contacts,
+            n_ind: contacts.n_ind(),
+            qdd_ind_desired: self.desired,
+            qdd_ind,
+            qdd,
+            forces,
+            cop: centre_of_pressure(contacts, &t.feet, &forces),
+            support,
+            status: QpStatus::Unconstrained,
+            iterations: 0,
+            solve_time: Duration::ZERO,
+            tick_time: start.elapsed(),
+        })
+    }
+}

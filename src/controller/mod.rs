@@ -1,0 +1,38 @@
+//! The whole-body balance controller of SPEC section 4 and the paper's pseudo-inverse baseline.
+//!
+//! Both implement [`BalanceController`]: one `step` per control tick, from the measured
+//! [`State`], a [`Reference`] and the [`ContactSet`] to a [`Command`] (torques, accelerations,
+//! forces, COP, status). Construction allocates (one Clarabel solver per contact set, with its
+//! sparsity pattern fixed); `step` does not.
+
+pub mod baseline;
+pub mod error;
+pub mod pd;
+pub mod polygon;
+pub mod qp;
+pub mod qp_controller;
+pub mod reference;
+pub mod settings;
+pub mod terms;
+
+pub use baseline::PseudoInverseController;
+pub use error::ControlError;
+pub use polygon::{HalfPlane, SupportPolygon};
+pub use qp::DenseProblem;
+pub use qp_controller::QpController;
+pub use reference::{Command, FootTarget, QpStatus, Reference, Relaxation, State, Torques};
+pub use settings::{FrictionModel, Settings, SlackWeights, SolverSettings};
+
+use crate::ContactSet;
+
+/// A balance controller: one call per control tick.
+pub trait BalanceController {
+    /// Computes the joint torques for `state`, tracking `reference`, with the feet of
+    /// `contacts` on the ground. An `Err` carries no torques; an `Ok` always has finite ones.
+    fn step(
+        &mut self,
+        state: &State,
+        reference: &Reference,
+        contacts: ContactSet,
+    ) -> Result<Command, ControlError>;
+}

@@ -1,0 +1,537 @@
+//! The balance controller of SPEC section 4: PD law, the QP of eq. (36-37) with the dynamics
+//! rows eliminated analytically, and inverse-dynamics torques.
+//!
+//! # Elimination of the dynamics rows
+//!
+//! With qdd_ind = [a_b; a_s] (body, swing joints) and F the stance forces, the 6 rows (35)
+//! read A a_b + M_1 chi_s a_s + M_1 chidot qd_ind + h_1 = J_ua^T F with A = M_1 chi_b, the 6x6
+//! block of M_1 chi on the body columns. A = M_bb + M_bL F_1 (the stance legs move with the
+//! body) is the inertia the body feels with the stance feet held; it is not symmetric in
+//! general (it is M_bb, symmetric positive definite, only for massless legs), so it is factorised
+//! by LU with partial pivoting. Then a_b = G x + g0 with x = [a_s; F] is affine in the 12 QP
+//! variables, the equality rows hold exactly for any x, and the QP keeps only inequalities.
+
+use std::time::Instant;
+
+use clarabel::solver::SolverStatus;
+use nalgebra::{SMatrix, SVector};
+
+use crate::controller::error::ControlError;
+use crate::controller::pd::desired_accelerations;
+use crate::controller::polygon::{centre_of_pressure, cop_coefficient, SupportPolygon};
+use crate::controller::qp::{DenseProblem, QpData, QpInstance, NX};
+use crate::controller::reference::{Command, QpStatus, Reference, Relaxation, State, N_JOINTS};
+use crate::controller::settings::{FrictionModel, Settings};
+use crate::controller::terms::{check_inputs, clear_swing_forces, Terms};
+use crate::controller::BalanceController;
+use crate::dynamics::{Dynamics, FootPositions, VectorQ};
+use crate::{ContactSet, Leg, JOINTS_PER_LEG, N_BASE, N_LEGS};
+
+/// The QP's variable scaling, for one contact set: x = D z.
+#[derive(Debug, Clone, Copy)]
+struct Scaling {
+    /// Swing accelerations in units of g.
+    accel: f64,
+    /// Forces in units of the nominal load per foot, m g / p.
+    force: f64,
+}
+
+/// The per-tick workspace (preallocated; `step` only overwrites it).
+#[derive(Debug, Clone)]
+struct Workspace {
+    terms: Terms,
+    desired: VectorQ,
+    data: QpData,
+    /// a_b = gx x + g0.
+    gx: SMatrix<f64, N_BASE, NX>,
+    g0: SVector<f64, N_BASE>,
+}
+
+/// The QP balance controller over dynamics `D`.
+pub struct QpController<D: Dynamics> {
+    dynamics: D,
+    settings: Settings,
+    nominal: VectorQ,
+    nominal_det: [f64; N_LEGS],
+    torque_limits: [f64; N_JOINTS],
+    total_mass: f64,
+    gravity: f64,
+    /// Indexed by `ContactSet::bits()`; `None` for flight (no constraints, no solver).
+    primary: Vec<Option<QpInstance>>,
+    relaxed: Vec<Option<QpInstance>>,
+    ws: Workspace,
+}
+
+impl<D: Dynamics> QpController<D> {
+    /// Validates `settings`, computes the nominal stance (the reference of the singular-leg
+    /// test) and builds one primary and one relaxed solver for each of the 15 contact sets with
+    /// a stance foot. All allocation happens here.
+    pub fn new(dynamics: D, settings: Settings) -> Result<Self, ControlError> {
+        settings.validate()?;
+        let model = dynamics.model();
+        let nominal = crate::numeric::ik::nominal_configuration(model)
+            .map_err(|e| ControlError::Nominal(e.to_string()))?;
+        let nominal_det = dynamics.leg_jacobian_determinants(&nominal);
+        for (leg, det) in Leg::ALL.into_iter().zip(nominal_det) {
+            if !(det.abs() > 0.0 && det.is_finite()) {
+                return Err(ControlError::Nominal(format!(
+                    "leg {leg} is singular in the nominal stance (det J_L = {det:e})"
+                )));
+            }
+        }
+        let mut torque_limits = [0.0; N_JOINTS];
+        for leg in Leg::ALL {
+            for k in 0..JOINTS_PER_LEG {
+                torque_limits[3 * leg.index() + k] = model.leg(leg).torque_limits[k];
+            }
+        }
+        if settings.torque_limits && torque_limits.iter().any(|&t| !(t > 0.0 && t.is_finite())) {
+            return Err(ControlError::InvalidSettings {
+                field: "torque_limits",
+                reason: "needs every model torque limit finite and > 0",
+            });
+        }
+        let mut controller = QpController {
+            total_mass: model.total_mass(),
+            gravity: model.gravity,
+            dynamics,
+            settings,
+            nominal,
+            nominal_det,
+            torque_limits,
+            primary: Vec::new(),
+            relaxed: Vec::new(),
+            ws: Workspace {
+                terms: Terms::default(),
+                desired: VectorQ::zeros(),
+                data: QpData::default(),
+                gx: SMatrix::zeros(),
+                g0: SVector::zeros(),
+            },
+        };
+        let state = State {
+            q: nominal,
+            v: VectorQ::zeros(),
+        };
+        let reference = Reference::at_rest(nominal);
+        for contacts in ContactSet::all() {
+            if contacts.n_stance() == 0 {
+                controller.primary.push(None);
+                controller.relaxed.push(None);
+                continue;
+            }
+            controller.prepare(&state, &reference, contacts)?;
+            let data = &controller.ws.data;
+            let s = &controller.settings;
+            controller
+                .primary
+                .push(Some(QpInstance::new(contacts, s, false, data)?));
+            controller
+                .relaxed
+                .push(Some(QpInstance::new(contacts, s, true, data)?));
+        }
+        Ok(controller)
+    }
+
+    pub fn dynamics(&self) -> &D {
+        &self.dynamics
+    }
+
+    pub fn settings(&self) -> &Settings {
+        &self.settings
+    }
+
+    /// The nominal standing configuration (from the model's inverse kinematics).
+    pub fn nominal(&self) -> &VectorQ {
+        &self.nominal
+    }
+
+    /// |det J_L| of each leg in the nominal stance, the reference of the singular-leg test.
+    pub fn nominal_leg_determinants(&self) -> &[f64; N_LEGS] {
+        &self.nominal_det
+    }
+
+    /// The last primary (`relaxed == false`) or relaxed QP solved for `contacts`, in dense form
+    /// with its solution (for tests and diagnostics; allocates). `None` for flight.
+    pub fn last_qp(&self, contacts: ContactSet, relaxed: bool) -> Option<DenseProblem> {
+        let v = if relaxed {
+            &self.relaxed
+        } else {
+            &self.primary
+        };
+        v[contacts.bits() as usize]
+            .as_ref()
+            .map(QpInstance::dense_problem)
+    }
+
+    fn scaling(&self, contacts: ContactSet) -> Scaling {
+        let p = contacts.n_stance().max(1) as f64;
+        Scaling {
+            accel: self.gravity,
+            force: self.total_mass * self.gravity / p,
+        }
+    }
+
+    /// Everything up to the QP data: checks, dynamics terms, PD law, elimination, scaling.
+    fn prepare(
+        &mut self,
+        state: &State,
+        reference: &Reference,
+        contacts: ContactSet,
+    ) -> Result<SupportPolygon, ControlError> {
+        check_inputs(state, reference)?;
+        let sc = self.scaling(contacts);
+        let ws = &mut self.ws;
+        ws.terms.evaluate(
+            &self.dynamics,
+            contacts,
+            state,
+            reference,
+            &self.nominal_det,
+            self.settings.singular_leg_ratio,
+        )?;
+        desired_accelerations(
+            &self.settings,
+            contacts,
+            state,
+            reference,
+            &ws.terms,
+            &mut ws.desired,
+        );
+        let t = &ws.terms;
+        let s = contacts.n_swing();
+
+        // Elimination: A a_b = J_ua^T F - M_1 chi_s a_s - (M_1 chidot v + h_1).
+        let m1 = t.m.fixed_rows::<N_BASE>(0);
+        let m1chi: SMatrix<f64, N_BASE, { crate::NV }> = m1 * t.chi;
+        let a: SMatrix<f64, N_BASE, N_BASE> = m1chi.fixed_columns::<N_BASE>(0).into_owned();
+        let mut rhs = SMatrix::<f64, N_BASE, { NX + 1 }>::zeros();
+        for k in 0..3 * s {
+            rhs.set_column(k, &(-m1chi.column(N_BASE + k)));
+        }
+        for (i, leg) in contacts.stance_legs().enumerate() {
+            for c in 0..3 {
+                let row = t.jac.fixed_view::<1, N_BASE>(3 * leg.index() + c, 0);
+                rhs.set_column(3 * s + 3 * i + c, &row.transpose());
+            }
+        }
+        let b0 = m1 * t.chidot_v + t.h.fixed_rows::<N_BASE>(0);
+        rhs.set_column(NX, &(-b0));
+        let lu = a.lu();
+        let u = lu.u();
+        let diag = u.diagonal().abs();
+        let rcond = diag.min() / diag.max();
+        if !(rcond > 1e-12) {
+            return Err(ControlError::SingularBaseInertia { rcond });
+        }
+        let sol = lu
+            .solve(&rhs)
+            .ok_or(ControlError::SingularBaseInertia { rcond })?;
+        ws.gx = sol.fixed_columns::<NX>(0).into_owned();
+        ws.g0 = sol.column(NX).into_owned();
+
+        // Scaled, normalised cost. x = D z; accelerations in units of g.
+        let mut d = SVector::<f64, NX>::zeros();
+        for k in 0..NX {
+            d[k] = if k < 3 * s { sc.accel } else { sc.force };
+        }
+        let mut gn = ws.gx;
+        for k in 0..NX {
+            let f = d[k] / sc.accel;
+            gn.column_mut(k).scale_mut(f);
+        }
+        let st = &self.settings;
+        let wb = SVector::<f64, N_BASE>::from_column_slice(&st.weight_body);
+        let rb = (ws.g0 - ws.desired.fixed_rows::<N_BASE>(0)) / sc.accel;
+        let wgn = SMatrix::<f64, N_BASE, NX>::from_fn(|r, c| wb[r] * gn[(r, c)]);
+        let mut hess = gn.tr_mul(&wgn);
+        let mut grad = wgn.tr_mul(&rb);
+        for k in 0..NX {
+            if k < 3 * s {
+                let w = st.weight_swing[k % 3];
+                hess[(k, k)] += w;
+                grad[k] -= w * ws.desired[N_BASE + k] / sc.accel;
+            } else {
+                hess[(k, k)] += st.force_regularization;
+            }
+        }
+        let norm = hess.diagonal().max();
+        let norm = if norm > 0.0 && norm.is_finite() {
+            norm
+        } else {
+            1.0
+        };
+        ws.data.hessian = hess * (2.0 / norm);
+        ws.data.gradient = grad * (2.0 / norm);
+
+        // COP rows, each scaled to a largest coefficient of 1.
+        let support = SupportPolygon::new(contacts, &t.feet, st.margin(contacts.n_stance()));
+        ws.data.cop.fill(0.0);
+        for (k, edge) in support.edges().iter().enumerate() {
+            let mut big: f64 = 0.0;
+            for (i, leg) in contacts.stance_legs().enumerate() {
+                let c = cop_coefficient(edge, &t.feet, leg);
+                ws.data.cop[(k, i)] = c;
+                big = big.max(c.abs());
+            }
+            if big > 0.0 {
+                for i in 0..N_LEGS {
+                    ws.data.cop[(k, i)] /= big;
+                }
+            }
+        }
+        ws.data.fz_min = st.min_normal_force / sc.force;
+
+        // Torque rows: tau = M_2 chi qdd_ind + (M_2 chidot v + h_a) - J_a^T F, with qdd_ind
+        // = [gx x + g0; a_s], scaled by 1/tau_max and x = D z.
+        if st.torque_limits {
+            let m2 = t.m.fixed_rows::<N_JOINTS>(N_BASE);
+            let m2chi: SMatrix<f64, N_JOINTS, { crate::NV }> = m2 * t.chi;
+            let m2b = m2chi.fixed_columns::<N_BASE>(0);
+            let mut tx: SMatrix<f64, N_JOINTS, NX> = m2b * ws.gx;
+            for k in 0..3 * s {
+                let col = m2chi.column(N_BASE + k).into_owned();
+                let mut dst = tx.column_mut(k);
+                dst += col;
+            }
+            for (i, leg) in contacts.stance_legs().enumerate() {
+                for c in 0..3 {
+                    let row = t.jac.fixed_view::<1, N_JOINTS>(3 * leg.index() + c, N_BASE);
+                    let mut dst = tx.column_mut(3 * s + 3 * i + c);
+                    dst -= row.transpose();
+                }
+            }
+            let t0 = m2b * ws.g0 + m2 * t.chidot_v + t.h.fixed_rows::<N_JOINTS>(N_BASE);
+            for j in 0..N_JOINTS {
+                let lim = self.torque_limits[j];
+                for k in 0..NX {
+                    ws.data.tau_a[(j, k)] = tx[(j, k)] * d[k] / lim;
+                }
+                ws.data.tau_b[j] = t0[j] / lim;
+            }
+        }
+        Ok(support)
+    }
+
+    /// Friction bound mu_A (pyramid) or mu (cone).
+    fn mu_bound(&self) -> f64 {
+        match self.settings.friction_model {
+            FrictionModel::Pyramid => self.settings.friction_coefficient / std::f64::consts::SQRT_2,
+            FrictionModel::Cone => self.settings.friction_coefficient,
+        }
+    }
+
+    /// Projects each stance force onto {F_z >= f_min} and then its friction pyramid or cone:
+    /// removes the interior-point solver's feasibility residual (~tol_feas) so the friction
+    /// rows hold to rounding.
+    fn polish(&self, contacts: ContactSet, forces: &mut FootPositions) {
+        let mu = self.mu_bound();
+        for leg in contacts.stance_legs() {
+            let mut f = forces.column_mut(leg.index());
+            f[2] = f[2].max(self.settings.min_normal_force);
+            let bound = mu * f[2];
+            match self.settings.friction_model {
+                FrictionModel::Pyramid => {
+                    f[0] = f[0].clamp(-bound, bound);
+                    f[1] = f[1].clamp(-bound, bound);
+                }
+                FrictionModel::Cone => {
+                    let t = (f[0] * f[0] + f[1] * f[1]).sqrt();
+                    if t > bound {
+                        let r = if t > 0.0 { bound / t } else { 0.0 };
+                        f[0] *= r;
+                        f[1] *= r;
+                    }
+                }
+            }
+        }
+    }
+
+    /// How far `forces`, the COP and `tau` violate each constraint group.
+    fn measure(
+        &self,
+        contacts: ContactSet,
+        forces: &FootPositions,
+        support: &SupportPolygon,
+        cop: Option<&nalgebra::Vector2<f64>>,
+        tau: &SVector<f64, N_JOINTS>,
+    ) -> Relaxation {
+        let mu = self.mu_bound();
+        let mut r = Relaxation::default();
+        for leg in contacts.stance_legs() {
+            let f = forces.column(leg.index());
+            if self.settings.min_normal_force > 0.0 {
+                r.normal_force = r.normal_force.max(self.settings.min_normal_force - f[2]);
+            }
+            let excess = match self.settings.friction_model {
+                FrictionModel::Pyramid => f[0].abs().max(f[1].abs()) - mu * f[2],
+                FrictionModel::Cone => (f[0] * f[0] + f[1] * f[1]).sqrt() - mu * f[2],
+            };
+            r.friction = r.friction.max(excess);
+        }
+        if let Some(c) = cop {
+            if !support.edges().is_empty() {
+                r.cop = r.cop.max(support.violation(c));
+            }
+        }
+        if self.settings.torque_limits {
+            for j in 0..N_JOINTS {
+                r.torque = r.torque.max(tau[j].abs() - self.torque_limits[j]);
+            }
+        }
+        r
+    }
+}
+
+fn usable(status: SolverStatus, x: &[f64]) -> bool {
+    let finite = x.iter().take(NX).all(|v| v.is_finite());
+    finite
+        && !matches!(
+            status,
+            SolverStatus::PrimalInfeasible
+                | SolverStatus::AlmostPrimalInfeasible
+                | SolverStatus::DualInfeasible
+                | SolverStatus::AlmostDualInfeasible
+                | SolverStatus::Unsolved
+        )
+}
+
+impl<D: Dynamics> BalanceController for QpController<D> {
+    /// One control tick. Errors: non-finite state or reference, a singular stance leg, a
+    /// singular base block, or both QPs failing. A relaxed or inexact solve is a status, with
+    /// finite torques.
+    fn step(
+        &mut self,
+        state: &State,
+        reference: &Reference,
+        contacts: ContactSet,
+    ) -> Result<Command, ControlError> {
+        let start = Instant::now();
+        let support = self.prepare(state, reference, contacts)?;
+        let s = contacts.n_swing();
+        let sc = self.scaling(contacts);
+        let idx = contacts.bits() as usize;
+
+        let solve_start = Instant::now();
+        let mut z = SVector::<f64, NX>::zeros();
+        let mut iterations = 0;
+        let mut status;
+        if let Some(qp) = self.primary[idx].as_mut() {
+            let (st, it) = qp.solve(&self.ws.data);
+            iterations += it;
+            status = match st {
+                SolverStatus::Solved => QpStatus::Solved,
+                SolverStatus::AlmostSolved => QpStatus::AlmostSolved,
+                SolverStatus::MaxIterations | SolverStatus::MaxTime => QpStatus::MaxIterations,
+                _ => QpStatus::Inaccurate,
+            };
+            if usable(st, qp.x()) {
+                z.copy_from_slice(&qp.x()[..NX]);
+            } else {
+                let relaxed = self.relaxed[idx].as_mut().ok_or(ControlError::QpFailed {
+                    status: status_name(st),
+                })?;
+                let (st2, it2) = relaxed.solve(&self.ws.data);
+                iterations += it2;
+                if !usable(st2, relaxed.x()) {
+                    return Err(ControlError::QpFailed {
+                        status: status_name(st2),
+                    });
+                }
+                z.copy_from_slice(&relaxed.x()[..NX]);
+                status = QpStatus::SolvedRelaxed(Relaxation::default());
+            }
+        } else {
+            // Flight: no constraint; the unconstrained minimiser.
+            let h = self.ws.data.hessian;
+            let g = self.ws.data.gradient;
+            z = h
+                .cholesky()
+                .map(|c| -c.solve(&g))
+                .ok_or(ControlError::QpFailed {
+                    status: "flight Hessian not positive definite",
+                })?;
+            status = QpStatus::Solved;
+        }
+        let solve_time = solve_start.elapsed();
+
+        // Unscale, polish, recover the body accelerations from the (polished) forces.
+        let mut x = SVector::<f64, NX>::zeros();
+        for k in 0..NX {
+            x[k] = z[k] * if k < 3 * s { sc.accel } else { sc.force };
+        }
+        let mut forces = FootPositions::zeros();
+        for (i, leg) in contacts.stance_legs().enumerate() {
+            for c in 0..3 {
+                forces[(c, leg.index())] = x[3 * s + 3 * i + c];
+            }
+        }
+        clear_swing_forces(contacts, &mut forces);
+        let relaxed = matches!(status, QpStatus::SolvedRelaxed(_));
+        if !relaxed {
+            self.polish(contacts, &mut forces);
+            for (i, leg) in contacts.stance_legs().enumerate() {
+                for c in 0..3 {
+                    x[3 * s + 3 * i + c] = forces[(c, leg.index())];
+                }
+            }
+        }
+        let ab = self.ws.gx * x + self.ws.g0;
+        let mut qdd_ind = VectorQ::zeros();
+        qdd_ind.fixed_rows_mut::<N_BASE>(0).copy_from(&ab);
+        for k in 0..3 * s {
+            qdd_ind[N_BASE + k] = x[k];
+        }
+        let t = &self.ws.terms;
+        let qdd = t.full_acceleration(&qdd_ind);
+        let tau = t.torques(&qdd, &forces);
+        let cop = centre_of_pressure(contacts, &t.feet, &forces);
+        if relaxed {
+            status = QpStatus::SolvedRelaxed(self.measure(
+                contacts,
+                &forces,
+                &support,
+                cop.as_ref(),
+                &tau,
+            ));
+        }
+        if !(tau.iter().all(|v| v.is_finite()) && qdd.iter().all(|v| v.is_finite())) {
+            return Err(ControlError::QpFailed {
+                status: "non-finite torques",
+            });
+        }
+        Ok(Command {
+            tau,
+            contacts,
+            n_ind: contacts.n_ind(),
+            qdd_ind_desired: self.ws.desired,
+            qdd_ind,
+            qdd,
+            forces,
+            cop,
+            support,
+            status,
+            iterations,
+            solve_time,
+            tick_time: start.elapsed(),
+        })
+    }
+}
+
+/// Clarabel's status as a static name.
+pub fn status_name(status: SolverStatus) -> &'static str {
+    match status {
+        SolverStatus::Unsolved => "Unsolved",
+        SolverStatus::Solved => "Solved",
+        SolverStatus::PrimalInfeasible => "PrimalInfeasible",
+        SolverStatus::DualInfeasible => "DualInfeasible",
+        SolverStatus::AlmostSolved => "AlmostSolved",
+        SolverStatus::AlmostPrimalInfeasible => "AlmostPrimalInfeasible",
+        SolverStatus::AlmostDualInfeasible => "AlmostDualInfeasible",
+        SolverStatus::MaxIterations => "MaxIterations",
+        SolverStatus::MaxTime => "MaxTime",
+        SolverStatus::NumericalError => "NumericalError",
+        SolverStatus::InsufficientProgress => "InsufficientProgress",
+        SolverStatus::CallbackTerminated => "CallbackTerminated",
+    }
+}

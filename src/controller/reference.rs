@@ -1,0 +1,152 @@
+//! What a control tick reads (the measured [`State`], the [`Reference`]) and what it returns
+//! (the [`Command`]).
+
+use std::time::Duration;
+
+use nalgebra::{SVector, Vector2, Vector3};
+
+use crate::controller::polygon::SupportPolygon;
+use crate::dynamics::{FootPositions, VectorQ};
+use crate::{ContactSet, Leg, N_LEGS};
+
+/// Number of actuated joints.
+pub const N_JOINTS: usize = 12;
+/// Joint torques, in the order of q_L (LF, RF, LH, RH; HAA, HFE, KFE).
+pub type Torques = SVector<f64, N_JOINTS>;
+
+/// The measured state: q = [x, y, z, yaw, pitch, roll, q_L] and v = dq/dt (SPEC section 2).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct State {
+    pub q: VectorQ,
+    pub v: VectorQ,
+}
+
+/// A Cartesian target for a swing foot (world frame).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FootTarget {
+    pub position: Vector3<f64>,
+    pub velocity: Vector3<f64>,
+    pub acceleration: Vector3<f64>,
+}
+
+/// The desired motion, in full 18-coordinate layout; a tick reads only the independent
+/// coordinates of its contact set (the body, and the joints of the swing legs).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Reference {
+    /// Desired q (the body pose and the swing-leg joint angles are read).
+    pub q: VectorQ,
+    /// Desired v.
+    pub v: VectorQ,
+    /// Feed-forward acceleration added to the PD law (zero by default).
+    pub feedforward: VectorQ,
+    /// A Cartesian target per leg, used instead of the joint-space PD when that leg swings.
+    pub swing_feet: [Option<FootTarget>; N_LEGS],
+}
+
+impl Reference {
+    /// Hold the configuration `q` at rest.
+    pub fn at_rest(q: VectorQ) -> Self {
+        Reference {
+            q,
+            v: VectorQ::zeros(),
+            feedforward: VectorQ::zeros(),
+            swing_feet: [None; N_LEGS],
+        }
+    }
+}
+
+/// Which constraints the relaxed fallback QP violated, by how much, measured on its solution.
+/// Zero means satisfied.
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
+pub struct Relaxation {
+    /// Largest shortfall of a stance foot's normal force below `min_normal_force` (N).
+    pub normal_force: f64,
+    /// Distance of the COP outside the shrunk support polygon (m).
+    pub cop: f64,
+    /// Largest excess of a joint torque over its limit (N m).
+    pub torque: f64,
+    /// Largest excess of a tangential force over its friction bound (N).
+    pub friction: f64,
+}
+
+/// How the accelerations and forces of a tick were obtained. Not an error: every status comes
+/// with finite torques.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum QpStatus {
+    /// The QP was solved to the requested tolerances.
+    Solved,
+    /// Clarabel reported reduced accuracy ("almost solved"); every constraint still holds after
+    /// the force polish, to the reduced tolerance for the COP rows.
+    AlmostSolved,
+    /// The QP was infeasible; the relaxed QP (each constraint group with a heavily weighted
+    /// slack) was solved instead, violating the constraints by the amounts given.
+    SolvedRelaxed(Relaxation),
+    /// Clarabel stopped at its iteration limit; its last iterate was used (forces polished onto
+    /// the friction set).
+    MaxIterations,
+    /// Clarabel stopped for another reason (numerical error, insufficient progress) with a
+    /// finite iterate, which was used after the polish.
+    Inaccurate,
+    /// No QP: the pseudo-inverse baseline of eq. (20-21).
+    Unconstrained,
+}
+
+/// The result of one control tick.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Command {
+    /// The 12 joint torques (N m).
+    pub tau: Torques,
+    /// The contact set of the tick.
+    pub contacts: ContactSet,
+    /// Number of independent coordinates (6 + 3 * swing legs); the first `n_ind` entries of the
+    /// acceleration vectors below are meaningful, the rest are zero.
+    pub n_ind: usize,
+    /// The PD law's accelerations qdd_ind^d (eq. 22).
+    pub qdd_ind_desired: VectorQ,
+    /// The admissible accelerations qdd_ind of the QP.
+    pub qdd_ind: VectorQ,
+    /// The full acceleration qdd = chi qdd_ind + chidot qd_ind.
+    pub qdd: VectorQ,
+    /// Contact force on each foot (column per leg, world frame, the ground on the robot); zero
+    /// for swing legs.
+    pub forces: FootPositions,
+    /// Centre of pressure (world x, y), `None` when the total normal force is zero.
+    pub cop: Option<Vector2<f64>>,
+    /// The support polygon and its edges shrunk by the margin.
+    pub support: SupportPolygon,
+    /// How the QP went.
+    pub status: QpStatus,
+    /// Clarabel's iterations (both solves if the fallback ran).
+    pub iterations: u32,
+    /// Wall time of the QP solve(s).
+    pub solve_time: Duration,
+    /// Wall time of the whole tick.
+    pub tick_time: Duration,
+}
+
+impl Command {
+    /// The contact force on `leg`'s foot, `None` if it swings.
+    pub fn force(&self, leg: Leg) -> Option<Vector3<f64>> {
+        self.contacts
+            .contains(leg)
+            .then(|| self.forces.column(leg.index()).into_owned())
+    }
+
+    /// The stance forces in leg order.
+    pub fn stance_forces(&self) -> impl Iterator<Item = (Leg, Vector3<f64>)> + '_ {
+        self.contacts
+            .stance_legs()
+            .map(|leg| (leg, self.forces.column(leg.index()).into_owned()))
+    }
+
+    /// The admissible accelerations as a slice of length `n_ind`.
+    pub fn qdd_ind_slice(&self) -> &[f64] {
+        &self.qdd_ind.as_slice()[..self.n_ind]
+    }
+
+    /// The desired accelerations as a slice of length `n_ind`.
+    pub fn qdd_ind_desired_slice(&self) -> &[f64] {
+        &self.qdd_ind_desired.as_slice()[..self.n_ind]
+    }
+}

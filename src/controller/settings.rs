@@ -1,0 +1,270 @@
+//! Controller settings: a plain struct with documented defaults (SPEC section 4) and a
+//! `validate()` that names the offending field.
+
+use crate::controller::error::ControlError;
+use crate::Model;
+
+/// How the no-slip condition is imposed on each stance foot.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum FrictionModel {
+    /// The paper's inscribed pyramid (eq. 29-31): |F_x|, |F_y| <= mu_A F_z, mu_A = mu / sqrt(2),
+    /// 4 linear rows per foot (plus F_z >= f_min).
+    Pyramid,
+    /// The exact Coulomb cone ||(F_x, F_y)|| <= mu F_z: one second-order cone per foot.
+    Cone,
+}
+
+/// Clarabel's settings that the controller exposes (all others are Clarabel's defaults, except
+/// presolve, zero-dropping and verbosity, which are always off).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SolverSettings {
+    /// Maximum interior-point iterations. The QPs converge in 6-12 iterations near the stance;
+    /// 50 leaves ample room and bounds the worst-case tick.
+    pub max_iter: u32,
+    /// Absolute and relative duality-gap tolerance (`tol_gap_abs`, `tol_gap_rel`).
+    pub tol_gap: f64,
+    /// Primal and dual feasibility tolerance (`tol_feas`). Variables are scaled to O(1), so this
+    /// is about the relative accuracy of the forces; the force polish makes friction exact anyway.
+    pub tol_feas: f64,
+    /// Clarabel's iterative refinement of each KKT solve. The scaled problem is small and well
+    /// conditioned, so the accuracy tests pass without it and it costs about a third of a solve.
+    pub iterative_refinement: bool,
+    /// Clarabel's own Ruiz equilibration. The controller scales rows and variables itself, so it
+    /// is off: an equilibration computed once at construction would otherwise be reapplied to
+    /// every later tick's data.
+    pub equilibrate: bool,
+}
+
+impl Default for SolverSettings {
+    fn default() -> Self {
+        SolverSettings {
+            max_iter: 50,
+            tol_gap: 1e-9,
+            tol_feas: 1e-9,
+            iterative_refinement: false,
+            equilibrate: false,
+        }
+    }
+}
+
+/// Weights of the slack variables of the relaxed QP, the fallback used when the QP is
+/// infeasible (see [`QpStatus::SolvedRelaxed`](crate::controller::QpStatus)). Each group of rows
+/// shares one nonnegative slack `s` that enters the (normalised) cost as `w s + s^2 / 2`, an exact
+/// penalty: a group is only relaxed when the others cannot make the problem feasible, and the
+/// groups with the smaller weights are relaxed first.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SlackWeights {
+    /// The minimum-normal-force rows (relaxed first; F_z >= 0 itself is never relaxed).
+    pub normal_force: f64,
+    /// The centre-of-pressure (stability margin) rows.
+    pub cop: f64,
+    /// The joint-torque-limit rows.
+    pub torque: f64,
+    /// The friction rows (relaxed last).
+    pub friction: f64,
+}
+
+impl Default for SlackWeights {
+    fn default() -> Self {
+        SlackWeights {
+            normal_force: 1e2,
+            cop: 1e3,
+            torque: 1e4,
+            friction: 1e5,
+        }
+    }
+}
+
+/// Everything the controller can be tuned by. `Settings::for_model` gives the defaults.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Settings {
+    /// Proportional gains of the body PD law (eq. 22), x, y, z, yaw, pitch, roll. SPEC: 100.
+    pub kp_body: [f64; 6],
+    /// Derivative gains of the body PD law. SPEC: 10.
+    pub kv_body: [f64; 6],
+    /// Proportional gain of the joint-space PD law of the swing legs' joints. Default 100.
+    pub kp_swing: f64,
+    /// Derivative gain of the swing legs' joint PD law. Default 10.
+    pub kv_swing: f64,
+    /// Proportional gain of the Cartesian swing-foot PD law, used for a swing leg whose
+    /// reference has a foot target. Default 100 (1/s^2).
+    pub kp_foot: f64,
+    /// Derivative gain of the Cartesian swing-foot PD law. Default 20 (1/s), critically damped.
+    pub kv_foot: f64,
+    /// Diagonal of the cost weight W on the body accelerations. SPEC: identity.
+    pub weight_body: [f64; 6],
+    /// Diagonal of W on each swing leg's joint accelerations (HAA, HFE, KFE). Default 1.
+    pub weight_swing: [f64; 3],
+    /// Force regularisation eps of the cost: eps ||F / f_ref||^2 with f_ref = m g / p, the
+    /// nominal per-foot load (the forces in the QP's own units), against unit acceleration
+    /// weights in units of g. It makes the Hessian positive definite and the force distribution
+    /// unique; it biases the body accelerations by about eps relative. Default 1e-7.
+    pub force_regularization: f64,
+    /// Friction coefficient mu. Default: the model's (0.25).
+    pub friction_coefficient: f64,
+    /// Pyramid (the paper) or the exact cone. Default: pyramid.
+    pub friction_model: FrictionModel,
+    /// Minimum normal force per stance foot (N). Default 0 (the paper's F_z >= 0).
+    pub min_normal_force: f64,
+    /// Stability margin (m) by which the support polygon is shrunk with four feet. SPEC: 0.02.
+    pub margin_four_feet: f64,
+    /// Margin with three feet (support triangle). SPEC: 0.03.
+    pub margin_three_feet: f64,
+    /// Margin with two feet: the COP is kept on the segment between them, this far from its
+    /// ends (the COP of two point feet is always on the segment). Default 0.03.
+    pub margin_two_feet: f64,
+    /// Joint torque limits as linear rows of the QP. Default off (the paper has none); the limits
+    /// are the model's `torque_limits`.
+    pub torque_limits: bool,
+    /// A stance leg with |det J_L| below this fraction of its value in the nominal stance is
+    /// singular (an error naming the leg). Default 0.05.
+    pub singular_leg_ratio: f64,
+    /// Slack weights of the relaxed fallback QP.
+    pub slack_weights: SlackWeights,
+    /// Clarabel's settings.
+    pub solver: SolverSettings,
+}
+
+impl Settings {
+    /// The defaults of SPEC section 4 for `model` (mu from the model).
+    pub fn for_model(model: &Model) -> Self {
+        Settings {
+            friction_coefficient: model.friction_coefficient,
+            ..Settings::default()
+        }
+    }
+
+    /// The stability margin for `n_stance` feet.
+    pub fn margin(&self, n_stance: usize) -> f64 {
+        match n_stance {
+            0 | 1 => 0.0,
+            2 => self.margin_two_feet,
+            3 => self.margin_three_feet,
+            _ => self.margin_four_feet,
+        }
+    }
+
+    /// Checks every field; the error names the first invalid one.
+    pub fn validate(&self) -> Result<(), ControlError> {
+        fn bad(field: &'static str, reason: &'static str) -> Result<(), ControlError> {
+            Err(ControlError::InvalidSettings { field, reason })
+        }
+        fn nonneg(field: &'static str, x: f64) -> Result<(), ControlError> {
+            if x.is_finite() && x >= 0.0 {
+                Ok(())
+            } else {
+                bad(field, "must be finite and >= 0")
+            }
+        }
+        fn positive(field: &'static str, x: f64) -> Result<(), ControlError> {
+            if x.is_finite() && x > 0.0 {
+                Ok(())
+            } else {
+                bad(field, "must be finite and > 0")
+            }
+        }
+        const KP: [&str; 6] = [
+            "kp_body[0]",
+            "kp_body[1]",
+            "kp_body[2]",
+            "kp_body[3]",
+            "kp_body[4]",
+            "kp_body[5]",
+        ];
+        const KV: [&str; 6] = [
+            "kv_body[0]",
+            "kv_body[1]",
+            "kv_body[2]",
+            "kv_body[3]",
+            "kv_body[4]",
+            "kv_body[5]",
+        ];
+        const WB: [&str; 6] = [
+            "weight_body[0]",
+            "weight_body[1]",
+            "weight_body[2]",
+            "weight_body[3]",
+            "weight_body[4]",
+            "weight_body[5]",
+        ];
+        const WS: [&str; 3] = ["weight_swing[0]", "weight_swing[1]", "weight_swing[2]"];
+        for i in 0..6 {
+            nonneg(KP[i], self.kp_body[i])?;
+            nonneg(KV[i], self.kv_body[i])?;
+            positive(WB[i], self.weight_body[i])?;
+        }
+        for (i, name) in WS.iter().enumerate() {
+            positive(name, self.weight_swing[i])?;
+        }
+        nonneg("kp_swing", self.kp_swing)?;
+        nonneg("kv_swing", self.kv_swing)?;
+        nonneg("kp_foot", self.kp_foot)?;
+        nonneg("kv_foot", self.kv_foot)?;
+        positive("force_regularization", self.force_regularization)?;
+        if self.force_regularization > 1e-2 {
+            return bad(
+                "force_regularization",
+                "must be <= 1e-2 (it biases the accelerations)",
+            );
+        }
+        positive("friction_coefficient", self.friction_coefficient)?;
+        nonneg("min_normal_force", self.min_normal_force)?;
+        nonneg("margin_four_feet", self.margin_four_feet)?;
+        nonneg("margin_three_feet", self.margin_three_feet)?;
+        nonneg("margin_two_feet", self.margin_two_feet)?;
+        if !(self.singular_leg_ratio.is_finite()
+            && self.singular_leg_ratio > 0.0
+            && self.singular_leg_ratio < 1.0)
+        {
+            return bad("singular_leg_ratio", "must be in (0, 1)");
+        }
+        positive(
+            "slack_weights.normal_force",
+            self.slack_weights.normal_force,
+        )?;
+        positive("slack_weights.cop", self.slack_weights.cop)?;
+        positive("slack_weights.torque", self.slack_weights.torque)?;
+        positive("slack_weights.friction", self.slack_weights.friction)?;
+        if self.solver.max_iter == 0 {
+            return bad("solver.max_iter", "must be >= 1");
+        }
+        positive("solver.tol_gap", self.solver.tol_gap)?;
+        positive("solver.tol_feas", self.solver.tol_feas)?;
+        if self.solver.tol_gap >= 1e-2 {
+            return bad("solver.tol_gap", "must be < 1e-2");
+        }
+        if self.solver.tol_feas >= 1e-2 {
+            return bad("solver.tol_feas", "must be < 1e-2");
+        }
+        Ok(())
+    }
+}
+
+impl Default for Settings {
+    /// SPEC section 4 with mu = 0.25 (prefer [`Settings::for_model`], which takes mu from the
+    /// model).
+    fn default() -> Self {
+        Settings {
+            kp_body: [100.0; 6],
+            kv_body: [10.0; 6],
+            kp_swing: 100.0,
+            kv_swing: 10.0,
+            kp_foot: 100.0,
+            kv_foot: 20.0,
+            weight_body: [1.0; 6],
+            weight_swing: [1.0; 3],
+            force_regularization: 1e-7,
+            friction_coefficient: 0.25,
+            friction_model: FrictionModel::Pyramid,
+            min_normal_force: 0.0,
+            margin_four_feet: 0.02,
+            margin_three_feet: 0.03,
+            margin_two_feet: 0.03,
+            torque_limits: false,
+            singular_leg_ratio: 0.05,
+            slack_weights: SlackWeights::default(),
+            solver: SolverSettings::default(),
+        }
+    }
+}

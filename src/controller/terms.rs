@@ -1,0 +1,180 @@
+//! The rigid-body terms of one tick (M, h, foot positions and Jacobians, chi, chidot qd_ind),
+//! the input checks, and the inverse-dynamics torques shared by both controllers.
+
+use crate::controller::error::ControlError;
+use crate::controller::reference::{Reference, State, Torques, N_JOINTS};
+use crate::dynamics::{Dynamics, FootJacobians, FootPositions, FootVector, MatrixV, VectorQ};
+use crate::{ContactSet, Leg, JOINTS_PER_LEG, N_BASE, N_LEGS};
+
+/// The dynamics terms of one tick, preallocated.
+#[derive(Debug, Clone)]
+pub struct Terms {
+    pub m: MatrixV,
+    pub h: VectorQ,
+    pub jac: FootJacobians,
+    pub feet: FootPositions,
+    /// Jdot v of all feet; only computed when a swing foot has a Cartesian target.
+    pub jdot_v: FootVector,
+    pub chi: MatrixV,
+    /// chidot qd_ind.
+    pub chidot_v: VectorQ,
+    /// qd_ind: the body velocities and the swing-leg joint rates.
+    pub v_ind: VectorQ,
+    /// det J_L of each leg.
+    pub det: [f64; N_LEGS],
+}
+
+impl Default for Terms {
+    fn default() -> Self {
+        Terms {
+            m: MatrixV::zeros(),
+            h: VectorQ::zeros(),
+            jac: FootJacobians::zeros(),
+            feet: FootPositions::zeros(),
+            jdot_v: FootVector::zeros(),
+            chi: MatrixV::zeros(),
+            chidot_v: VectorQ::zeros(),
+            v_ind: VectorQ::zeros(),
+            det: [0.0; N_LEGS],
+        }
+    }
+}
+
+fn first_non_finite(v: &[f64]) -> Option<(usize, f64)> {
+    v.iter().copied().enumerate().find(|(_, x)| !x.is_finite())
+}
+
+/// A non-finite state or reference is an error (before any dynamics are evaluated).
+pub fn check_inputs(state: &State, reference: &Reference) -> Result<(), ControlError> {
+    for (which, v) in [("q", &state.q), ("v", &state.v)] {
+        if let Some((index, value)) = first_non_finite(v.as_slice()) {
+            return Err(ControlError::NonFiniteState {
+                which,
+                index,
+                value,
+            });
+        }
+    }
+    for (which, v) in [
+        ("q", &reference.q),
+        ("v", &reference.v),
+        ("feedforward", &reference.feedforward),
+    ] {
+        if let Some((index, value)) = first_non_finite(v.as_slice()) {
+            return Err(ControlError::NonFiniteReference {
+                which,
+                index,
+                value,
+            });
+        }
+    }
+    for target in reference.swing_feet.iter().flatten() {
+        for (which, v) in [
+            ("swing_feet.position", &target.position),
+            ("swing_feet.velocity", &target.velocity),
+            ("swing_feet.acceleration", &target.acceleration),
+        ] {
+            if let Some((index, value)) = first_non_finite(v.as_slice()) {
+                return Err(ControlError::NonFiniteReference {
+                    which,
+                    index,
+                    value,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+impl Terms {
+    /// Evaluates every term for `contacts` at `state`. A stance leg whose |det J_L| is below
+    /// `ratio` times `nominal_det` of that leg is reported as singular before chi is formed.
+    #[allow(clippy::too_many_arguments)]
+    pub fn evaluate<D: Dynamics>(
+        &mut self,
+        dynamics: &D,
+        contacts: ContactSet,
+        state: &State,
+        reference: &Reference,
+        nominal_det: &[f64; N_LEGS],
+        ratio: f64,
+    ) -> Result<(), ControlError> {
+        let q = &state.q;
+        self.det = dynamics.leg_jacobian_determinants(q);
+        for leg in contacts.stance_legs() {
+            let det = self.det[leg.index()];
+            let r = (det / nominal_det[leg.index()]).abs();
+            // `!(r >= ratio)` also catches NaN.
+            if !(r >= ratio) {
+                return Err(ControlError::SingularLeg { leg, det, ratio: r });
+            }
+        }
+        dynamics.mass_matrix(q, &mut self.m);
+        dynamics.nonlinear_effects(q, &state.v, &mut self.h);
+        dynamics.foot_positions(q, &mut self.feet);
+        dynamics.foot_jacobians(q, &mut self.jac);
+        dynamics.chi(contacts, q, &mut self.chi);
+        self.v_ind.fill(0.0);
+        for i in 0..N_BASE {
+            self.v_ind[i] = state.v[i];
+        }
+        for leg in contacts.swing_legs() {
+            if let Some(col) = contacts.independent_index(leg) {
+                for k in 0..JOINTS_PER_LEG {
+                    self.v_ind[col + k] = state.v[leg.first_coordinate() + k];
+                }
+            }
+        }
+        dynamics.chidot_v(contacts, q, &self.v_ind, &mut self.chidot_v);
+        let swing_targets = contacts
+            .swing_legs()
+            .any(|leg| reference.swing_feet[leg.index()].is_some());
+        if swing_targets {
+            dynamics.foot_jdot_v(q, &state.v, &mut self.jdot_v);
+        } else {
+            self.jdot_v.fill(0.0);
+        }
+        let checks: [(&'static str, &[f64]); 7] = [
+            ("M", self.m.as_slice()),
+            ("h", self.h.as_slice()),
+            ("foot positions", self.feet.as_slice()),
+            ("foot Jacobians", self.jac.as_slice()),
+            ("chi", self.chi.as_slice()),
+            ("chidot v", self.chidot_v.as_slice()),
+            ("Jdot v", self.jdot_v.as_slice()),
+        ];
+        for (name, v) in checks {
+            if first_non_finite(v).is_some() {
+                return Err(ControlError::NonFiniteDynamics(name));
+            }
+        }
+        Ok(())
+    }
+
+    /// qdd = chi qdd_ind + chidot qd_ind.
+    pub fn full_acceleration(&self, qdd_ind: &VectorQ) -> VectorQ {
+        self.chi * qdd_ind + self.chidot_v
+    }
+
+    /// The joint torques of the actuated rows of (4) for the full acceleration `qdd` and the
+    /// contact forces `forces` (column per leg; swing columns must be zero):
+    /// tau = M_2 qdd + h_a - J_a^T F_leg.
+    pub fn torques(&self, qdd: &VectorQ, forces: &FootPositions) -> Torques {
+        let f = FootVector::from_column_slice(forces.as_slice());
+        let gen = self.m * qdd + self.h - self.jac.transpose() * f;
+        let mut tau = Torques::zeros();
+        for i in 0..N_JOINTS {
+            tau[i] = gen[N_BASE + i];
+        }
+        tau
+    }
+}
+
+/// Zeroes the columns of swing legs.
+pub fn clear_swing_forces(contacts: ContactSet, forces: &mut FootPositions) {
+    for leg in Leg::ALL {
+        if !contacts.contains(leg) {
+            forces.column_mut(leg.index()).fill(0.0);
+        }
+    }
+}

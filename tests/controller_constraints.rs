@@ -1,0 +1,79 @@
+//! On 200 seeded random states near the nominal stance, with four and with three feet: every
+//! force inside its friction pyramid (or cone) with F_z >= 0 to 1e-7, the COP inside every
+//! margin row, the dynamics equality (35) to 1e-8, and the torques consistent with the plant.
+
+mod controller_support;
+
+use controller_support::*;
+use quadbal::controller::{BalanceController, FrictionModel, QpController, QpStatus};
+use quadbal::ContactSet;
+
+fn check(contacts: ContactSet, friction: FrictionModel, seed: u64) {
+    let mut settings = settings();
+    settings.friction_model = friction;
+    let margin = settings.margin(contacts.n_stance());
+    let mu = settings.friction_coefficient;
+    let d = dynamics();
+    let mut ctrl = QpController::new(dynamics(), settings).unwrap();
+    let reference = at_rest();
+    let mut rng = rng(seed);
+    let mut iters = Vec::new();
+    for n in 0..200 {
+        let state = random_state(&mut rng);
+        let cmd = ctrl.step(&state, &reference, contacts).unwrap();
+        assert!(
+            matches!(cmd.status, QpStatus::Solved),
+            "case {n}: status {:?}",
+            cmd.status
+        );
+        iters.push(cmd.iterations);
+        let e = eval(&d, contacts, &state);
+        let fric = friction_violation(&cmd, mu, friction);
+        assert!(fric <= 1e-7, "case {n}: friction violated by {fric:e} N");
+        let cop = cop_violation(&e, contacts, &cmd, margin);
+        assert!(
+            cop <= 1e-7,
+            "case {n}: COP outside a margin row by {cop:e} m"
+        );
+        let dynres = dynamics_residual(&e, contacts, &cmd);
+        assert!(
+            dynres <= 1e-8,
+            "case {n}: dynamics rows residual {dynres:e}"
+        );
+        let qdd = plant_acceleration(&e, &cmd);
+        let err = (qdd - cmd.qdd).norm() / cmd.qdd.norm().max(1.0);
+        assert!(
+            err <= 1e-8,
+            "case {n}: plant acceleration differs by {err:e}"
+        );
+        let expected = e.chi * cmd.qdd_ind + e.c;
+        assert!((expected - cmd.qdd).norm() <= 1e-9 * expected.norm().max(1.0));
+        assert!(cmd.tau.iter().all(|t| t.is_finite()));
+    }
+    iters.sort_unstable();
+    eprintln!(
+        "{contacts} {friction:?}: iterations median {} max {}",
+        iters[iters.len() / 2],
+        iters[iters.len() - 1]
+    );
+}
+
+#[test]
+fn four_feet_pyramid() {
+    check(four_feet(), FrictionModel::Pyramid, 1);
+}
+
+#[test]
+fn three_feet_pyramid() {
+    check(three_feet(), FrictionModel::Pyramid, 2);
+}
+
+#[test]
+fn four_feet_cone() {
+    check(four_feet(), FrictionModel::Cone, 3);
+}
+
+#[test]
+fn three_feet_cone() {
+    check(three_feet(), FrictionModel::Cone, 4);
+}
