@@ -86,6 +86,14 @@ def build_tree(model: Model) -> list[Joint]:
     return tree
 
 
+def aligned_axis(axis) -> tuple:
+    """(k, sign) if ``axis`` is +-e_k exactly, else (None, 0)."""
+    for k in range(3):
+        if all((axis[i] == 0.0) if i != k else abs(axis[i]) == 1.0 for i in range(3)):
+            return k, (1.0 if axis[k] > 0 else -1.0)
+    return None, 0.0
+
+
 def leg_coordinates(leg: int) -> list[int]:
     return [N_BASE + JOINTS_PER_LEG * leg + j for j in range(JOINTS_PER_LEG)]
 
@@ -103,7 +111,9 @@ class Kinematics:
             if jt.revolute:
                 c, s = ca.cos(self.q[i]), ca.sin(self.q[i])
                 self.cs[i] = (c, s)
-                self.X.append(Transform(sp.rotation(jt.axis, c, s), jt.origin))
+                k, sign = aligned_axis(jt.axis)
+                cs = None if k is None else (c, s if sign > 0 else -s)
+                self.X.append(Transform(sp.rotation(jt.axis, c, s), jt.origin, k, cs))
             else:
                 self.X.append(Transform(sp.IDENTITY3, sp.vadd(jt.origin, sp.vscale(self.q[i], jt.axis))))
         self._world = None

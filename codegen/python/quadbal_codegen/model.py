@@ -9,7 +9,9 @@ Two layers, as in Rust:
 
 * the *syntax* layer (serde in Rust): unknown keys, missing keys, wrong types, wrong array
   lengths. Keys are checked in document order, missing keys after a table's own keys, in
-  declaration order;
+  declaration order. The legs are kept as raw tables at first: their names are checked (unknown
+  legs, then missing ones) before each leg's contents, leg by leg in the order LF, RF, LH, RH,
+  each just before that leg's validation;
 * the *validation* layer: finite numbers, positive quantities, physical inertias, unit axes,
   limits, exactly the legs LF, RF, LH, RH.
 
@@ -158,7 +160,8 @@ _SCHEMA = {
     "contact": {"friction_coefficient": "f64"},
     "nominal": {"base_height": "f64", "kfe_sign": "f64"},
     "body": {"mass": "f64", "size": _VEC3, "com": _VEC3, "inertia": _MAT3},
-    "legs": ("map", _LEG),
+    # Kept as raw tables (as in Rust) so that leg names are checked before their contents.
+    "legs": ("map", "any"),
 }
 
 
@@ -233,6 +236,8 @@ class _Syntax:
                 raise self.fail(field, f"invalid type: {_describe(value)}, expected u32")
             if not 0 <= value <= 0xFFFF_FFFF:
                 raise self.fail(field, f"invalid value: integer `{value}`, expected u32")
+            return value
+        if schema == "any":
             return value
         if schema == "str":
             if not isinstance(value, str):
@@ -348,7 +353,7 @@ class _Validator:
             torque_limits=tuple(raw["torque_limits"]),
         )
 
-    def model(self, raw: dict, sha256: str) -> Model:
+    def model(self, raw: dict, sha256: str, syntax: "_Syntax") -> Model:
         if raw["format_version"] != FORMAT_VERSION:
             raise self.fail(
                 "format_version",
@@ -383,7 +388,8 @@ class _Validator:
         for name in LEG_NAMES:
             if name not in raw["legs"]:
                 raise self.fail(f"legs.{name}", f"missing (a model has exactly the legs {expected})")
-            legs.append(self.leg(name, raw["legs"][name]))
+            table = syntax.check(raw["legs"][name], _LEG, f"legs.{name}")
+            legs.append(self.leg(name, table))
         return Model(
             name=raw["name"],
             gravity=gravity,
@@ -410,8 +416,9 @@ def parse_model(data: bytes, path: str | Path) -> Model:
         doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
         raise ModelError(path, "", str(e)) from None
-    raw = _Syntax(path).check(doc, _SCHEMA, "")
-    return _Validator(path).model(raw, hashlib.sha256(data).hexdigest())
+    syntax = _Syntax(path)
+    raw = syntax.check(doc, _SCHEMA, "")
+    return _Validator(path).model(raw, hashlib.sha256(data).hexdigest(), syntax)
 
 
 def load_model(path: str | Path) -> Model:

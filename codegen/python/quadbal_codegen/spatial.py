@@ -178,6 +178,32 @@ def rotate_sym(r: Mat3, m: Mat3) -> Mat3:
     return sym_from_upper(upper)
 
 
+def rotate_sym_axis(k: int, cs: tuple, m: Mat3, c2s2: tuple) -> Mat3:
+    """``R M R^T`` for a symmetric ``M`` and a rotation about coordinate axis ``k``.
+
+    With (i, j) the other two axes in cyclic order, the (i, j) block turns by twice the angle
+    (``c2s2`` = cos 2t, sin 2t) and its trace is invariant; the off-block entries turn once.
+    """
+    c, s = cs
+    c2, s2 = c2s2
+    i, j = (k + 1) % 3, (k + 2) % 3
+    mii, mjj, mij = m[i][i], m[j][j], m[i][j]
+    trace = add(mii, mjj)
+    half_diff = scale(0.5, _sub(mii, mjj))
+    half_sum = scale(0.5, trace)
+    nii = _sub(add(half_sum, mul(half_diff, c2)), mul(mij, s2))
+    njj = _sub(trace, nii)
+    nij = add(mul(half_diff, s2), mul(mij, c2))
+    # the axis row: (R M R^T)_{k i} = c m_ki - s m_kj, (R M R^T)_{k j} = s m_ki + c m_kj
+    nki = _sub(mul(c, m[k][i]), mul(s, m[k][j]))
+    nkj = add(mul(s, m[k][i]), mul(c, m[k][j]))
+    out = {(k, k): m[k][k], (i, i): nii, (j, j): njj}
+    out[(min(i, j), max(i, j))] = nij
+    out[(min(k, i), max(k, i))] = nki
+    out[(min(k, j), max(k, j))] = nkj
+    return sym_from_upper(out)
+
+
 # ------------------------------------------------------------------------------ spatial vectors
 
 
@@ -257,10 +283,16 @@ ZERO_INERTIA = Inertia(0.0, ZERO3, ((0.0,) * 3,) * 3)
 
 @dataclass(frozen=True)
 class Transform:
-    """Pose ``(R, p)`` of a child frame in its parent frame: ``x_parent = p + R x_child``."""
+    """Pose ``(R, p)`` of a child frame in its parent frame: ``x_parent = p + R x_child``.
+
+    For a rotation about a coordinate axis, ``axis`` is its index and ``cs`` the cosine and sine
+    of the angle; inertias are then rotated with the cheaper double-angle formula.
+    """
 
     R: Mat3
     p: Vec3
+    axis: int | None = None
+    cs: tuple | None = None
 
     def motion_to_child(self, m: Motion) -> Motion:
         """A motion in parent coordinates, expressed in child coordinates."""
@@ -275,18 +307,44 @@ class Transform:
         return Force(n, ff)
 
     def inertia_to_parent(self, i: Inertia) -> Inertia:
-        """A spatial inertia in child coordinates, expressed in parent coordinates."""
-        rh = matvec(self.R, i.h)
-        h = vadd(rh, vscale(i.m, self.p))
-        rot = rotate_sym(self.R, i.I)
-        # I_p = R I R^T - [p]x [Rh]x - [h]x [p]x  (symmetric: upper triangle only)
-        a = skew_sym_product(self.p, rh)
-        b = skew_sym_product(h, self.p)
+        """A spatial inertia in child coordinates, expressed in parent coordinates.
+
+        With g = R h: h_p = g + m p and
+        I_p = R I R^T - [p]x [g]x - [g + m p]x [p]x
+            = R I R^T + 2 (p.g) 1 - (g p^T + p g^T) + m (|p|^2 1 - p p^T),
+        whose last term is a constant when m and p are; upper triangle only.
+        """
+        g = matvec(self.R, i.h)
+        h = vadd(g, vscale(i.m, self.p))
+        if self.axis is not None:
+            rot = rotate_sym_axis(self.axis, self.cs, i.I, self._double_angle())
+        else:
+            rot = rotate_sym(self.R, i.I)
+        p = self.p
+        pp = dot(p, p)
         upper = {}
         for r in range(3):
             for c in range(r, 3):
-                upper[(r, c)] = _sub(_sub(rot[r][c], a[r][c]), b[r][c])
+                if r == c:
+                    # 2 (p.g) - 2 p_r g_r = sum over k != r of (2 p_k) g_k
+                    cross_terms = add(*(mul(scale(2.0, p[k]) if is_const(p[k]) else 2.0 * p[k], g[k])
+                                        for k in range(3) if k != r))
+                    const = mul(i.m, _sub(pp, mul(p[r], p[r])))
+                    upper[(r, c)] = add(rot[r][c], cross_terms, const)
+                else:
+                    sym = add(mul(g[r], p[c]), mul(p[r], g[c]))
+                    const = mul(i.m, mul(p[r], p[c]))
+                    upper[(r, c)] = _sub(rot[r][c], add(sym, const))
         return Inertia(i.m, h, sym_from_upper(upper))
+
+    def _double_angle(self):
+        """cos 2t and sin 2t of this rotation (built once per transform)."""
+        cached = getattr(self, "_c2s2", None)
+        if cached is None:
+            c, s = self.cs
+            cached = (_sub(mul(c, c), mul(s, s)), 2.0 * mul(c, s))
+            object.__setattr__(self, "_c2s2", cached)
+        return cached
 
     def point_to_parent(self, x: Vec3) -> Vec3:
         return vadd(self.p, matvec(self.R, x))
