@@ -98,6 +98,9 @@ def leg_coordinates(leg: int) -> list[int]:
     return [N_BASE + JOINTS_PER_LEG * leg + j for j in range(JOINTS_PER_LEG)]
 
 
+BODY = -1  # frame index of the body in LegKinematics.to_frame
+
+
 class Kinematics:
     """The q-dependent joint transforms of one function's expression graph (sin/cos once)."""
 
@@ -106,92 +109,188 @@ class Kinematics:
         self.tree = tree
         self.q = [q[i] for i in range(NQ)]
         self.X: list[Transform] = []
-        self.cs: dict[int, tuple] = {}
         for i, jt in enumerate(tree):
             if jt.revolute:
                 c, s = ca.cos(self.q[i]), ca.sin(self.q[i])
-                self.cs[i] = (c, s)
                 k, sign = aligned_axis(jt.axis)
                 cs = None if k is None else (c, s if sign > 0 else -s)
                 self.X.append(Transform(sp.rotation(jt.axis, c, s), jt.origin, k, cs))
             else:
                 self.X.append(Transform(sp.IDENTITY3, sp.vadd(jt.origin, sp.vscale(self.q[i], jt.axis))))
-        self._world = None
+        self._cache: dict = {}
+
+    def _cached(self, key, build):
+        if key not in self._cache:
+            self._cache[key] = build()
+        return self._cache[key]
 
     # ---- subspaces
     def S(self, i: int, qd: sp.Scalar = 1.0) -> Motion:
         jt = self.tree[i]
-        a = sp.vscale(qd, jt.axis) if not isinstance(qd, float) else sp.vscale(qd, jt.axis)
+        a = sp.vscale(qd, jt.axis)
         return Motion(a, sp.ZERO3) if jt.revolute else Motion(sp.ZERO3, a)
 
     def S_dot_force(self, i: int, f: Force) -> sp.Scalar:
         jt = self.tree[i]
         return sp.dot(jt.axis, f.n if jt.revolute else f.f)
 
-    def children(self, i: int) -> list[int]:
-        return [k for k, jt in enumerate(self.tree) if jt.parent == i]
-
-    # ---- world-frame kinematics, relative to the body origin
-    def world(self):
-        """World rotation of every joint frame and its origin relative to the body origin.
-
-        Returns ``(Rw, d)``: ``Rw[i]`` the world orientation of frame i, ``d[i]`` the world-frame
-        vector from the body origin (the point of the rotational root joints) to frame i's
-        origin (zero for the root chain).
-        """
-        if self._world is None:
-            Rw, d = [], []
-            for i, jt in enumerate(self.tree):
-                if jt.parent < 0:
-                    Rp, dp = sp.IDENTITY3, sp.ZERO3
-                else:
-                    Rp, dp = Rw[jt.parent], d[jt.parent]
-                X = self.X[i]
-                Rw.append(sp.matmul(Rp, X.R) if jt.revolute else Rp)
-                d.append(sp.vadd(dp, sp.matvec(Rp, jt.origin)) if jt.leg is not None else sp.ZERO3)
-            self._world = (Rw, d)
-        return self._world
-
-    def world_axis(self, i: int) -> sp.Vec3:
-        """The world direction of joint i's axis (computed with the parent's rotation)."""
-        Rw, _ = self.world()
-        jt = self.tree[i]
-        Rp = sp.IDENTITY3 if jt.parent < 0 else Rw[jt.parent]
-        return sp.matvec(Rp, jt.axis)
-
     def chain(self, i: int) -> list[int]:
+        """Joints from the root to joint i."""
         out = []
         while i >= 0:
             out.append(i)
             i = self.tree[i].parent
         return out[::-1]
 
-    def foot_offset(self, leg: int) -> sp.Vec3:
-        """World vector from the body origin to the foot of ``leg``."""
-        Rw, d = self.world()
-        k = leg_coordinates(leg)[-1]
-        return sp.vadd(d[k], sp.matvec(Rw[k], self.model.legs[leg].foot))
+    # ---- the body (the root chain's last frame; its origin is the rotation centre)
+    def body_rotation(self) -> sp.Mat3:
+        """R = Rz Ry Rx: body frame to world."""
 
-    def foot_position(self, leg: int) -> sp.Vec3:
-        return sp.vadd(self.q[0:3], self.foot_offset(leg))
+        def build():
+            R = sp.IDENTITY3
+            for i in range(3, N_BASE):
+                R = sp.matmul(R, self.X[i].R)
+            return R
 
-    def foot_jacobian(self, leg: int) -> dict[int, sp.Vec3]:
-        """Columns (coordinate -> world 3-vector) of the foot-tip velocity Jacobian."""
-        _, d = self.world()
-        df = self.foot_offset(leg)
-        cols = {}
-        for i in self.chain(leg_coordinates(leg)[-1]):
-            jt = self.tree[i]
-            a = self.world_axis(i)
-            cols[i] = sp.cross(a, sp.vsub(df, d[i])) if jt.revolute else a
+        return self._cached("R_b", build)
+
+    def body_to_world(self, v: sp.Vec3) -> sp.Vec3:
+        return sp.matvec(self.body_rotation(), v)
+
+    def base_axes_world(self) -> dict:
+        """World direction of each rotational root joint's axis (yaw: z, pitch: Rz y, roll: Rz Ry x)."""
+
+        def build():
+            out, R = {}, sp.IDENTITY3
+            for i in range(3, N_BASE):
+                out[i] = sp.matvec(R, self.tree[i].axis)
+                R = sp.matmul(R, self.X[i].R)
+            return out
+
+        return self._cached("axes_w", build)
+
+    def base_axes_body(self) -> dict:
+        """Body-frame direction of each rotational root joint's axis (the columns of T, with
+        omega_body = T d(yaw, pitch, roll)/dt)."""
+
+        def build():
+            out = {}
+            for i in range(3, N_BASE):
+                t = self.tree[i].axis
+                for k in range(i + 1, N_BASE):
+                    t = sp.matTvec(self.X[k].R, t)
+                out[i] = t
+            return out
+
+        return self._cached("axes_b", build)
+
+    def leg(self, l: int) -> "LegKinematics":
+        return self._cached(("leg", l), lambda: LegKinematics(self, l))
+
+    # ---- feet
+    def foot_position(self, l: int) -> sp.Vec3:
+        return sp.vadd(self.q[0:3], self.body_to_world(self.leg(l).p_body))
+
+    def foot_jacobian(self, l: int) -> dict[int, sp.Vec3]:
+        """Columns (coordinate -> world 3-vector) of the world-frame foot-tip velocity Jacobian."""
+        leg = self.leg(l)
+        d = self.body_to_world(leg.p_body)
+        cols = {i: E[i] for i in range(3)}
+        for i, a in self.base_axes_world().items():
+            cols[i] = sp.cross(a, d)
+        for j, i in enumerate(leg.idx):
+            cols[i] = self.body_to_world(leg.column(j, BODY))
         return cols
+
+    def foot_acceleration(self, l: int, qd: list, frame: int | None, contact: bool = False) -> sp.Vec3:
+        """Classical acceleration of the foot at qdd = 0, i.e. Jdot(q, qd) qd.
+
+        Spatial velocities and accelerations are propagated in the joints' own frames
+        (v_i = X_i v_p + S_i qd_i, a_i = X_i a_p + v_i x S_i qd_i); at the foot point r the
+        classical acceleration is a + alpha x r + omega x v_P. ``frame``: the leg frame to express
+        it in (BODY or 0..2), None for the world. ``contact``: the foot is known not to move
+        (qd = chi v_ind of a set with this foot in stance), so omega x v_P = 0 is left out.
+        """
+        vel, acc = sp.ZERO_MOTION, sp.ZERO_MOTION
+        for i in self.chain(leg_coordinates(l)[-1]):
+            X = self.X[i]
+            Sq = self.S(i, qd[i])
+            vel = X.motion_to_child(vel) + Sq
+            acc = X.motion_to_child(acc) + vel.cross_motion(Sq)
+        leg = self.leg(l)
+        r = leg.foot
+        a = sp.vadd(acc.v, sp.cross(acc.w, r))
+        if not contact:
+            v_p = sp.vadd(vel.v, sp.cross(vel.w, r))
+            a = sp.vadd(a, sp.cross(vel.w, v_p))
+        if frame is None:
+            return self.body_to_world(leg.to_frame(a, 2, BODY))
+        return leg.to_frame(a, 2, frame)
+
+
+class LegKinematics:
+    """One leg's kinematics, relative to the body. Frames: BODY (-1), then 0, 1, 2 = the frames of
+    HAA, HFE, KFE (each after its joint's rotation); ``R[j]`` maps frame j to frame j-1."""
+
+    def __init__(self, kin: Kinematics, l: int):
+        self.kin = kin
+        self.idx = leg_coordinates(l)
+        lm = kin.model.legs[l]
+        self.R = [kin.X[i].R for i in self.idx]
+        self.o = [tuple(float(x) for x in o) for o in lm.origins]
+        self.a = [tuple(float(x) for x in a) for a in lm.axes]
+        self.foot = tuple(float(x) for x in lm.foot)
+        # lever[j]: the foot relative to joint j's origin, in frame j (from the tip inwards)
+        lever = [None, None, self.foot]
+        for j in (1, 0):
+            lever[j] = sp.vadd(self.o[j + 1], sp.matvec(self.R[j + 1], lever[j + 1]))
+        self.lever = lever
+        #: the foot in the body frame
+        self.p_body = sp.vadd(self.o[0], sp.matvec(self.R[0], lever[0]))
+
+    def to_frame(self, v: sp.Vec3, src: int, dst: int) -> sp.Vec3:
+        """A free vector in frame ``src`` expressed in frame ``dst``."""
+        if dst < src:
+            for j in range(src, dst, -1):
+                v = sp.matvec(self.R[j], v)
+        else:
+            for j in range(src + 1, dst + 1):
+                v = sp.matTvec(self.R[j], v)
+        return v
+
+    def column(self, j: int, frame: int) -> sp.Vec3:
+        """Column j of dP_foot/dq_L (axis_j x lever_j), expressed in ``frame``."""
+        return self.to_frame(sp.cross(self.a[j], self.lever[j]), j, frame)
+
+    def jacobian(self, frame: int) -> sp.Mat3:
+        cols = [self.column(j, frame) for j in range(JOINTS_PER_LEG)]
+        return tuple(tuple(cols[c][r] for c in range(3)) for r in range(3))
+
+    def offset(self, frame: int) -> sp.Vec3:
+        """The foot relative to the body origin, in ``frame``."""
+        if frame == BODY:
+            return self.p_body
+        d = self.lever[frame]
+        for j in range(frame + 1):
+            d = sp.vadd(d, self.to_frame(self.o[j], j - 1, frame))
+        return d
+
+    def world_rotation(self, frame: int) -> sp.Mat3:
+        """Orientation of ``frame`` in the world (dense)."""
+        R = self.kin.body_rotation()
+        for j in range(frame + 1):
+            R = sp.matmul(R, self.R[j])
+        return R
 
 
 # ------------------------------------------------------------------------------- the algorithms
 
 
-def rnea(kin: Kinematics, v: list | None, gravity: float) -> list:
-    """Inverse dynamics with qdd = 0: tau = V(q, v) + G(q) (v=None: G only)."""
+def rnea(kin: Kinematics, v: list, gravity: float) -> list:
+    """Inverse dynamics with qdd = 0: tau = V(q, v) + G(q).
+
+    Gravity enters as an upward acceleration of the root.
+    """
     tree = kin.tree
     n = len(tree)
     vel: list[Motion] = [None] * n
@@ -200,24 +299,15 @@ def rnea(kin: Kinematics, v: list | None, gravity: float) -> list:
     a0 = Motion(sp.ZERO3, (0.0, 0.0, gravity))
     for i, jt in enumerate(tree):
         X = kin.X[i]
-        if jt.parent < 0:
-            vp, ap = sp.ZERO_MOTION, a0
-        else:
-            vp, ap = vel[jt.parent], acc[jt.parent]
-        if v is None:
-            vel[i] = sp.ZERO_MOTION
-            acc[i] = X.motion_to_child(ap)
-        else:
-            Sq = kin.S(i, v[i])
-            vel[i] = X.motion_to_child(vp) + Sq
-            acc[i] = X.motion_to_child(ap) + vel[i].cross_motion(Sq)
+        vp, ap = (sp.ZERO_MOTION, a0) if jt.parent < 0 else (vel[jt.parent], acc[jt.parent])
+        Sq = kin.S(i, v[i])
+        vel[i] = X.motion_to_child(vp) + Sq
+        acc[i] = X.motion_to_child(ap) + vel[i].cross_motion(Sq)
         I = jt.inertia
         if I.is_zero():
             f[i] = sp.ZERO_FORCE
         else:
-            f[i] = I.apply(acc[i])
-            if v is not None:
-                f[i] = f[i] + vel[i].cross_force(I.apply(vel[i]))
+            f[i] = I.apply(acc[i]) + vel[i].cross_force(I.apply(vel[i]))
     tau = [None] * n
     for i in reversed(range(n)):
         jt = tree[i]
@@ -227,8 +317,39 @@ def rnea(kin: Kinematics, v: list | None, gravity: float) -> list:
     return tau
 
 
+def rnea_static(kin: Kinematics, gravity: float) -> list:
+    """G(q): the RNEA with v = 0 (and qdd = 0).
+
+    With v = 0 every link's acceleration is the root's upward acceleration g_up (in its own
+    frame), so the wrench a subtree transmits through joint i is [h_i x g_up; m_i g_up], with
+    m_i and h_i the subtree's mass and first moment about joint i: the backward pass only has to
+    accumulate h (h_parent += R h + m p) and the forward pass only to rotate g.
+    """
+    tree = kin.tree
+    n = len(tree)
+    g_up = [None] * n
+    for i, jt in enumerate(tree):
+        gp = (0.0, 0.0, gravity) if jt.parent < 0 else g_up[jt.parent]
+        g_up[i] = sp.matTvec(kin.X[i].R, gp) if jt.revolute else gp
+    m = [jt.inertia.m for jt in tree]
+    h = [jt.inertia.h for jt in tree]
+    for i in reversed(range(n)):
+        p = tree[i].parent
+        if p >= 0:
+            X = kin.X[i]
+            h[p] = sp.vadd(h[p], sp.vadd(sp.matvec(X.R, h[i]), sp.vscale(m[i], X.p)))
+            m[p] = sp.add(m[p], m[i])
+    tau = []
+    for i, jt in enumerate(tree):
+        if jt.revolute:
+            tau.append(sp.dot(jt.axis, sp.cross(h[i], g_up[i])))
+        else:
+            tau.append(sp.dot(jt.axis, sp.vscale(m[i], g_up[i])))
+    return tau
+
+
 def crba(kin: Kinematics) -> dict:
-    """Joint-space inertia matrix, as {(row, col): entry} for row <= col... and mirrored."""
+    """Joint-space inertia matrix {(row, col): entry} (both triangles) by the CRBA."""
     tree = kin.tree
     n = len(tree)
     Ic = [jt.inertia for jt in tree]
@@ -247,37 +368,6 @@ def crba(kin: Kinematics) -> dict:
             M[(j, i)] = kin.S_dot_force(j, F)
             M[(i, j)] = M[(j, i)]
     return M
-
-
-def foot_jdot_v_recursive(kin: Kinematics, leg: int, v: list) -> sp.Vec3:
-    """Classical foot acceleration at qdd = 0 (world frame), by a recursive pass.
-
-    Angular velocity and acceleration of each link, and the acceleration of each frame origin,
-    propagated from the root in world coordinates (no point velocities are needed).
-    """
-    Rw, d = kin.world()
-    w = sp.ZERO3
-    wd = sp.ZERO3
-    acc = sp.ZERO3  # acceleration of the current frame origin (the root chain: qdd = 0)
-    prev = None
-    chain = kin.chain(leg_coordinates(leg)[-1])
-    for i in chain:
-        jt = kin.tree[i]
-        if jt.leg is not None:
-            Rp = Rw[jt.parent]
-            r = sp.matvec(Rp, jt.origin)
-            acc = _point_acc(acc, w, wd, r)
-        if jt.revolute:
-            a = sp.vscale(v[i], kin.world_axis(i))
-            wd = sp.vadd(wd, sp.cross(w, a))
-            w = sp.vadd(w, a)
-    k = chain[-1]
-    r = sp.matvec(Rw[k], kin.model.legs[leg].foot)
-    return _point_acc(acc, w, wd, r)
-
-
-def _point_acc(acc, w, wd, r):
-    return sp.vadd(acc, sp.vadd(sp.cross(wd, r), sp.cross(w, sp.cross(w, r))))
 
 
 # --------------------------------------------------------------------------- output assembly
@@ -349,194 +439,214 @@ def det_from_adjugate(m, adj) -> sp.Scalar:
     return sp.add(*(sp.mul(m[0][k], adj[k][0]) for k in range(3)))
 
 
-class Derivation:
-    """Builds all functions of the IR for one model."""
+LEG_FRAMES = (BODY, 0, 1, 2)
 
-    def __init__(self, model: Model, use_cse: bool = True):
+
+def _sx(x) -> ca.SX:
+    return x if isinstance(x, ca.SX) else ca.SX(float(x))
+
+
+def _matrix(rows) -> ca.SX:
+    return ca.vertcat(*[ca.horzcat(*[_sx(x) for x in row]) for row in rows])
+
+
+@dataclass
+class Choice:
+    """Which of several equivalent formulations was kept for a function, and the counts."""
+
+    kept: str
+    counts: dict
+
+
+class Derivation:
+    """Builds all functions of the IR for one model.
+
+    Where several equivalent formulations exist (the frame a leg Jacobian is inverted in, AD
+    versus a closed form, ...), each is built and the one with the fewest instructions kept;
+    ``choices`` records them.
+    """
+
+    def __init__(self, model: Model, use_cse: bool = True, with_chidot: bool = True):
         self.model = model
         self.tree = build_tree(model)
         self.use_cse = use_cse
+        self.with_chidot = with_chidot
         self.specs: list[FunctionSpec] = []
+        self.choices: dict[str, Choice] = {}
         self.timings: dict[str, float] = {}
 
     # ---- helpers
-    def _fn(self, name, module, doc, kind, inputs, outputs, contact_set=None):
+    def _function(self, name, inputs, outputs) -> ca.Function:
         in_names = [n for n, _ in inputs]
         out_names = [n for n, _ in outputs]
         outs = [x for _, x in outputs]
         if self.use_cse:
             outs = ca.cse(outs)
-        f = ca.Function(name, [x for _, x in inputs], outs, in_names, out_names)
-        self.specs.append(FunctionSpec(name, module, doc, kind, contact_set, f, in_names, out_names))
+        return ca.Function(name, [x for _, x in inputs], outs, in_names, out_names)
+
+    def _add(self, name, module, doc, kind, candidates, contact_set=None) -> ca.Function:
+        """Build every candidate ``label -> () -> (inputs, outputs)``; keep the smallest."""
+        built = {}
+        for label, make in candidates.items():
+            inputs, outputs = make()
+            built[label] = (self._function(name, inputs, outputs), inputs, outputs)
+        kept = min(built, key=lambda k: built[k][0].n_instructions())
+        if len(built) > 1:
+            self.choices[name] = Choice(kept, {k: b[0].n_instructions() for k, b in built.items()})
+        f, inputs, outputs = built[kept]
+        self.specs.append(
+            FunctionSpec(name, module, doc, kind, contact_set, f,
+                         [n for n, _ in inputs], [n for n, _ in outputs])
+        )
         return f
 
     def _q(self):
         q = ca.SX.sym("q", NQ)
         return q, Kinematics(self.model, self.tree, q)
 
+    def _qv(self, n=NV, name="v"):
+        q, kin = self._q()
+        v = ca.SX.sym(name, n)
+        return q, kin, v, [v[i] for i in range(n)]
+
     # ---- dynamics
     def mass_matrix(self):
-        q, kin = self._q()
-        M = crba(kin)
-        return self._fn(
-            "mass_matrix",
-            "dynamics",
-            "Joint-space inertia matrix M(q) (18 x 18, symmetric).",
-            "mass_matrix",
-            [("q", q)],
-            [("m", sparse(M, NV, NV))],
-        )
+        def make():
+            q, kin = self._q()
+            return [("q", q)], [("m", sparse(crba(kin), NV, NV))]
+
+        return self._add("mass_matrix", "dynamics",
+                         "Joint-space inertia matrix M(q) (18 x 18, symmetric).",
+                         "mass_matrix", {"crba": make})
 
     def nonlinear_effects(self):
-        q, kin = self._q()
-        v = ca.SX.sym("v", NV)
-        tau = rnea(kin, [v[i] for i in range(NV)], self.model.gravity)
-        return self._fn(
-            "nonlinear_effects",
-            "dynamics",
-            "Nonlinear effects h(q, v) = V(q, v) + G(q): Coriolis, centrifugal and gravity "
-            "generalized forces (18), i.e. the inverse dynamics at zero acceleration.",
-            "nonlinear_effects",
-            [("q", q), ("v", v)],
-            [("h", vector(tau))],
-        )
+        def make():
+            q, kin, v, vl = self._qv()
+            return [("q", q), ("v", v)], [("h", vector(rnea(kin, vl, self.model.gravity)))]
+
+        return self._add(
+            "nonlinear_effects", "dynamics",
+            "Nonlinear effects h(q, v) = V(q, v) + G(q) (18): Coriolis, centrifugal and gravity "
+            "generalized forces, the inverse dynamics at zero acceleration.",
+            "nonlinear_effects", {"rnea": make})
 
     def gravity(self):
-        q, kin = self._q()
-        tau = rnea(kin, None, self.model.gravity)
-        return self._fn(
-            "gravity",
-            "dynamics",
-            "Generalized gravity forces G(q) (18).",
-            "gravity",
-            [("q", q)],
-            [("g", vector(tau))],
-        )
+        def static():
+            q, kin = self._q()
+            return [("q", q)], [("g", vector(rnea_static(kin, self.model.gravity)))]
+
+        def full():
+            q, kin = self._q()
+            return [("q", q)], [("g", vector(rnea(kin, [0.0] * NV, self.model.gravity)))]
+
+        return self._add("gravity", "dynamics", "Generalized gravity forces G(q) (18).",
+                         "gravity", {"rnea_static": static, "rnea": full})
 
     # ---- kinematics
     def foot_positions(self):
-        q, kin = self._q()
-        P = {}
-        for l in range(N_LEGS):
-            for r, x in enumerate(kin.foot_position(l)):
-                P[(r, l)] = x
-        return self._fn(
-            "foot_positions",
-            "kinematics",
-            "World positions of the feet (3 x 4, column j = leg j in the order LF, RF, LH, RH).",
-            "foot_positions",
-            [("q", q)],
-            [("p", sparse(P, 3, N_LEGS))],
-        )
+        def make():
+            q, kin = self._q()
+            P = {(r, l): x for l in range(N_LEGS) for r, x in enumerate(kin.foot_position(l))}
+            return [("q", q)], [("p", sparse(P, 3, N_LEGS))]
 
-    def foot_jacobians(self):
-        q, kin = self._q()
+        return self._add(
+            "foot_positions", "kinematics",
+            "World positions of the feet (3 x 4, column j = leg j in the order LF, RF, LH, RH).",
+            "foot_positions", {"fk": make})
+
+    def _jacobian_entries(self, kin):
         J = {}
         for l in range(N_LEGS):
             for c, col in kin.foot_jacobian(l).items():
                 for r in range(3):
                     J[(3 * l + r, c)] = col[r]
-        return self._fn(
-            "foot_jacobians",
-            "kinematics",
+        return J
+
+    def foot_jacobians(self):
+        def make():
+            q, kin = self._q()
+            return [("q", q)], [("j", sparse(self._jacobian_entries(kin), 3 * N_LEGS, NV))]
+
+        return self._add(
+            "foot_jacobians", "kinematics",
             "World-frame foot-tip velocity Jacobians (12 x 18; rows 3j..3j+3 = leg j).",
-            "foot_jacobians",
-            [("q", q)],
-            [("j", sparse(J, 3 * N_LEGS, NV))],
-        )
+            "foot_jacobians", {"fk": make})
 
     def foot_jdot_v(self):
-        q, kin = self._q()
-        v = ca.SX.sym("v", NV)
-        vl = [v[i] for i in range(NV)]
-        out = []
-        for l in range(N_LEGS):
-            out.extend(foot_jdot_v_recursive(kin, l, vl))
-        return self._fn(
-            "foot_jdot_v",
-            "kinematics",
+        def recursive():
+            q, kin, v, vl = self._qv()
+            out = [x for l in range(N_LEGS) for x in kin.foot_acceleration(l, vl, None)]
+            return [("q", q), ("v", v)], [("jdot_v", vector(out))]
+
+        def jtimes():
+            q, kin, v, vl = self._qv()
+            J = sparse(self._jacobian_entries(kin), 3 * N_LEGS, NV)
+            return [("q", q), ("v", v)], [("jdot_v", ca.jtimes(ca.mtimes(J, v), q, v))]
+
+        return self._add(
+            "foot_jdot_v", "kinematics",
             "Jdot(q, v) v (12): the world-frame classical acceleration of each foot tip at zero "
             "joint acceleration (rows 3j..3j+3 = leg j).",
-            "foot_jdot_v",
-            [("q", q), ("v", v)],
-            [("jdot_v", vector(out))],
-        )
+            "foot_jdot_v", {"recursive": recursive, "jtimes": jtimes})
 
     def leg_jacobian_determinants(self):
-        q, kin = self._q()
-        dets = []
-        for l in range(N_LEGS):
-            JL = self._leg_block(kin, l)
-            dets.append(det_from_adjugate(JL, adjugate(JL)))
-        return self._fn(
-            "leg_jacobian_determinants",
-            "kinematics",
-            "det J_L,j (4): the determinant of each leg's 3 x 3 foot Jacobian with respect to its "
-            "own joints; zero with the knee straight (the leg is then singular).",
-            "leg_jacobian_determinants",
-            [("q", q)],
-            [("det", vector(dets))],
-        )
+        def make(frame):
+            def build():
+                q, kin = self._q()
+                dets = []
+                for l in range(N_LEGS):
+                    JL = kin.leg(l).jacobian(frame)
+                    dets.append(det_from_adjugate(JL, adjugate(JL)))
+                return [("q", q)], [("det", vector(dets))]
 
-    def _leg_block(self, kin, l):
-        cols = kin.foot_jacobian(l)
-        idx = leg_coordinates(l)
-        return tuple(tuple(cols[idx[c]][r] for c in range(3)) for r in range(3))
+            return build
+
+        return self._add(
+            "leg_jacobian_determinants", "kinematics",
+            "det J_L,j (4): the determinant of each leg's 3 x 3 foot Jacobian with respect to its "
+            "own joints (frame invariant); zero with the knee straight, where chi does not exist.",
+            "leg_jacobian_determinants", {f"frame {f}": make(f) for f in LEG_FRAMES})
 
     # ---- contact
-    def _chi_blocks(self, kin, bits):
-        """Per stance leg: (adj J_L, det J_L, F = -J_L^-1 J_b as 3 x 6 rows)."""
-        out = {}
-        for l in range(N_LEGS):
-            if not bits >> l & 1:
-                continue
-            cols = kin.foot_jacobian(l)
-            idx = leg_coordinates(l)
-            JL = tuple(tuple(cols[idx[c]][r] for c in range(3)) for r in range(3))
-            adj = adjugate(JL)
-            det = det_from_adjugate(JL, adj)
-            k = -1.0 / det
-            F = []
-            for r in range(3):
-                row = []
-                for c in range(N_BASE):
-                    row.append(sp.mul(k, sp.add(*(sp.mul(adj[r][m], cols[c][m]) for m in range(3)))))
-                F.append(row)
-            out[l] = (adj, det, k, F)
-        return out
-
     @staticmethod
     def independent(bits):
-        """Column of each independent coordinate: body 0..5 then the swing legs' joints."""
+        """Coordinate of each independent coordinate: body 0..5 then the swing legs' joints."""
         cols = list(range(N_BASE))
         for l in range(N_LEGS):
             if not bits >> l & 1:
                 cols.extend(leg_coordinates(l))
         return cols
 
-    def chi(self, bits):
-        q, kin = self._q()
-        ind = self.independent(bits)
-        blocks = self._chi_blocks(kin, bits)
-        C = self._chi_entries(bits, blocks)
-        return self._fn(
-            f"chi_{contact_set_name(bits)}",
-            "contact",
-            f"chi(q) for {contact_set_label(bits)}: qd = chi qd_ind (18 x {len(ind)}).",
-            "chi",
-            [("q", q)],
-            [("chi", sparse(C, NV, len(ind)))],
-            contact_set=bits,
-        )
+    def _stance_blocks(self, kin, bits, frame):
+        """Per stance leg: (adj, k = -1/det, A = adj R_f^T, F = -J_L^-1 J_b (3 x 6 rows)).
+
+        J_L,world = R_f J_f with J_f the leg Jacobian in leg frame f, so
+        J_L,world^-1 = adj(J_f) R_f^T / det J_f, and R_f^T J_b = [R_f^T | t_f x d_f] with t_f the
+        root joints' axes and d_f the foot's offset from the body origin, both in frame f.
+        """
+        out = {}
+        axes = kin.base_axes_body()
+        for l in range(N_LEGS):
+            if not bits >> l & 1:
+                continue
+            leg = kin.leg(l)
+            J = leg.jacobian(frame)
+            adj = adjugate(J)
+            k = -1.0 / det_from_adjugate(J, adj)
+            A = sp.matmul(adj, sp.transpose(leg.world_rotation(frame)))
+            d = leg.offset(frame)
+            cols = {c: sp.column(A, c) for c in range(3)}
+            for i, t in axes.items():
+                cols[i] = sp.matvec(adj, sp.cross(leg.to_frame(t, BODY, frame), d))
+            F = [[sp.mul(k, cols[c][r]) for c in range(N_BASE)] for r in range(3)]
+            out[l] = (adj, k, A, F)
+        return out
 
     def _chi_entries(self, bits, blocks):
         ind = self.independent(bits)
         C = {}
-        for c in range(N_BASE):
-            C[(c, c)] = 1.0
         for col, i in enumerate(ind):
-            if i >= N_BASE:
-                C[(i, col)] = 1.0
+            C[(i, col)] = 1.0
         for l, (_, _, _, F) in blocks.items():
             for r, i in enumerate(leg_coordinates(l)):
                 for c in range(N_BASE):
@@ -545,63 +655,96 @@ class Derivation:
 
     def _qd(self, bits, blocks, v_ind):
         """qd = chi v_ind, as a list of 18 scalars."""
-        ind = self.independent(bits)
         qd = [0.0] * NV
-        for col, i in enumerate(ind):
+        for col, i in enumerate(self.independent(bits)):
             qd[i] = v_ind[col]
         for l, (_, _, _, F) in blocks.items():
             for r, i in enumerate(leg_coordinates(l)):
                 qd[i] = sp.add(*(sp.mul(F[r][c], v_ind[c]) for c in range(N_BASE)))
         return qd
 
-    def chidot_v(self, bits):
-        q, kin = self._q()
-        ind = self.independent(bits)
-        v = ca.SX.sym("v_ind", len(ind))
-        vl = [v[i] for i in range(len(ind))]
-        blocks = self._chi_blocks(kin, bits)
-        qd = self._qd(bits, blocks, vl)
-        out = [0.0] * NV
-        for l, (adj, det, k, F) in blocks.items():
-            a = foot_jdot_v_recursive(kin, l, qd)
-            for r, i in enumerate(leg_coordinates(l)):
-                out[i] = sp.mul(k, sp.dot(adj[r], a))
-        return self._fn(
-            f"chidot_v_{contact_set_name(bits)}",
-            "contact",
-            f"chidot(q, chi v_ind) v_ind for {contact_set_label(bits)} (18): the velocity-product "
-            "term of qdd = chi qdd_ind + chidot qd_ind.",
-            "chidot_v",
-            [("q", q), ("v_ind", v)],
-            [("chidot_v", vector(out, NV))],
-            contact_set=bits,
-        )
+    def chi(self, bits):
+        n_ind = len(self.independent(bits))
 
-    def chidot(self, bits):
-        q, kin = self._q()
-        ind = self.independent(bits)
-        v = ca.SX.sym("v_ind", len(ind))
-        vl = [v[i] for i in range(len(ind))]
-        blocks = self._chi_blocks(kin, bits)
-        qd = self._qd(bits, blocks, vl)
-        C = {}
-        qd_sx = ca.vertcat(*[x if isinstance(x, ca.SX) else ca.SX(x) for x in qd])
-        for l, (_, _, _, F) in blocks.items():
-            Fm = ca.vertcat(*[ca.horzcat(*[x if isinstance(x, ca.SX) else ca.SX(x) for x in row]) for row in F])
-            Fd = ca.jtimes(Fm, q, qd_sx)
-            for r, i in enumerate(leg_coordinates(l)):
-                for c in range(N_BASE):
-                    C[(i, c)] = Fd[r, c]
-        return self._fn(
-            f"chidot_{contact_set_name(bits)}",
-            "contact",
-            f"chidot(q, chi v_ind) for {contact_set_label(bits)} (18 x {len(ind)}): the time "
-            "derivative of chi along qd = chi v_ind.",
-            "chidot",
-            [("q", q), ("v_ind", v)],
-            [("chidot", sparse(C, NV, len(ind)))],
-            contact_set=bits,
-        )
+        def make(frame):
+            def build():
+                q, kin = self._q()
+                C = self._chi_entries(bits, self._stance_blocks(kin, bits, frame))
+                return [("q", q)], [("chi", sparse(C, NV, n_ind))]
+
+            return build
+
+        frames = LEG_FRAMES if bits else (BODY,)
+        return self._add(
+            f"chi_{contact_set_name(bits)}", "contact",
+            f"chi(q) for {contact_set_label(bits)} (18 x {n_ind}): qd = chi qd_ind, with "
+            "qd_ind = [body; swing legs' joints].",
+            "chi", {f"frame {f}": make(f) for f in frames}, contact_set=bits)
+
+    def chidot_v(self, bits):
+        n_ind = len(self.independent(bits))
+
+        def make(frame):
+            def build():
+                q, kin, v, vl = self._qv(n_ind, "v_ind")
+                blocks = self._stance_blocks(kin, bits, frame)
+                qd = self._qd(bits, blocks, vl)
+                out = [0.0] * NV
+                for l, (adj, k, _, _) in blocks.items():
+                    # Jdot qd of a foot that does not move, in frame f; chidot_v = -J_L^-1 Jdot qd
+                    a = kin.foot_acceleration(l, qd, frame, contact=True)
+                    for r, i in enumerate(leg_coordinates(l)):
+                        out[i] = sp.mul(k, sp.dot(adj[r], a))
+                return [("q", q), ("v_ind", v)], [("chidot_v", vector(out, NV))]
+
+            return build
+
+        frames = LEG_FRAMES if bits else (BODY,)
+        return self._add(
+            f"chidot_v_{contact_set_name(bits)}", "contact",
+            f"chidot(q, chi v_ind) v_ind for {contact_set_label(bits)} (18): the velocity term "
+            "of qdd = chi qdd_ind + chidot qd_ind (non-zero on the stance legs' rows only).",
+            "chidot_v", {f"frame {f}": make(f) for f in frames}, contact_set=bits)
+
+    def chidot(self, bits, frame: int):
+        n_ind = len(self.independent(bits))
+
+        def ad():
+            q, kin, v, vl = self._qv(n_ind, "v_ind")
+            blocks = self._stance_blocks(kin, bits, frame)
+            qd = ca.vertcat(*[_sx(x) for x in self._qd(bits, blocks, vl)])
+            C = {}
+            for l, (_, _, _, F) in blocks.items():
+                Fd = ca.jtimes(_matrix(F), q, qd)
+                for r, i in enumerate(leg_coordinates(l)):
+                    for c in range(N_BASE):
+                        C[(i, c)] = Fd[r, c]
+            return [("q", q), ("v_ind", v)], [("chidot", sparse(C, NV, n_ind))]
+
+        def closed():
+            # d/dt chi_j = -J_L^-1 (Jdot_b + Jdot_L F) with Jdot = dJ/dt along qd (forward AD)
+            q, kin, v, vl = self._qv(n_ind, "v_ind")
+            blocks = self._stance_blocks(kin, bits, frame)
+            qd = ca.vertcat(*[_sx(x) for x in self._qd(bits, blocks, vl)])
+            C = {}
+            for l, (_, k, A, F) in blocks.items():
+                cols = kin.foot_jacobian(l)
+                idx = list(range(N_BASE)) + leg_coordinates(l)
+                J = _matrix([[cols[i][r] for i in idx] for r in range(3)])
+                Jd = ca.jtimes(J, q, qd)
+                G = Jd[:, :N_BASE] + ca.mtimes(Jd[:, N_BASE:], _matrix(F))
+                Kd = ca.mtimes(_matrix(A), G) * _sx(k)
+                for r, i in enumerate(leg_coordinates(l)):
+                    for c in range(N_BASE):
+                        C[(i, c)] = Kd[r, c]
+            return [("q", q), ("v_ind", v)], [("chidot", sparse(C, NV, n_ind))]
+
+        return self._add(
+            f"chidot_{contact_set_name(bits)}", "contact",
+            f"chidot(q, chi v_ind) for {contact_set_label(bits)} (18 x {n_ind}): the time "
+            "derivative of chi along qd = chi v_ind (non-zero on the stance legs' rows, body "
+            "columns).",
+            "chidot", {"ad": ad, "closed": closed}, contact_set=bits)
 
     # ---- all
     def build(self) -> list[FunctionSpec]:
@@ -616,25 +759,22 @@ class Derivation:
         ]
         for bits in range(1 << N_LEGS):
             steps.append((f"chi_{bits}", lambda b=bits: self.chi(b)))
-        for bits in range(1 << N_LEGS):
             steps.append((f"chidot_v_{bits}", lambda b=bits: self.chidot_v(b)))
-        for bits in range(1 << N_LEGS):
-            steps.append((f"chidot_{bits}", lambda b=bits: self.chidot(b)))
+            if self.with_chidot:
+                steps.append((f"chidot_{bits}", lambda b=bits: self.chidot(b, self._chi_frame(b))))
         for label, step in steps:
             t0 = time.perf_counter()
             step()
             self.timings[label] = time.perf_counter() - t0
-        order = {k: i for i, k in enumerate(
-            ["mass_matrix", "nonlinear_effects", "gravity", "foot_positions", "foot_jacobians",
-             "foot_jdot_v", "leg_jacobian_determinants"])}
-        # IR order: dynamics and kinematics first, then per contact set chi, chidot_v, chidot.
-        fixed = [s for s in self.specs if s.contact_set is None]
-        per_set = sorted((s for s in self.specs if s.contact_set is not None),
-                         key=lambda s: (s.contact_set, ["chi", "chidot_v", "chidot"].index(s.kind)))
-        fixed.sort(key=lambda s: order[s.name])
-        self.specs = fixed + per_set
         return self.specs
 
+    def _chi_frame(self, bits) -> int:
+        choice = self.choices.get(f"chi_{contact_set_name(bits)}")
+        return int(choice.kept.split()[-1]) if choice else BODY
 
-def derive(model: Model, use_cse: bool = True) -> list[FunctionSpec]:
-    return Derivation(model, use_cse=use_cse).build()
+
+def derive(model: Model, use_cse: bool = True, with_chidot: bool = True) -> Derivation:
+    """Derive every function of the IR; returns the Derivation (``.specs``, ``.choices``)."""
+    d = Derivation(model, use_cse=use_cse, with_chidot=with_chidot)
+    d.build()
+    return d

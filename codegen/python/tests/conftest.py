@@ -20,11 +20,16 @@ def model():
 
 
 @pytest.fixture(scope="session")
-def functions(model):
-    """name -> casadi.Function for every derived function."""
-    return {s.name: s.function for s in derive(model)}
+def derivation(model):
+    return derive(model)
 
 
 @pytest.fixture(scope="session")
-def specs(model):
-    return derive(model)
+def specs(derivation):
+    return derivation.specs
+
+
+@pytest.fixture(scope="session")
+def functions(specs):
+    """name -> casadi.Function for every derived function."""
+    return {s.name: s.function for s in specs}

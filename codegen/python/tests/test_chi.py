@@ -1,0 +1,97 @@
+"""The contact maps: chi, chidot v_ind and chidot for all 16 contact sets (SPEC section 3, 6)."""
+
+import numpy as np
+import pytest
+
+from quadbal_codegen.derive import N_BASE, N_LEGS, NQ, contact_set_name, leg_coordinates
+
+from test_pinocchio import random_states
+
+SETS = range(1 << N_LEGS)
+
+
+def independent(bits):
+    cols = list(range(N_BASE))
+    for l in range(N_LEGS):
+        if not bits >> l & 1:
+            cols.extend(leg_coordinates(l))
+    return cols
+
+
+def stance_rows(bits):
+    return [3 * l + r for l in range(N_LEGS) if bits >> l & 1 for r in range(3)]
+
+
+@pytest.fixture(scope="module")
+def states(model):
+    return list(random_states(model, 20, seed=3))
+
+
+@pytest.mark.parametrize("bits", SETS)
+def test_chi_structure_and_constraint(bits, functions, states):
+    chi_f = functions[f"chi_{contact_set_name(bits)}"]
+    ind = independent(bits)
+    assert chi_f.size_out(0) == (NQ, len(ind))
+    rows = stance_rows(bits)
+    for q, _ in states:
+        chi = np.array(chi_f(q))
+        # identity on the body rows and on the swing legs' own columns
+        for col, i in enumerate(ind):
+            e = np.zeros(len(ind))
+            e[col] = 1.0
+            assert np.array_equal(chi[i], e)
+        # stance legs' rows: only the body columns
+        for l in range(N_LEGS):
+            if bits >> l & 1:
+                assert not np.any(chi[leg_coordinates(l), N_BASE:])
+        J = np.array(functions["foot_jacobians"](q))
+        if rows:
+            Js = J[rows]
+            assert np.linalg.norm(Js @ chi) < 1e-10 * max(1.0, np.linalg.norm(chi))
+            # the forces drop out: chi^T J^T = 0
+            assert np.linalg.norm(chi.T @ Js.T) < 1e-10 * max(1.0, np.linalg.norm(chi))
+
+
+@pytest.mark.parametrize("bits", SETS)
+def test_chidot_v_is_the_derivative_of_chi_along_qd(bits, functions, states):
+    name = contact_set_name(bits)
+    chi_f = functions[f"chi_{name}"]
+    chidot_v_f = functions[f"chidot_v_{name}"]
+    chidot_f = functions.get(f"chidot_{name}")
+    n_ind = chi_f.size_out(0)[1]
+    rng = np.random.default_rng(bits)
+    h = 1e-6
+    for q, _ in states[:10]:
+        v_ind = rng.standard_normal(n_ind)
+        qd = np.array(chi_f(q)) @ v_ind
+        dchi = (np.array(chi_f(q + h * qd)) - np.array(chi_f(q - h * qd))) / (2 * h)
+        ours = np.array(chidot_v_f(q, v_ind)).ravel()
+        ref = dchi @ v_ind
+        assert np.linalg.norm(ours - ref) <= 1e-6 * max(1.0, np.linalg.norm(ref)), bits
+        if chidot_f is not None:
+            chidot = np.array(chidot_f(q, v_ind))
+            assert np.linalg.norm(chidot - dchi) <= 1e-6 * max(1.0, np.linalg.norm(dchi))
+            assert np.allclose(chidot @ v_ind, ours, rtol=0, atol=1e-10 * max(1.0, np.linalg.norm(ours)))
+            swing_or_body = [i for i in range(NQ) if i not in set(np.add(N_BASE, stance_rows(bits)))]
+            assert not np.any(chidot[swing_or_body]) and not np.any(chidot[:, N_BASE:])
+        assert not np.any(ours[[i for i in range(NQ) if i not in set(np.add(N_BASE, stance_rows(bits)))]])
+
+
+def test_chi_matches_a_dense_solve(functions, states):
+    """chi's stance rows against -J_L^-1 J_b from the foot Jacobians, by numpy."""
+    for q, _ in states:
+        J = np.array(functions["foot_jacobians"](q))
+        chi = np.array(functions["chi_stance_lf_rf_lh_rh"](q))
+        for l in range(N_LEGS):
+            Jl = J[3 * l:3 * l + 3]
+            F = -np.linalg.solve(Jl[:, leg_coordinates(l)], Jl[:, :N_BASE])
+            assert np.allclose(chi[leg_coordinates(l), :], F, rtol=1e-10, atol=1e-10)
+
+
+def test_determinants_vanish_with_the_knee_straight(model, functions):
+    q = np.zeros(NQ)
+    q[2] = 0.5
+    dets = np.array(functions["leg_jacobian_determinants"](q)).ravel()
+    assert np.all(np.abs(dets) < 1e-14)
+    q[[leg_coordinates(l)[2] for l in range(N_LEGS)]] = -1.0
+    assert np.all(np.abs(np.array(functions["leg_jacobian_determinants"](q)).ravel()) > 1e-3)
