@@ -16,6 +16,7 @@ use std::time::Instant;
 use clarabel::solver::SolverStatus;
 use nalgebra::{SMatrix, SVector};
 
+use crate::controller::baseline::min_norm_forces;
 use crate::controller::error::ControlError;
 use crate::controller::pd::desired_accelerations;
 use crate::controller::polygon::{centre_of_pressure, cop_coefficient, SupportPolygon};
@@ -246,13 +247,24 @@ impl<D: Dynamics> QpController<D> {
         let wgn = SMatrix::<f64, N_BASE, NX>::from_fn(|r, c| wb[r] * gn[(r, c)]);
         let mut hess = gn.tr_mul(&wgn);
         let mut grad = wgn.tr_mul(&rb);
+        // The force regularisation pulls towards F_0, the smallest forces that produce the
+        // desired accelerations (the pseudo-inverse solution), rather than towards zero: it then
+        // only picks the internal forces (the null space of J_ua^T) and leaves the accelerations
+        // unbiased whenever F_0 (or any force with its wrench) is admissible.
+        let qdd_d = t.full_acceleration(&ws.desired);
+        let b_d = m1 * qdd_d + t.h.fixed_rows::<N_BASE>(0);
+        let f0 = min_norm_forces(contacts, &t.jac, &b_d);
         for k in 0..NX {
             if k < 3 * s {
                 let w = st.weight_swing[k % 3];
                 hess[(k, k)] += w;
                 grad[k] -= w * ws.desired[N_BASE + k] / sc.accel;
             } else {
+                let i = (k - 3 * s) / 3;
+                let leg = contacts.stance_legs().nth(i).unwrap_or(Leg::LF);
+                let target = f0[((k - 3 * s) % 3, leg.index())] / sc.force;
                 hess[(k, k)] += st.force_regularization;
+                grad[k] -= st.force_regularization * target;
             }
         }
         let norm = hess.diagonal().max();

@@ -96,10 +96,13 @@ pub struct Settings {
     pub weight_body: [f64; 6],
     /// Diagonal of W on each swing leg's joint accelerations (HAA, HFE, KFE). Default 1.
     pub weight_swing: [f64; 3],
-    /// Force regularisation eps of the cost: eps ||F / f_ref||^2 with f_ref = m g / p, the
-    /// nominal per-foot load (the forces in the QP's own units), against unit acceleration
-    /// weights in units of g. It makes the Hessian positive definite and the force distribution
-    /// unique; it biases the body accelerations by about eps relative. Default 1e-7.
+    /// Force regularisation eps of the cost: eps ||(F - F_0) / f_ref||^2 with f_ref = m g / p,
+    /// the nominal per-foot load (the forces in the QP's own units), against unit acceleration
+    /// weights in units of g; F_0 is the smallest force producing the desired accelerations
+    /// (the pseudo-inverse solution). It makes the Hessian positive definite and the force
+    /// distribution unique (the internal forces closest to F_0's, i.e. zero), without biasing
+    /// the accelerations when F_0's wrench is admissible. In physical units: eps g^2 / f_ref^2
+    /// per N^2 against W per (m/s^2)^2. Default 1e-7.
     pub force_regularization: f64,
     /// Friction coefficient mu. Default: the model's (0.25).
     pub friction_coefficient: f64,

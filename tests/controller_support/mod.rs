@@ -203,3 +203,35 @@ pub fn dmat(m: &MatrixV) -> DMatrix<f64> {
 pub fn at_rest() -> Reference {
     Reference::at_rest(nominal())
 }
+
+/// The nominal stance with the body moved by (dx, dy) in the horizontal plane and the feet
+/// left where they are (each stance leg's joints re-solved by Newton's method).
+pub fn shifted_stance(dx: f64, dy: f64) -> VectorQ {
+    let d = dynamics();
+    let q0 = nominal();
+    let mut feet0 = FootPositions::zeros();
+    d.foot_positions(&q0, &mut feet0);
+    let mut q = q0;
+    q[0] += dx;
+    q[1] += dy;
+    let mut feet = FootPositions::zeros();
+    let mut jac = FootJacobians::zeros();
+    for _ in 0..50 {
+        d.foot_positions(&q, &mut feet);
+        d.foot_jacobians(&q, &mut jac);
+        for leg in Leg::ALL {
+            let j = leg.index();
+            let e = feet0.column(j) - feet.column(j);
+            let jl = jac
+                .fixed_view::<3, 3>(3 * j, leg.first_coordinate())
+                .into_owned();
+            let step = jl.lu().solve(&e).unwrap();
+            for k in 0..3 {
+                q[leg.first_coordinate() + k] += step[k];
+            }
+        }
+    }
+    d.foot_positions(&q, &mut feet);
+    assert!((feet - feet0).norm() < 1e-12, "shifted stance IK");
+    q
+}
