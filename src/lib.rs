@@ -5,6 +5,7 @@ pub mod controller;
 pub mod dynamics;
 pub mod model;
 pub mod numeric;
+pub mod sim;
 
 pub use dynamics::Dynamics;
 pub use model::{Model, ModelError};

@@ -1,0 +1,24 @@
+//! The simulated robot: two plants behind one interface ([`Plant`]).
+//!
+//! - [`RigidPlant`], the paper's: stance feet pinned, the reduced dynamics (18) integrated in
+//!   the independent coordinates, the contact forces reconstructed so that a would-be slip or
+//!   lift-off is reported.
+//! - [`CompliantPlant`]: the full 18-DoF dynamics on a compliant [ground](ground) where feet
+//!   really slide and lift off.
+//!
+//! Both are generic over the [`Dynamics`](crate::Dynamics) they integrate, step without
+//! allocating, and are deterministic (the same inputs give bit-identical states).
+
+pub mod compliant;
+pub mod error;
+pub mod ground;
+pub mod plant;
+pub mod push;
+pub mod rigid;
+
+pub use compliant::{CompliantPlant, COMPLIANT_SUBSTEP};
+pub use error::SimError;
+pub use ground::{FootContact, GroundParams};
+pub use plant::{friction_ratio, FootReport, JointTorques, Plant, StepReport};
+pub use push::Push;
+pub use rigid::{RigidPlant, RIGID_SUBSTEP};

@@ -1,0 +1,121 @@
+//! The interface shared by the two plants: the state, one step under given joint torques and
+//! push, and what the ground did during the step.
+
+use nalgebra::{SVector, Vector3};
+
+use super::{Push, SimError};
+use crate::dynamics::VectorQ;
+use crate::{ContactSet, Leg, N_LEGS};
+
+/// Joint torques, in the order of q_L (LF, RF, LH, RH; HAA, HFE, KFE), N m.
+pub type JointTorques = SVector<f64, 12>;
+
+/// What one foot's contact did during a step.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FootReport {
+    /// Whether the foot is on the ground at the end of the step (rigid plant: in the stance
+    /// set).
+    pub contact: bool,
+    /// Contact force, world frame, ground on robot (N). Rigid plant: the force the pinned foot
+    /// needs, reconstructed from the equations of motion. Compliant plant: the mean force over
+    /// the step (its impulse divided by the step).
+    pub force: Vector3<f64>,
+    /// |F_t| / F_z of `force` (0 with no force, infinite with a tangential force and F_z <= 0).
+    pub friction_ratio: f64,
+    /// Rigid plant: the foot would slip (|F_t| > mu F_z). Compliant plant: the foot slid (its
+    /// friction force was on the cone) during at least one substep.
+    pub slipping: bool,
+    /// Rigid plant: the foot would lift off (F_z < 0). Compliant plant: the foot was on the
+    /// ground at the start of the step and lost contact during it.
+    pub lift_off: bool,
+    /// Horizontal distance (m) of the foot from the point where it touched down (or where it
+    /// stood at the start), at the end of the step; 0 off the ground and on the rigid plant.
+    pub slip: f64,
+}
+
+impl FootReport {
+    /// The report of a foot with force `force`; the flags and the slip are left false / zero.
+    pub fn with_force(contact: bool, force: Vector3<f64>) -> Self {
+        FootReport {
+            contact,
+            force,
+            friction_ratio: friction_ratio(&force),
+            ..FootReport::default()
+        }
+    }
+}
+
+/// |F_t| / F_z, 0 for a zero force, infinite when F_z <= 0 with a tangential force.
+pub fn friction_ratio(f: &Vector3<f64>) -> f64 {
+    let ft = f.x.hypot(f.y);
+    if ft == 0.0 && f.z >= 0.0 {
+        0.0
+    } else if f.z > 0.0 {
+        ft / f.z
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// What a step did.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct StepReport {
+    /// Time at the end of the step (s).
+    pub time: f64,
+    /// One report per foot, in the order of [`Leg::ALL`].
+    pub feet: [FootReport; N_LEGS],
+    /// Number of integration substeps taken.
+    pub substeps: u32,
+}
+
+impl StepReport {
+    /// The report of one foot.
+    pub fn foot(&self, leg: Leg) -> &FootReport {
+        &self.feet[leg.index()]
+    }
+
+    /// Whether any foot slipped (or would have).
+    pub fn any_slip(&self) -> bool {
+        self.feet.iter().any(|f| f.slipping)
+    }
+
+    /// Whether any foot lifted off (or would have).
+    pub fn any_lift_off(&self) -> bool {
+        self.feet.iter().any(|f| f.lift_off)
+    }
+
+    /// The feet on the ground at the end of the step.
+    pub fn contacts(&self) -> ContactSet {
+        let legs = Leg::ALL.map(|l| (l, self.feet[l.index()].contact));
+        legs.iter()
+            .filter(|(_, c)| *c)
+            .fold(ContactSet::NONE, |s, (l, _)| s.with(*l))
+    }
+}
+
+/// A simulated robot: the state q = [x, y, z, yaw, pitch, roll, q_L], v = dq/dt (SPEC
+/// section 2), the time, and one step of the dynamics under joint torques and a push.
+///
+/// Steps never allocate. A failed step leaves the state as it was.
+pub trait Plant {
+    /// A short name (`rigid`, `compliant`).
+    fn name(&self) -> &'static str;
+    /// The configuration q.
+    fn q(&self) -> &VectorQ;
+    /// The generalized velocity v = dq/dt.
+    fn v(&self) -> &VectorQ;
+    /// Simulated time (s).
+    fn time(&self) -> f64;
+    /// The feet currently on the ground.
+    fn contacts(&self) -> ContactSet;
+    /// World positions of the feet's contact anchors: where each foot on the ground is held
+    /// (rigid) or touched down (compliant); `None` for a foot off the ground.
+    fn anchors(&self) -> [Option<Vector3<f64>>; N_LEGS];
+    /// Requests the feet of `set` on the ground (a gait schedule). The rigid plant pins newly
+    /// added feet where they are (a plastic impact: the momentum-consistent projection of v)
+    /// and releases removed ones; the compliant plant ignores it, its ground decides.
+    fn set_stance(&mut self, set: ContactSet) -> Result<(), SimError>;
+    /// Advances by `dt` seconds with the joint torques `tau` held constant and `push` acting
+    /// where its window overlaps the step.
+    fn step(&mut self, tau: &JointTorques, push: &Push, dt: f64) -> Result<StepReport, SimError>;
+}
