@@ -24,7 +24,7 @@ sparsity.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Callable
 
 import casadi as ca
@@ -617,29 +617,43 @@ class Derivation:
                 cols.extend(leg_coordinates(l))
         return cols
 
-    def _stance_blocks(self, kin, bits, frame):
-        """Per stance leg: (adj, k = -1/det, A = adj R_f^T, F = -J_L^-1 J_b (3 x 6 rows)).
+    @staticmethod
+    def _frame_jacobian(kin, l, frame):
+        """(G_f, J_f) = R_f^T [J_b | J_L]: leg l's foot Jacobian in its frame f (3 x 6, 3 x 3).
 
-        J_L,world = R_f J_f with J_f the leg Jacobian in leg frame f, so
-        J_L,world^-1 = adj(J_f) R_f^T / det J_f, and R_f^T J_b = [R_f^T | t_f x d_f] with t_f the
-        root joints' axes and d_f the foot's offset from the body origin, both in frame f.
+        R_f^T J_b = [R_f^T | t_f x d_f]: t_f the root joints' axes and d_f the foot's offset
+        from the body origin, both in frame f.
         """
+        leg = kin.leg(l)
+        Rt = sp.transpose(leg.world_rotation(frame))
+        d = leg.offset(frame)
+        cols = {c: sp.column(Rt, c) for c in range(3)}
+        for i, t in kin.base_axes_body().items():
+            cols[i] = sp.cross(leg.to_frame(t, BODY, frame), d)
+        G = tuple(tuple(cols[c][r] for c in range(N_BASE)) for r in range(3))
+        return G, leg.jacobian(frame)
+
+    def _stance_blocks(self, kin, bits, layout):
+        """Per stance leg: (adj, k, F) with k = -1/det J_f and F = -J_L^-1 J_b (3 x 6 rows).
+
+        ``layout = (f, g)``: J_L,world = R_f J_f with J_f the leg Jacobian in leg frame f, so
+        J_L,world^-1 = adj(J_f) R_f^T / det J_f and F = k adj(J_f) G_f with G_f = R_f^T J_b.
+        The adjugate and determinant are taken in leg frame g >= f, where J is sparser:
+        J_f = Q J_g with Q the rotation from g to f gives adj(J_f) = adj(J_g) Q^T.
+        """
+        f, g = layout
         out = {}
-        axes = kin.base_axes_body()
         for l in range(N_LEGS):
-            if not bits >> l & 1:
-                continue
-            leg = kin.leg(l)
-            J = leg.jacobian(frame)
-            adj = adjugate(J)
-            k = -1.0 / det_from_adjugate(J, adj)
-            A = sp.matmul(adj, sp.transpose(leg.world_rotation(frame)))
-            d = leg.offset(frame)
-            cols = {c: sp.column(A, c) for c in range(3)}
-            for i, t in axes.items():
-                cols[i] = sp.matvec(adj, sp.cross(leg.to_frame(t, BODY, frame), d))
-            F = [[sp.mul(k, cols[c][r]) for c in range(N_BASE)] for r in range(3)]
-            out[l] = (adj, k, A, F)
+            if bits >> l & 1:
+                leg = kin.leg(l)
+                G, _ = self._frame_jacobian(kin, l, f)
+                Jg = leg.jacobian(g)
+                adj_g = adjugate(Jg)
+                k = -1.0 / det_from_adjugate(Jg, adj_g)
+                adj = tuple(leg.to_frame(row, g, f) for row in adj_g)
+                F = [[sp.mul(k, sp.add(*(sp.mul(adj[r][m], G[m][c]) for m in range(3))))
+                      for c in range(N_BASE)] for r in range(3)]
+                out[l] = (adj, k, F)
         return out
 
     def _chi_entries(self, bits, blocks):
@@ -647,7 +661,7 @@ class Derivation:
         C = {}
         for col, i in enumerate(ind):
             C[(i, col)] = 1.0
-        for l, (_, _, _, F) in blocks.items():
+        for l, (_, _, F) in blocks.items():
             for r, i in enumerate(leg_coordinates(l)):
                 for c in range(N_BASE):
                     C[(i, c)] = F[r][c]
@@ -658,96 +672,113 @@ class Derivation:
         qd = [0.0] * NV
         for col, i in enumerate(self.independent(bits)):
             qd[i] = v_ind[col]
-        for l, (_, _, _, F) in blocks.items():
+        for l, (_, _, F) in blocks.items():
             for r, i in enumerate(leg_coordinates(l)):
                 qd[i] = sp.add(*(sp.mul(F[r][c], v_ind[c]) for c in range(N_BASE)))
         return qd
 
-    def chi(self, bits):
+    @staticmethod
+    def _layout_label(layout):
+        f, g = layout
+        return f"frame {f}" if f == g else f"frame {f}, adj in {g}"
+
+    def chi(self, bits, layouts):
         n_ind = len(self.independent(bits))
 
-        def make(frame):
+        def make(layout):
             def build():
                 q, kin = self._q()
-                C = self._chi_entries(bits, self._stance_blocks(kin, bits, frame))
+                C = self._chi_entries(bits, self._stance_blocks(kin, bits, layout))
                 return [("q", q)], [("chi", sparse(C, NV, n_ind))]
 
             return build
 
-        frames = LEG_FRAMES if bits else (BODY,)
         return self._add(
             f"chi_{contact_set_name(bits)}", "contact",
             f"chi(q) for {contact_set_label(bits)} (18 x {n_ind}): qd = chi qd_ind, with "
             "qd_ind = [body; swing legs' joints].",
-            "chi", {f"frame {f}": make(f) for f in frames}, contact_set=bits)
+            "chi", {self._layout_label(x): make(x) for x in layouts}, contact_set=bits)
 
-    def chidot_v(self, bits):
+    def chidot_v(self, bits, layouts):
         n_ind = len(self.independent(bits))
 
-        def make(frame):
+        def make(layout):
             def build():
                 q, kin, v, vl = self._qv(n_ind, "v_ind")
-                blocks = self._stance_blocks(kin, bits, frame)
+                blocks = self._stance_blocks(kin, bits, layout)
                 qd = self._qd(bits, blocks, vl)
                 out = [0.0] * NV
-                for l, (adj, k, _, _) in blocks.items():
+                for l, (adj, k, _) in blocks.items():
                     # Jdot qd of a foot that does not move, in frame f; chidot_v = -J_L^-1 Jdot qd
-                    a = kin.foot_acceleration(l, qd, frame, contact=True)
+                    a = kin.foot_acceleration(l, qd, layout[0], contact=True)
                     for r, i in enumerate(leg_coordinates(l)):
                         out[i] = sp.mul(k, sp.dot(adj[r], a))
                 return [("q", q), ("v_ind", v)], [("chidot_v", vector(out, NV))]
 
             return build
 
-        frames = LEG_FRAMES if bits else (BODY,)
         return self._add(
             f"chidot_v_{contact_set_name(bits)}", "contact",
             f"chidot(q, chi v_ind) v_ind for {contact_set_label(bits)} (18): the velocity term "
             "of qdd = chi qdd_ind + chidot qd_ind (non-zero on the stance legs' rows only).",
-            "chidot_v", {f"frame {f}": make(f) for f in frames}, contact_set=bits)
+            "chidot_v", {self._layout_label(x): make(x) for x in layouts}, contact_set=bits)
 
-    def chidot(self, bits, frame: int):
+    def chidot(self, bits, layouts, methods=("ad", "closed")):
         n_ind = len(self.independent(bits))
 
-        def ad():
-            q, kin, v, vl = self._qv(n_ind, "v_ind")
-            blocks = self._stance_blocks(kin, bits, frame)
-            qd = ca.vertcat(*[_sx(x) for x in self._qd(bits, blocks, vl)])
-            C = {}
-            for l, (_, _, _, F) in blocks.items():
-                Fd = ca.jtimes(_matrix(F), q, qd)
-                for r, i in enumerate(leg_coordinates(l)):
-                    for c in range(N_BASE):
-                        C[(i, c)] = Fd[r, c]
-            return [("q", q), ("v_ind", v)], [("chidot", sparse(C, NV, n_ind))]
+        def ad(layout):
+            def build():
+                q, kin, v, vl = self._qv(n_ind, "v_ind")
+                blocks = self._stance_blocks(kin, bits, layout)
+                qd = ca.vertcat(*[_sx(x) for x in self._qd(bits, blocks, vl)])
+                C = {}
+                for l, (_, _, F) in blocks.items():
+                    Fd = ca.jtimes(_matrix(F), q, qd)
+                    for r, i in enumerate(leg_coordinates(l)):
+                        for c in range(N_BASE):
+                            C[(i, c)] = Fd[r, c]
+                return [("q", q), ("v_ind", v)], [("chidot", sparse(C, NV, n_ind))]
 
-        def closed():
-            # d/dt chi_j = -J_L^-1 (Jdot_b + Jdot_L F) with Jdot = dJ/dt along qd (forward AD)
-            q, kin, v, vl = self._qv(n_ind, "v_ind")
-            blocks = self._stance_blocks(kin, bits, frame)
-            qd = ca.vertcat(*[_sx(x) for x in self._qd(bits, blocks, vl)])
-            C = {}
-            for l, (_, k, A, F) in blocks.items():
-                cols = kin.foot_jacobian(l)
-                idx = list(range(N_BASE)) + leg_coordinates(l)
-                J = _matrix([[cols[i][r] for i in idx] for r in range(3)])
-                Jd = ca.jtimes(J, q, qd)
-                G = Jd[:, :N_BASE] + ca.mtimes(Jd[:, N_BASE:], _matrix(F))
-                Kd = ca.mtimes(_matrix(A), G) * _sx(k)
-                for r, i in enumerate(leg_coordinates(l)):
-                    for c in range(N_BASE):
-                        C[(i, c)] = Kd[r, c]
-            return [("q", q), ("v_ind", v)], [("chidot", sparse(C, NV, n_ind))]
+            return build
 
+        def closed(layout):
+            # In leg frame f: J_w = R_f [G_f | J_f] with G_f = R_f^T J_b, so
+            # Jdot_w [1; F] = R_f (omega_f x (G_f + J_f F) + (d/dt [G_f | J_f]) [1; F]) and the
+            # first term is zero (G_f + J_f F = 0): d/dt chi_j = k adj_f (Gdot_f + Jdot_f F).
+            def build():
+                q, kin, v, vl = self._qv(n_ind, "v_ind")
+                blocks = self._stance_blocks(kin, bits, layout)
+                qd = ca.vertcat(*[_sx(x) for x in self._qd(bits, blocks, vl)])
+                C = {}
+                for l, (adj, k, F) in blocks.items():
+                    G, JL = self._frame_jacobian(kin, l, layout[0])
+                    Jd = ca.jtimes(ca.horzcat(_matrix(G), _matrix(JL)), q, qd)
+                    M = Jd[:, :N_BASE] + ca.mtimes(Jd[:, N_BASE:], _matrix(F))
+                    Kd = ca.mtimes(_matrix(adj), M) * _sx(k)
+                    for r, i in enumerate(leg_coordinates(l)):
+                        for c in range(N_BASE):
+                            C[(i, c)] = Kd[r, c]
+                return [("q", q), ("v_ind", v)], [("chidot", sparse(C, NV, n_ind))]
+
+            return build
+
+        candidates = {}
+        for method, make in (("ad", ad), ("closed", closed)):
+            if method not in methods:
+                continue
+            for x in layouts:
+                candidates[f"{method}, {self._layout_label(x)}"] = make(x)
         return self._add(
             f"chidot_{contact_set_name(bits)}", "contact",
             f"chidot(q, chi v_ind) for {contact_set_label(bits)} (18 x {n_ind}): the time "
             "derivative of chi along qd = chi v_ind (non-zero on the stance legs' rows, body "
             "columns).",
-            "chidot", {"ad": ad, "closed": closed}, contact_set=bits)
+            "chidot", candidates, contact_set=bits)
 
     # ---- all
     def build(self) -> list[FunctionSpec]:
+        """Derive everything. The contact functions' layouts (frames) are chosen on the full
+        stance set, whose cost is the sum of its legs', and reused for the other sets."""
         steps: list[tuple[str, Callable]] = [
             ("mass_matrix", self.mass_matrix),
             ("nonlinear_effects", self.nonlinear_effects),
@@ -757,20 +788,34 @@ class Derivation:
             ("foot_jdot_v", self.foot_jdot_v),
             ("leg_jacobian_determinants", self.leg_jacobian_determinants),
         ]
-        for bits in range(1 << N_LEGS):
-            steps.append((f"chi_{bits}", lambda b=bits: self.chi(b)))
-            steps.append((f"chidot_v_{bits}", lambda b=bits: self.chidot_v(b)))
-            if self.with_chidot:
-                steps.append((f"chidot_{bits}", lambda b=bits: self.chidot(b, self._chi_frame(b))))
         for label, step in steps:
             t0 = time.perf_counter()
             step()
             self.timings[label] = time.perf_counter() - t0
+        full = (1 << N_LEGS) - 1
+        kinds = [("chi", self.chi), ("chidot_v", self.chidot_v)]
+        if self.with_chidot:
+            kinds.append(("chidot", self.chidot))
+        for kind, make in kinds:
+            t0 = time.perf_counter()
+            make(full, LAYOUTS)
+            kept = self.choices[f"{kind}_{contact_set_name(full)}"].kept
+            layout = next(x for x in LAYOUTS if kept.endswith(self._layout_label(x)))
+            method = kept.split(",")[0] if kind == "chidot" else None
+            for bits in range(full):
+                if kind == "chidot":
+                    make(bits, [layout], (method,))
+                else:
+                    make(bits, [layout])
+            self.timings[kind] = time.perf_counter() - t0
+        kind_order = {"chi": 0, "chidot_v": 1, "chidot": 2}
+        self.specs.sort(key=lambda s: (s.contact_set is not None, s.contact_set or 0,
+                                       kind_order.get(s.kind, 0)))
         return self.specs
 
-    def _chi_frame(self, bits) -> int:
-        choice = self.choices.get(f"chi_{contact_set_name(bits)}")
-        return int(choice.kept.split()[-1]) if choice else BODY
+#: (frame of J_b and of the result, frame of the adjugate) per leg. Taking the adjugate in an
+#: outer frame (g > f) was tried too and never paid for the rotation back for this model.
+LAYOUTS = tuple((f, f) for f in LEG_FRAMES)
 
 
 def derive(model: Model, use_cse: bool = True, with_chidot: bool = True) -> Derivation:
