@@ -141,7 +141,7 @@ impl<D: Dynamics> BalanceController for PseudoInverseController<D> {
             qdd_ind,
             qdd,
             forces,
-            cop: centre_of_pressure(contacts, &t.feet, &forces),
+            cop: centre_of_pressure(contacts, &t.feet, &forces, 0.0),
             support,
             status: QpStatus::Unconstrained,
             iterations: 0,

@@ -174,11 +174,13 @@ impl SupportPolygon {
 }
 
 /// The centre of pressure sum_i P_i F_z,i / sum_i F_z,i of the stance feet, or `None` when the
-/// total normal force is not positive. `forces` columns are per leg (swing legs ignored).
+/// total normal force is not above `min_total` (N): the ratio of forces at the solver's
+/// rounding level means nothing. `forces` columns are per leg (swing legs ignored).
 pub fn centre_of_pressure(
     contacts: ContactSet,
     feet: &FootPositions,
     forces: &FootPositions,
+    min_total: f64,
 ) -> Option<Vector2<f64>> {
     let mut sum = 0.0;
     let mut moment = Vector2::zeros();
@@ -188,7 +190,7 @@ pub fn centre_of_pressure(
         sum += fz;
         moment += Vector2::new(feet[(0, j)], feet[(1, j)]) * fz;
     }
-    if sum > 0.0 && sum.is_finite() {
+    if sum > min_total && sum > 0.0 && sum.is_finite() {
         Some(moment / sum)
     } else {
         None

@@ -497,7 +497,13 @@ impl<D: Dynamics> BalanceController for QpController<D> {
         let t = &self.ws.terms;
         let qdd = t.full_acceleration(&qdd_ind);
         let tau = t.torques(&qdd, &forces);
-        let cop = centre_of_pressure(contacts, &t.feet, &forces);
+        // A total normal force below 1e-6 of the weight is the solver's zero.
+        let cop = centre_of_pressure(
+            contacts,
+            &t.feet,
+            &forces,
+            1e-6 * self.total_mass * self.gravity,
+        );
         if relaxed {
             status = QpStatus::SolvedRelaxed(self.measure(
                 contacts,
