@@ -3,22 +3,34 @@
 The robot is the kinematic tree of SPEC section 2: a root chain of six joints (prismatic x, y, z
 along the world axes, then revolute z, y, x: yaw, pitch, roll, so R = Rz Ry Rx) with massless
 links between them, the body on the last one (RX), and four 3-joint legs (LF, RF, LH, RH; HAA,
-HFE, KFE). q = v-integrable coordinates of that tree, qd = dq/dt.
+HFE, KFE), each joint frame a translation ``origins[j]`` of its parent then a rotation about
+``axes[j]``. Velocities are the plain time derivatives qd.
 
 Everything is derived with recursive algorithms on spatial algebra (``spatial.py``), never by
 differentiating a Lagrangian:
 
-* ``M(q)``: composite rigid body algorithm (CRBA);
-* ``h(q, v) = V + G``: recursive Newton-Euler (RNEA) with qdd = 0, gravity as a fictitious
-  upward acceleration of the root; ``G(q)``: the same with v = 0;
-* foot positions and world-frame foot Jacobians: forward kinematics;
-* ``Jdot v``: a recursive velocity/acceleration pass (or forward AD, whichever is smaller);
-* per contact set, ``chi``, ``chidot v_ind`` and ``chidot`` from SPEC section 3, with the leg
-  Jacobian inverted through its adjugate and determinant.
+* ``M(q)``: the composite rigid body algorithm (CRBA) over the legs, with the root chain's rows
+  in closed form from the body's composite inertia (or the plain CRBA over all 18 joints);
+* ``h(q, v) = V + G``: the recursive Newton-Euler algorithm (RNEA) with qdd = 0, gravity as an
+  upward acceleration of the root;
+* ``G(q)``: the RNEA with v = 0, whose backward pass then only accumulates subtree masses and
+  first moments (``rnea_static``); x, y and yaw rows come out structurally zero;
+* foot positions and world-frame foot Jacobians: forward kinematics of each leg relative to
+  the body (levers from the tip inwards), rotated into the world once;
+* ``Jdot v``: spatial velocity/acceleration recursion to the foot (forward AD of J v is the
+  alternative; the smaller is kept);
+* per contact set (SPEC section 3), ``chi``, ``chidot v_ind`` and ``chidot``. A stance leg's
+  3 x 3 Jacobian is inverted through its adjugate and determinant in one of the leg's own
+  frames, where it is sparse (J_L,world = R_f J_f, so J_L,world^-1 = adj(J_f) R_f^T / det);
+  ``chidot_v`` = -J_L^-1 Jdot qd uses the foot acceleration in that frame (the foot does not
+  move, so the omega x v_foot term is zero and left out); ``chidot`` = -J_L^-1 (d/dt [G_f|J_f])
+  [1; F] in that frame, or forward AD of chi, whichever is smaller.
 
-Each joint's sine and cosine are computed once per function and reused; model parameters are
-Python floats and fold into the expressions; structural zeros are left out of the outputs'
-sparsity.
+Where formulations compete, ``Derivation`` builds each and keeps the one with the fewest
+instructions (``choices``). Each joint's sine and cosine are computed once per function; model
+parameters are Python floats that fold into the expressions (axis-aligned joints give plain
+rotations); constant zeros are left out of the outputs' sparsity; ``casadi.cse`` merges
+repeated subexpressions.
 """
 
 from __future__ import annotations
@@ -352,11 +364,7 @@ def crba(kin: Kinematics) -> dict:
     """Joint-space inertia matrix {(row, col): entry} (both triangles) by the CRBA."""
     tree = kin.tree
     n = len(tree)
-    Ic = [jt.inertia for jt in tree]
-    for i in reversed(range(n)):
-        p = tree[i].parent
-        if p >= 0 and not Ic[i].is_zero():
-            Ic[p] = Ic[p] + kin.X[i].inertia_to_parent(Ic[i])
+    Ic = _composites(kin)
     M = {}
     for i in range(n):
         F = Ic[i].apply(kin.S(i))
@@ -367,6 +375,66 @@ def crba(kin: Kinematics) -> dict:
             j = tree[j].parent
             M[(j, i)] = kin.S_dot_force(j, F)
             M[(i, j)] = M[(j, i)]
+    return M
+
+
+def _composites(kin: Kinematics) -> list[Inertia]:
+    tree = kin.tree
+    Ic = [jt.inertia for jt in tree]
+    for i in reversed(range(len(tree))):
+        p = tree[i].parent
+        if p >= 0 and not Ic[i].is_zero():
+            Ic[p] = Ic[p] + kin.X[i].inertia_to_parent(Ic[i])
+    return Ic
+
+
+def crba_floating(kin: Kinematics) -> dict:
+    """The CRBA with the root chain's rows done in closed form from the body's composite.
+
+    The root chain's motion subspace in body coordinates is [[0, T], [R^T, 0]] (T: the body-frame
+    axes of yaw, pitch, roll), so for a force F (body frame) produced by a leg joint the root
+    rows are R F_lin (world) and T^T F_ang; the root block from the body-frame composite
+    (m, h, I) is m 1 (translations), (a_j x R h)_i (translation i, rotation j, world axes a_j)
+    and t_i . I t_j (rotations).
+    """
+    tree = kin.tree
+    n = len(tree)
+    Ic = _composites(kin)
+    body = N_BASE - 1
+    R = kin.body_rotation()
+    t = kin.base_axes_body()
+    a_w = kin.base_axes_world()
+    M = {}
+
+    def put(r, c, x):
+        M[(r, c)] = x
+        M[(c, r)] = x
+
+    for i in range(N_BASE, n):
+        F = Ic[i].apply(kin.S(i))
+        put(i, i, kin.S_dot_force(i, F))
+        j = i
+        while j != body:
+            F = kin.X[j].force_to_parent(F)
+            j = tree[j].parent
+            if j != body:
+                put(j, i, kin.S_dot_force(j, F))
+        f_w = sp.matvec(R, F.f)
+        for r in range(3):
+            put(r, i, sp.dot(tree[r].axis, f_w))
+        for r in range(3, N_BASE):
+            put(r, i, sp.dot(t[r], F.n))
+    C = Ic[body]
+    h_w = sp.matvec(R, C.h)
+    for r in range(3):
+        for c in range(r, 3):
+            put(r, c, sp.mul(C.m, sp.dot(tree[r].axis, tree[c].axis)))
+        for c in range(3, N_BASE):
+            put(r, c, sp.dot(tree[r].axis, sp.cross(a_w[c], h_w)))
+    It = {c: sp.matvec(C.I, t[c]) for c in range(3, N_BASE)}
+    for r in range(3, N_BASE):
+        for c in range(r, N_BASE):
+            put(r, c, sp.dot(t[r], It[c]))
     return M
 
 
@@ -511,13 +579,16 @@ class Derivation:
 
     # ---- dynamics
     def mass_matrix(self):
-        def make():
-            q, kin = self._q()
-            return [("q", q)], [("m", sparse(crba(kin), NV, NV))]
+        def make(algorithm):
+            def build():
+                q, kin = self._q()
+                return [("q", q)], [("m", sparse(algorithm(kin), NV, NV))]
+
+            return build
 
         return self._add("mass_matrix", "dynamics",
                          "Joint-space inertia matrix M(q) (18 x 18, symmetric).",
-                         "mass_matrix", {"crba": make})
+                         "mass_matrix", {"crba": make(crba), "crba_floating": make(crba_floating)})
 
     def nonlinear_effects(self):
         def make():

@@ -9,7 +9,7 @@ ROOT = Path(__file__).resolve().parents[3]
 sys.path.insert(0, str(ROOT / "codegen" / "python"))
 
 from quadbal_codegen.derive import derive  # noqa: E402
-from quadbal_codegen.model import load_model  # noqa: E402
+from quadbal_codegen.model import load_model, parse_model  # noqa: E402
 
 MODEL_PATH = ROOT / "models" / "starleth.toml"
 
@@ -33,3 +33,51 @@ def specs(derivation):
 def functions(specs):
     """name -> casadi.Function for every derived function."""
     return {s.name: s.function for s in specs}
+
+
+def perturbed_model_text():
+    """The shipped model with general (non axis-aligned) axes, off-diagonal inertias, offset
+    centres of mass and a massive hip: exercises the code paths that folding hides."""
+    import math
+
+    text = MODEL_PATH.read_text()
+
+    def unit(*v):
+        n = math.sqrt(sum(x * x for x in v))
+        return "[" + ", ".join(repr(x / n) for x in v) + "]"
+
+    def sub(after, old, new):
+        start = text.index(after)
+        at = start + text[start:].index(old)
+        return text[:at] + new + text[at + len(old):]
+
+    text = sub("[body]", "com = [0.0, 0.0, 0.0]", "com = [0.01, -0.02, 0.005]")
+    text = sub("[body]", "[[0.4896666666666667, 0.0, 0.0], [0.0, 0.8666666666666667, 0.0]",
+               "[[0.4896666666666667, 0.02, -0.01], [0.02, 0.8666666666666667, 0.0]")
+    text = sub("[body]", "[0.0, 0.0, 1.2896666666666667]", "[-0.01, 0.0, 1.2896666666666667]")
+    text = sub("[legs.LF]", "axes = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 1.0, 0.0]]",
+               f"axes = [{unit(1.0, 0.1, 0.05)}, [0.0, 1.0, 0.0], {unit(0.05, 1.0, -0.02)}]")
+    text = sub("[legs.RF]", "origins = [[0.25, -0.185, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, -0.2]]",
+               "origins = [[0.25, -0.185, 0.01], [0.02, -0.01, 0.0], [0.01, 0.0, -0.2]]")
+    text = sub("[legs.RF]", "axes = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 1.0, 0.0]]",
+               "axes = [[-1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 1.0, 0.0]]")
+    text = sub("[legs.RF]", "foot = [0.0, 0.0, -0.22]", "foot = [0.01, 0.02, -0.22]")
+    text = sub("[legs.LH.hip]", "mass = 0.0", "mass = 0.3")
+    text = sub("[legs.LH.hip]", "com = [0.0, 0.0, 0.0]", "com = [0.01, 0.02, -0.01]")
+    text = sub("[legs.LH.hip]", "[[0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]]",
+               "[[3e-4, 1e-5, 0.0], [1e-5, 2e-4, 0.0], [0.0, 0.0, 2e-4]]")
+    text = sub("[legs.LH.thigh]", "com = [0.0, 0.0, -0.02]", "com = [0.005, 0.003, -0.02]")
+    text = sub("[legs.RH.shank]", "[[0.0020166666666666666, 0.0, 0.0]",
+               "[[0.0020166666666666666, 2e-5, 1e-5]")
+    text = sub("[legs.RH.shank]", "[0.0, 0.0020166666666666666, 0.0]",
+               "[2e-5, 0.0020166666666666666, 0.0]")
+    text = sub("[legs.RH.shank]", "[0.0, 0.0, 1.0e-4]", "[1e-5, 0.0, 1.0e-4]")
+    return text
+
+
+
+@pytest.fixture(scope="session")
+def perturbed():
+    """(model, name -> Function) for the perturbed model."""
+    model = parse_model(perturbed_model_text().encode(), "perturbed.toml")
+    return model, {s.name: s.function for s in derive(model).specs}

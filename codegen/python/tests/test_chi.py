@@ -27,6 +27,24 @@ def states(model):
     return list(random_states(model, 20, seed=3))
 
 
+@pytest.fixture(scope="module")
+def perturbed_states(perturbed):
+    """Random states away from leg singularities (finite differences of chi need that)."""
+    _, functions = perturbed
+    dets = functions["leg_jacobian_determinants"]
+    states = [s for s in random_states(perturbed[0], 40, seed=4)
+              if np.abs(np.array(dets(s[0]))).min() > 2e-3]
+    assert len(states) >= 10
+    return states[:10]
+
+
+@pytest.mark.parametrize("bits", [1, 6, 11, 15])
+def test_general_model(bits, perturbed, perturbed_states):
+    _, functions = perturbed
+    test_chi_structure_and_constraint(bits, functions, perturbed_states)
+    test_chidot_v_is_the_derivative_of_chi_along_qd(bits, functions, perturbed_states)
+
+
 @pytest.mark.parametrize("bits", SETS)
 def test_chi_structure_and_constraint(bits, functions, states):
     chi_f = functions[f"chi_{contact_set_name(bits)}"]

@@ -73,6 +73,16 @@ def test_pinocchio_model_matches_dimensions(pin_model):
 
 
 def test_against_pinocchio(model, functions, pin_model):
+    compare(model, functions, pin_model, N_STATES)
+
+
+def test_general_model_against_pinocchio(perturbed):
+    model, functions = perturbed
+    assert model.legs[0].axes[0][1] != 0.0 and model.legs[2].links[0].mass > 0
+    compare(model, functions, build_pinocchio(model), 20)
+
+
+def compare(model, functions, pin_model, n_states):
     pm, feet = pin_model
     data = pm.createData()
     worst = {}
@@ -82,7 +92,7 @@ def test_against_pinocchio(model, functions, pin_model):
         worst[name] = max(worst.get(name, 0.0), e)
         assert e < TOL, f"{name}: relative error {e:.3e}"
 
-    for q, v in random_states(model, N_STATES):
+    for q, v in random_states(model, n_states):
         M = np.array(functions["mass_matrix"](q))
         Mp = pin.crba(pm, data, q)
         Mp = np.triu(Mp) + np.triu(Mp, 1).T
