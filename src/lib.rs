@@ -1,13 +1,16 @@
 //! quadbal: whole-body balance control of a quadruped by optimal regulation of contact forces
 //! and body accelerations (Moosavian & Khorram 2015), on generated rigid-body dynamics.
 
+pub mod cli;
 pub mod controller;
 pub mod dynamics;
+pub mod generated_dynamics;
 pub mod model;
 pub mod numeric;
 pub mod sim;
 
 pub use dynamics::Dynamics;
+pub use generated_dynamics::{GeneratedDynamics, ModelMismatch};
 pub use model::{Model, ModelError};
 pub use numeric::NumericDynamics;
 pub use quadbal_generated::{ContactSet, Joint, Leg, UnknownLeg, JOINTS_PER_LEG, NQ, NV, N_BASE, N_LEGS};

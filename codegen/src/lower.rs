@@ -13,6 +13,8 @@ pub struct Body {
     pub lines: Vec<String>,
     /// Arithmetic operations kept (inputs, constants and stores excluded).
     pub n_ops: usize,
+    /// Whether each input is read at all (an unread one is named `_x` in the signature).
+    pub inputs_used: Vec<bool>,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -184,6 +186,7 @@ pub fn lower(ir: &Ir, f: &Function) -> Result<Body, EmitError> {
     let mut slots: Vec<Option<Value>> = vec![None; max_slot];
     let mut lines = Vec::new();
     let mut n_ops = 0;
+    let mut inputs_used = vec![false; f.inputs.len()];
     let mut fresh = 0usize;
     let mut tmp = || {
         fresh += 1;
@@ -202,6 +205,7 @@ pub fn lower(ir: &Ir, f: &Function) -> Result<Body, EmitError> {
                 if nz >= port.len() {
                     return Err(bad(f, k, "input element out of range"));
                 }
+                inputs_used[i] = true;
                 let name = format!("{}{nz}", port.name);
                 lines.push(format!("let {name} = {}[{nz}];", port.name));
                 slots[index(f, k, out, 0)?] = Some(Value::Name(name));
@@ -258,7 +262,11 @@ pub fn lower(ir: &Ir, f: &Function) -> Result<Body, EmitError> {
             }
         }
     }
-    Ok(Body { lines, n_ops })
+    Ok(Body {
+        lines,
+        n_ops,
+        inputs_used,
+    })
 }
 
 fn is_input_name(f: &Function, name: &str) -> bool {

@@ -25,9 +25,9 @@ pub fn {{ d.name }}({{ d.params }}) {
 {%- endfor %}
 
 fn as_array<const N: usize>(s: &[f64]) -> &[f64; N] {
-    s.try_into().expect("slice length is the contact set's n_ind")
+    s.try_into().expect("length is n_ind")
 }
 
 fn as_array_mut<const N: usize>(s: &mut [f64]) -> &mut [f64; N] {
-    s.try_into().expect("slice length is the contact set's n_ind")
+    s.try_into().expect("length is n_ind")
 }

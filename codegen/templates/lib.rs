@@ -39,7 +39,7 @@ pub const MODEL_SHA256: &str = "{{ model_sha256 }}";
 /// Version of the IR the emitter read.
 pub const IR_VERSION: u32 = {{ ir_version }};
 /// Tools of the symbolic derivation.
-pub const GENERATOR: &[&str] = &[{% for g in generator %}"{{ g }}", {% endfor %}];
+pub const GENERATOR: &[&str] = &[{{ generator }}];
 {%- for (name, value, doc) in dims %}
 /// {{ doc }}
 pub const {{ name }}: usize = {{ value }};

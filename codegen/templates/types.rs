@@ -51,7 +51,11 @@ pub struct UnknownLeg(pub String);
 
 impl fmt::Display for UnknownLeg {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "unknown leg `{}` (expected one of {})", self.0, "{{ leg_names }}")
+        write!(
+            f,
+            "unknown leg `{}` (expected one of {{ leg_names }})",
+            self.0
+        )
     }
 }
 

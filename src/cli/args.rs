@@ -1,0 +1,57 @@
+//! Parsing of the numeric command-line arguments, with errors that say which flag and item.
+
+use crate::dynamics::VectorQ;
+use crate::NQ;
+
+/// A command-line value that could not be used.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("--{flag}: {message}")]
+pub struct ArgError {
+    pub flag: &'static str,
+    pub message: String,
+}
+
+/// Parses exactly `n` comma-separated finite numbers.
+pub fn numbers(flag: &'static str, text: &str, n: usize) -> Result<Vec<f64>, ArgError> {
+    let err = |message: String| ArgError { flag, message };
+    let items: Vec<&str> = text.split(',').map(str::trim).collect();
+    if items.len() != n {
+        return Err(err(format!(
+            "expected {n} comma-separated numbers, got {}",
+            items.len()
+        )));
+    }
+    items
+        .iter()
+        .enumerate()
+        .map(|(i, s)| match s.parse::<f64>() {
+            Ok(x) if x.is_finite() => Ok(x),
+            Ok(_) => Err(err(format!("item {} (`{s}`) is not finite", i + 1))),
+            Err(_) => Err(err(format!("item {} (`{s}`) is not a number", i + 1))),
+        })
+        .collect()
+}
+
+/// Parses a configuration or velocity of `NQ` numbers.
+pub fn vector_q(flag: &'static str, text: &str) -> Result<VectorQ, ArgError> {
+    numbers(flag, text, NQ).map(|v| VectorQ::from_column_slice(&v))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn counts_and_items_are_checked() {
+        assert!(numbers("q", "1,2,3", 3).is_ok());
+        let e = numbers("q", "1,2", 3).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "--q: expected 3 comma-separated numbers, got 2"
+        );
+        let e = numbers("v", "1,x,3", 3).unwrap_err();
+        assert_eq!(e.to_string(), "--v: item 2 (`x`) is not a number");
+        let e = numbers("v", "1,inf,3", 3).unwrap_err();
+        assert_eq!(e.to_string(), "--v: item 2 (`inf`) is not finite");
+    }
+}

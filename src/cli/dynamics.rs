@@ -1,0 +1,127 @@
+//! `quadbal dynamics`: the rigid-body terms at one state, as JSON.
+
+use std::path::PathBuf;
+
+use serde::Serialize;
+
+use super::args::{vector_q, ArgError};
+use super::rows;
+use crate::dynamics::{independent_velocity, singular_stance_leg, Dynamics, VectorQ};
+use crate::{ContactSet, GeneratedDynamics, Model, NumericDynamics};
+
+#[derive(Debug, clap::Args)]
+pub struct DynamicsArgs {
+    /// Model file.
+    #[arg(long, default_value = "models/starleth.toml")]
+    pub model: PathBuf,
+    /// Configuration q: 18 comma-separated numbers (x, y, z, yaw, pitch, roll, legs LF RF LH RH
+    /// x HAA HFE KFE).
+    #[arg(long, allow_hyphen_values = true)]
+    pub q: String,
+    /// Velocity v = dq/dt: 18 comma-separated numbers.
+    #[arg(long, allow_hyphen_values = true)]
+    pub v: String,
+    /// Stance legs, e.g. `LF,RF,LH,RH`, or `none`.
+    #[arg(long, default_value = "LF,RF,LH,RH")]
+    pub stance: String,
+    /// Use the hand-written numeric RNEA/CRBA instead of the generated code.
+    #[arg(long)]
+    pub numeric: bool,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum DynamicsCliError {
+    #[error(transparent)]
+    Model(#[from] crate::ModelError),
+    #[error(transparent)]
+    Mismatch(#[from] crate::generated_dynamics::ModelMismatch),
+    #[error(transparent)]
+    Arg(#[from] ArgError),
+    #[error("--stance: {0}")]
+    Stance(#[from] crate::UnknownLeg),
+    #[error("stance leg {leg} is singular at this q (det J_L = {det:e}); chi is undefined")]
+    Singular { leg: crate::Leg, det: f64 },
+}
+
+/// What `quadbal dynamics` prints.
+#[derive(Debug, Serialize)]
+#[allow(non_snake_case)]
+pub struct DynamicsReport {
+    pub implementation: &'static str,
+    pub stance: String,
+    pub M: Vec<Vec<f64>>,
+    pub h: Vec<f64>,
+    pub G: Vec<f64>,
+    /// One [x, y, z] row per leg, in leg order.
+    pub foot_positions: Vec<Vec<f64>>,
+    /// Stance-foot Jacobian (3 rows per stance leg, in leg order) x 18.
+    pub J: Vec<Vec<f64>>,
+    /// All four feet: 12 x 18.
+    pub foot_jacobians: Vec<Vec<f64>>,
+    pub foot_jdot_v: Vec<f64>,
+    pub leg_jacobian_determinants: Vec<f64>,
+    /// Independent velocities (body, then swing-leg joints) taken from v.
+    pub v_ind: Vec<f64>,
+    /// 18 x n_ind.
+    pub chi: Vec<Vec<f64>>,
+    pub chidot_v: Vec<f64>,
+}
+
+/// Evaluates every term with `dynamics`.
+pub fn report(
+    dynamics: &dyn Dynamics,
+    implementation: &'static str,
+    q: &VectorQ,
+    v: &VectorQ,
+    set: ContactSet,
+) -> Result<DynamicsReport, DynamicsCliError> {
+    let det = dynamics.leg_jacobian_determinants(q);
+    if let Some((leg, det)) = singular_stance_leg(set, &det, crate::dynamics::SINGULAR_DET) {
+        return Err(DynamicsCliError::Singular { leg, det });
+    }
+    let (mut m, mut h, mut g) = Default::default();
+    dynamics.mass_matrix(q, &mut m);
+    dynamics.nonlinear_effects(q, v, &mut h);
+    dynamics.gravity(q, &mut g);
+    let (mut p, mut j, mut jdv) = Default::default();
+    dynamics.foot_positions(q, &mut p);
+    dynamics.foot_jacobians(q, &mut j);
+    dynamics.foot_jdot_v(q, v, &mut jdv);
+    let v_ind = independent_velocity(set, v);
+    let (mut chi, mut chidot_v) = Default::default();
+    dynamics.chi(set, q, &mut chi);
+    dynamics.chidot_v(set, q, &v_ind, &mut chidot_v);
+    let n = set.n_ind();
+    let all_j = rows(&j);
+    Ok(DynamicsReport {
+        implementation,
+        stance: set.to_string(),
+        M: rows(&m),
+        h: h.iter().copied().collect(),
+        G: g.iter().copied().collect(),
+        foot_positions: rows(&p.transpose()),
+        J: set
+            .stance_legs()
+            .flat_map(|leg| all_j[3 * leg.index()..3 * leg.index() + 3].to_vec())
+            .collect(),
+        foot_jacobians: all_j,
+        foot_jdot_v: jdv.iter().copied().collect(),
+        leg_jacobian_determinants: det.to_vec(),
+        v_ind: v_ind.iter().take(n).copied().collect(),
+        chi: rows(&chi).into_iter().map(|r| r[..n].to_vec()).collect(),
+        chidot_v: chidot_v.iter().copied().collect(),
+    })
+}
+
+pub fn run(args: &DynamicsArgs) -> Result<String, DynamicsCliError> {
+    let model = Model::from_file(&args.model)?;
+    let q = vector_q("q", &args.q)?;
+    let v = vector_q("v", &args.v)?;
+    let set: ContactSet = args.stance.parse()?;
+    let report = if args.numeric {
+        report(&NumericDynamics::new(model), "numeric", &q, &v, set)?
+    } else {
+        report(&GeneratedDynamics::new(model)?, "generated", &q, &v, set)?
+    };
+    Ok(serde_json::to_string_pretty(&report).expect("plain numbers and strings serialize"))
+}

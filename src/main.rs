@@ -1,0 +1,40 @@
+//! The `quadbal` command line.
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+use quadbal::cli;
+
+#[derive(Debug, Parser)]
+#[command(
+    name = "quadbal",
+    version,
+    about = "Quadruped balance recovery: dynamics, controller, simulation"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Print M, h, G, foot positions, Jacobians, chi and chidot v at one state as JSON.
+    Dynamics(cli::dynamics::DynamicsArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match &cli.command {
+        Command::Dynamics(args) => cli::dynamics::run(args).map_err(|e| e.to_string()),
+    };
+    match result {
+        Ok(text) => {
+            println!("{text}");
+            ExitCode::SUCCESS
+        }
+        Err(message) => {
+            eprintln!("error: {message}");
+            ExitCode::FAILURE
+        }
+    }
+}
