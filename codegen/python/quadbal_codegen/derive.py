@@ -489,7 +489,7 @@ def adjugate(m) -> tuple:
     def cof(i, j):
         r = [k for k in range(3) if k != i]
         c = [k for k in range(3) if k != j]
-        return sp._sub(sp.mul(m[r[0]][c[0]], m[r[1]][c[1]]), sp.mul(m[r[0]][c[1]], m[r[1]][c[0]]))
+        return sp.sub(sp.mul(m[r[0]][c[0]], m[r[1]][c[1]]), sp.mul(m[r[0]][c[1]], m[r[1]][c[0]]))
 
     C = [[cof(i, j) if (i + j) % 2 == 0 else None for j in range(3)] for i in range(3)]
     for i in range(3):
@@ -498,7 +498,7 @@ def adjugate(m) -> tuple:
                 r = [k for k in range(3) if k != i]
                 c = [k for k in range(3) if k != j]
                 # (-1)^(i+j) minor, written as a difference in the other order (no negation)
-                C[i][j] = sp._sub(sp.mul(m[r[0]][c[1]], m[r[1]][c[0]]), sp.mul(m[r[0]][c[0]], m[r[1]][c[1]]))
+                C[i][j] = sp.sub(sp.mul(m[r[0]][c[1]], m[r[1]][c[0]]), sp.mul(m[r[0]][c[0]], m[r[1]][c[1]]))
     return tuple(tuple(C[j][i] for j in range(3)) for i in range(3))
 
 

@@ -37,10 +37,6 @@ def is_zero(x: Scalar) -> bool:
     return x == 0.0
 
 
-def is_const(x: Scalar) -> bool:
-    return not isinstance(x, ca.SX) or x.is_constant()
-
-
 def scale(k: float, x: Scalar) -> Scalar:
     """``k * x`` for a float ``k``, without building trivial products."""
     if k == 0.0 or is_zero(x):
@@ -79,10 +75,6 @@ def vsub(a: Vec3, b: Vec3) -> Vec3:
     return tuple(add(x, -y) if not is_zero(y) else x for x, y in zip(a, b))
 
 
-def vneg(a: Vec3) -> Vec3:
-    return tuple(0.0 if is_zero(x) else -x for x in a)
-
-
 def vscale(k: Scalar, a: Vec3) -> Vec3:
     if isinstance(k, float):
         return tuple(scale(k, x) for x in a)
@@ -93,7 +85,8 @@ def dot(a: Vec3, b: Vec3) -> Scalar:
     return add(*(mul(x, y) for x, y in zip(a, b)))
 
 
-def _sub(x: Scalar, y: Scalar) -> Scalar:
+def sub(x: Scalar, y: Scalar) -> Scalar:
+    """x - y, without building trivial differences."""
     if is_zero(y):
         return x
     if is_zero(x):
@@ -103,9 +96,9 @@ def _sub(x: Scalar, y: Scalar) -> Scalar:
 
 def cross(a: Vec3, b: Vec3) -> Vec3:
     return (
-        _sub(mul(a[1], b[2]), mul(a[2], b[1])),
-        _sub(mul(a[2], b[0]), mul(a[0], b[2])),
-        _sub(mul(a[0], b[1]), mul(a[1], b[0])),
+        sub(mul(a[1], b[2]), mul(a[2], b[1])),
+        sub(mul(a[2], b[0]), mul(a[0], b[2])),
+        sub(mul(a[0], b[1]), mul(a[1], b[0])),
     )
 
 
@@ -152,18 +145,6 @@ def rotation(axis: Vec3, c: Scalar, s: Scalar) -> Mat3:
     return tuple(rows)
 
 
-def sym_matvec(m: Mat3, v: Vec3) -> Vec3:
-    return matvec(m, v)
-
-
-def skew_sym_product(p: Vec3, q: Vec3) -> Mat3:
-    """The matrix ``[p]x [q]x`` (= q p^T - (p . q) 1)."""
-    pq = dot(p, q)
-    return tuple(
-        tuple(_sub(mul(q[i], p[j]), pq) if i == j else mul(q[i], p[j]) for j in range(3)) for i in range(3)
-    )
-
-
 def sym_from_upper(u: dict) -> Mat3:
     return tuple(tuple(u[(min(i, j), max(i, j))] for j in range(3)) for i in range(3))
 
@@ -189,13 +170,13 @@ def rotate_sym_axis(k: int, cs: tuple, m: Mat3, c2s2: tuple) -> Mat3:
     i, j = (k + 1) % 3, (k + 2) % 3
     mii, mjj, mij = m[i][i], m[j][j], m[i][j]
     trace = add(mii, mjj)
-    half_diff = scale(0.5, _sub(mii, mjj))
+    half_diff = scale(0.5, sub(mii, mjj))
     half_sum = scale(0.5, trace)
-    nii = _sub(add(half_sum, mul(half_diff, c2)), mul(mij, s2))
-    njj = _sub(trace, nii)
+    nii = sub(add(half_sum, mul(half_diff, c2)), mul(mij, s2))
+    njj = sub(trace, nii)
     nij = add(mul(half_diff, s2), mul(mij, c2))
     # the axis row: (R M R^T)_{k i} = c m_ki - s m_kj, (R M R^T)_{k j} = s m_ki + c m_kj
-    nki = _sub(mul(c, m[k][i]), mul(s, m[k][j]))
+    nki = sub(mul(c, m[k][i]), mul(s, m[k][j]))
     nkj = add(mul(s, m[k][i]), mul(c, m[k][j]))
     out = {(k, k): m[k][k], (i, i): nii, (j, j): njj}
     out[(min(i, j), max(i, j))] = nij
@@ -327,14 +308,13 @@ class Transform:
             for c in range(r, 3):
                 if r == c:
                     # 2 (p.g) - 2 p_r g_r = sum over k != r of (2 p_k) g_k
-                    cross_terms = add(*(mul(scale(2.0, p[k]) if is_const(p[k]) else 2.0 * p[k], g[k])
-                                        for k in range(3) if k != r))
-                    const = mul(i.m, _sub(pp, mul(p[r], p[r])))
+                    cross_terms = add(*(mul(scale(2.0, p[k]), g[k]) for k in range(3) if k != r))
+                    const = mul(i.m, sub(pp, mul(p[r], p[r])))
                     upper[(r, c)] = add(rot[r][c], cross_terms, const)
                 else:
                     sym = add(mul(g[r], p[c]), mul(p[r], g[c]))
                     const = mul(i.m, mul(p[r], p[c]))
-                    upper[(r, c)] = _sub(rot[r][c], add(sym, const))
+                    upper[(r, c)] = sub(rot[r][c], add(sym, const))
         return Inertia(i.m, h, sym_from_upper(upper))
 
     def _double_angle(self):
@@ -342,7 +322,7 @@ class Transform:
         cached = getattr(self, "_c2s2", None)
         if cached is None:
             c, s = self.cs
-            cached = (_sub(mul(c, c), mul(s, s)), 2.0 * mul(c, s))
+            cached = (sub(mul(c, c), mul(s, s)), 2.0 * mul(c, s))
             object.__setattr__(self, "_c2s2", cached)
         return cached
 
