@@ -15,7 +15,7 @@ IR     := target/codegen/ir.json
 CHECK  := target/codegen-check
 PYPATH := PYTHONPATH=codegen/python
 
-.PHONY: venv codegen codegen-check test test-rust test-python lint bench clean-venv
+.PHONY: venv codegen codegen-check test test-rust test-python lint bench bench-build clean-venv
 
 $(VENV)/.stamp: codegen/python/requirements.txt
 	$(PYTHON) -m venv $(VENV)
@@ -44,6 +44,7 @@ test-rust:
 	cargo test --workspace --release
 
 test-python: venv
+	cargo build --release --quiet
 	$(PYPATH) $(PY) -m pytest codegen/python/tests -q
 
 lint:
@@ -57,3 +58,12 @@ bench:
 
 clean-venv:
 	rm -rf $(VENV)
+
+# Wall time of the derivation + emission, and of a cold release build of the generated crate.
+bench-build: venv
+	@mkdir -p target/bench-build
+	@/usr/bin/time -f "make codegen (derive + emit) wall time: %e s" \
+	  $(MAKE) --no-print-directory codegen-check >/dev/null
+	@CARGO_TARGET_DIR=target/bench-build cargo clean --release -p quadbal-generated 2>/dev/null; \
+	  /usr/bin/time -f "cold release build of quadbal-generated: %e s" \
+	  env CARGO_TARGET_DIR=target/bench-build cargo build --quiet --release -p quadbal-generated

@@ -196,3 +196,19 @@ fn unreadable_file_names_the_path() {
         "{err}"
     );
 }
+
+#[test]
+fn too_many_elements() {
+    let text = edit(
+        "[body]",
+        "com = [0.0, 0.0, 0.0]",
+        "com = [0.0, 0.0, 0.0, 1.0]",
+    );
+    expect(&text, "body.com", "");
+    let text = edit(
+        "[legs.RF]",
+        "foot = [0.0, 0.0, -0.22]",
+        "foot = [0.0, 0.0, -0.22, 0.0]",
+    );
+    expect(&text, "legs.RF.foot", "");
+}

@@ -10,7 +10,7 @@
 //!
 //! | function | CasADi instructions | operations emitted |
 //! |---|---|---|
-//! | `dynamics::mass_matrix` | 1155 | 915 |
+//! | `dynamics::mass_matrix` | 1126 | 886 |
 //! | `dynamics::nonlinear_effects` | 1444 | 1378 |
 //! | `dynamics::gravity` | 236 | 199 |
 //! | `kinematics::foot_positions` | 208 | 172 |

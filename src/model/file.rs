@@ -7,7 +7,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use nalgebra::{Matrix3, Vector3};
-use serde::Deserialize;
+use serde::{Deserialize, Deserializer};
 use sha2::{Digest, Sha256};
 
 use super::{BodyModel, Inertial, LegModel, Model, ModelSource, Nominal};
@@ -81,8 +81,11 @@ struct RawNominal {
 #[serde(deny_unknown_fields)]
 struct RawBody {
     mass: f64,
+    #[serde(deserialize_with = "exact")]
     size: [f64; 3],
+    #[serde(deserialize_with = "exact")]
     com: [f64; 3],
+    #[serde(deserialize_with = "exact2")]
     inertia: [[f64; 3]; 3],
 }
 
@@ -90,21 +93,51 @@ struct RawBody {
 #[serde(deny_unknown_fields)]
 struct RawInertial {
     mass: f64,
+    #[serde(deserialize_with = "exact")]
     com: [f64; 3],
+    #[serde(deserialize_with = "exact2")]
     inertia: [[f64; 3]; 3],
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawLeg {
+    #[serde(deserialize_with = "exact2")]
     origins: [[f64; 3]; JOINTS_PER_LEG],
+    #[serde(deserialize_with = "exact2")]
     axes: [[f64; 3]; JOINTS_PER_LEG],
+    #[serde(deserialize_with = "exact")]
     foot: [f64; 3],
+    #[serde(deserialize_with = "exact2")]
     position_limits: [[f64; 2]; JOINTS_PER_LEG],
+    #[serde(deserialize_with = "exact")]
     torque_limits: [f64; JOINTS_PER_LEG],
     hip: RawInertial,
     thigh: RawInertial,
     shank: RawInertial,
+}
+
+/// A fixed-length array that, unlike serde's own, rejects extra elements.
+fn exact<'de, D: Deserializer<'de>, const N: usize>(d: D) -> Result<[f64; N], D::Error> {
+    to_array(Vec::<f64>::deserialize(d)?)
+}
+
+/// A matrix of fixed size, given as rows, rejecting rows or elements too many.
+fn exact2<'de, D: Deserializer<'de>, const R: usize, const C: usize>(
+    d: D,
+) -> Result<[[f64; C]; R], D::Error> {
+    let rows = Vec::<Vec<f64>>::deserialize(d)?;
+    to_array(
+        rows.into_iter()
+            .map(to_array)
+            .collect::<Result<Vec<_>, _>>()?,
+    )
+}
+
+fn to_array<T, E: serde::de::Error, const N: usize>(v: Vec<T>) -> Result<[T; N], E> {
+    let len = v.len();
+    v.try_into()
+        .map_err(|_| E::invalid_length(len, &format!("an array of {N} elements").as_str()))
 }
 
 pub(super) fn load(path: &Path) -> Result<Model, ModelError> {
