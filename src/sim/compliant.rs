@@ -145,19 +145,43 @@ impl<D: Dynamics> CompliantPlant<D> {
             out.released[j] = c.released;
         }
 
-        // A = M + h J^T diag(gains) J; rhs = h (applied - bias + J^T F_pred).
-        let mut gj = jac;
-        for r in 0..3 * N_LEGS {
-            gj.row_mut(r).scale_mut(gains[r] * h);
-        }
-        let a = m + jac.transpose() * gj;
-        let rhs = (applied - bias + jac.transpose() * f_pred) * h;
+        // A = M + h J^T diag(gains) J; rhs = h (applied - bias + J^T F_pred). A foot whose
+        // corrected normal force would pull (the implicit correction can overshoot as it is
+        // pulled up) is released and the step solved again: the ground never pulls.
         let time = self.time;
-        let chol = a.cholesky().ok_or(SimError::Cholesky {
-            which: "full",
-            time,
-        })?;
-        let dv = chol.solve(&rhs);
+        let free = (applied - bias) * h;
+        let mut dv;
+        let mut f;
+        let mut passes = 0;
+        loop {
+            let mut gj = jac;
+            for r in 0..3 * N_LEGS {
+                gj.row_mut(r).scale_mut(gains[r] * h);
+            }
+            let a = m + jac.transpose() * gj;
+            let rhs = free + jac.transpose() * f_pred * h;
+            let chol = a.cholesky().ok_or(SimError::Cholesky {
+                which: "full",
+                time,
+            })?;
+            dv = chol.solve(&rhs);
+            // The forces that acted: F_pred corrected by the velocity change.
+            f = f_pred - gains.component_mul(&(jac * dv));
+            let mut pulled = false;
+            for j in 0..N_LEGS {
+                if gains[3 * j + 2] > 0.0 && f[3 * j + 2] < 0.0 {
+                    f_pred.fixed_rows_mut::<3>(3 * j).fill(0.0);
+                    gains.fixed_rows_mut::<3>(3 * j).fill(0.0);
+                    out.sliding[j] = false;
+                    out.released[j] = true;
+                    pulled = true;
+                }
+            }
+            passes += 1;
+            if !pulled || passes > N_LEGS {
+                break;
+            }
+        }
         let v_new = v + dv;
         let q_new = q + v_new * h;
         if !q_new.iter().chain(v_new.iter()).all(|x| x.is_finite()) {
@@ -166,8 +190,6 @@ impl<D: Dynamics> CompliantPlant<D> {
                 time,
             });
         }
-        // The forces that acted: F_pred corrected by the velocity change.
-        let f = f_pred - gains.component_mul(&(jac * dv));
         for leg in Leg::ALL {
             let j = leg.index();
             out.forces
@@ -261,8 +283,7 @@ impl<D: Dynamics> Plant for CompliantPlant<D> {
                     return Err(e);
                 }
             };
-            for j in 0..N_LEGS {
-                let foot = &mut report.feet[j];
+            for (j, foot) in report.feet.iter_mut().enumerate() {
                 foot.slipping |= sub.sliding[j];
                 foot.lift_off |= was_down[j] && (sub.released[j] || !self.feet[j].in_contact);
             }

@@ -206,7 +206,8 @@ impl<D: Dynamics> RigidPlant<D> {
             worst = (Leg::LF, 0.0);
             for leg in self.stance.stance_legs() {
                 let e = (self.anchors.column(leg.index()) - p.column(leg.index())).norm();
-                if !(e <= worst.1) {
+                // NaN counts as the worst error.
+                if e.is_nan() || e > worst.1 {
                     worst = (leg, e);
                 }
             }

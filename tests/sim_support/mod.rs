@@ -71,3 +71,29 @@ pub fn gravity_compensation(d: &impl Dynamics, q: &VectorQ) -> (JointTorques, SM
 pub fn swirling_velocity() -> VectorQ {
     VectorQ::from_fn(|i, _| 0.4 * ((i as f64 + 1.0) * 1.7).sin())
 }
+
+/// Gravity compensation of the nominal stance plus a joint-space PD about the nominal joint
+/// angles: the torques of a simple standing controller.
+pub struct JointPd {
+    pub tau0: JointTorques,
+    pub target: JointTorques,
+    pub stiffness: f64,
+    pub damping: f64,
+}
+
+impl JointPd {
+    pub fn standing(d: &impl Dynamics, stiffness: f64, damping: f64) -> Self {
+        let q0 = nominal();
+        JointPd {
+            tau0: gravity_compensation(d, &q0).0,
+            target: q0.fixed_rows::<12>(N_BASE).into_owned(),
+            stiffness,
+            damping,
+        }
+    }
+
+    pub fn torque(&self, q: &VectorQ, v: &VectorQ) -> JointTorques {
+        self.tau0 + (self.target - q.fixed_rows::<12>(N_BASE)) * self.stiffness
+            - v.fixed_rows::<12>(N_BASE) * self.damping
+    }
+}
