@@ -62,7 +62,7 @@ clean-venv:
 # Wall time of the derivation + emission, and of a cold release build of the generated crate.
 bench-build: venv
 	@mkdir -p target/bench-build
-	@/usr/bin/time -f "make codegen (derive + emit) wall time: %e s" \
+	@/usr/bin/time -f "make codegen-check (derive, emit, compare) wall time: %e s" \
 	  $(MAKE) --no-print-directory codegen-check >/dev/null
 	@CARGO_TARGET_DIR=target/bench-build cargo clean --release -p quadbal-generated 2>/dev/null; \
 	  /usr/bin/time -f "cold release build of quadbal-generated: %e s" \

@@ -1,0 +1,60 @@
+#!/usr/bin/env python3
+"""Prints the medians of the criterion benchmarks as Markdown tables (standard library only).
+
+    make bench && python3 scripts/bench_table.py [target/criterion]
+
+For each benchmark group with `generated` and `numeric` members it shows the speed-up.
+"""
+
+import json
+import platform
+import sys
+from pathlib import Path
+
+
+def fmt(ns):
+    return f"{ns / 1000:.2f} µs" if ns >= 1000 else f"{ns:.0f} ns"
+
+
+def cpu():
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown CPU"
+
+
+def main():
+    base = Path(sys.argv[1] if len(sys.argv) > 1 else "target/criterion")
+    medians = {}
+    for est in sorted(base.glob("**/new/estimates.json")):
+        parts = est.parent.parent.relative_to(base).parts
+        medians[parts] = json.loads(est.read_text())["median"]["point_estimate"]
+    if not medians:
+        sys.exit(f"no criterion results under {base}: run `make bench` first")
+    import os
+    print(f"Machine: {cpu()}, {os.cpu_count()} cores; medians of criterion runs.\n")
+    print("| benchmark | generated | numeric | speed-up |")
+    print("|---|---:|---:|---:|")
+    others = []
+    for key, ns in medians.items():
+        if "generated" in key:
+            other = tuple("numeric" if p == "generated" else p for p in key)
+            name = "/".join(p for p in key if p != "generated")
+            if other in medians:
+                print(f"| {name} | {fmt(ns)} | {fmt(medians[other])} | {medians[other] / ns:.1f}x |")
+            else:
+                others.append((key, ns))
+        elif "numeric" not in key:
+            others.append((key, ns))
+    if others:
+        print("\n| benchmark | median |")
+        print("|---|---:|")
+        for key, ns in others:
+            print(f"| {'/'.join(key)} | {fmt(ns)} |")
+
+
+if __name__ == "__main__":
+    main()
