@@ -1,4 +1,4 @@
-//! No method of `NumericDynamics` touches the heap: a counting global allocator, armed on this
+//! No method of `NumericDynamics` or `GeneratedDynamics` touches the heap: a counting global allocator, armed on this
 //! thread only, around calls of every method of the `Dynamics` trait and of the extra ones.
 
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -74,4 +74,34 @@ fn numeric_dynamics_never_allocates() {
         }
     });
     assert_eq!(n, 0, "heap allocations in NumericDynamics methods");
+}
+
+#[test]
+fn generated_dynamics_never_allocates() {
+    let model =
+        Model::from_file(concat!(env!("CARGO_MANIFEST_DIR"), "/models/starleth.toml")).unwrap();
+    let mut q = nominal_configuration(&model).unwrap();
+    q[4] = 0.1;
+    let d = quadbal::GeneratedDynamics::new(model).unwrap();
+    let v = VectorQ::from_fn(|i, _| 0.1 * (i as f64 + 1.0).sin());
+    let (mut m, mut h, mut p) = (MatrixV::zeros(), VectorQ::zeros(), FootPositions::zeros());
+    let (mut j, mut a, mut out) = (
+        FootJacobians::zeros(),
+        FootVector::zeros(),
+        VectorQ::zeros(),
+    );
+    let n = allocations(|| {
+        d.mass_matrix(&q, &mut m);
+        d.nonlinear_effects(&q, &v, &mut h);
+        d.gravity(&q, &mut h);
+        d.foot_positions(&q, &mut p);
+        d.foot_jacobians(&q, &mut j);
+        d.foot_jdot_v(&q, &v, &mut a);
+        std::hint::black_box(d.leg_jacobian_determinants(&q));
+        for set in ContactSet::all() {
+            d.chi(set, &q, &mut m);
+            d.chidot_v(set, &q, &v, &mut out);
+        }
+    });
+    assert_eq!(n, 0, "heap allocations in GeneratedDynamics methods");
 }
