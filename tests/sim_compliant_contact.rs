@@ -12,7 +12,7 @@ use sim_support::*;
 
 const DT: f64 = 1e-3;
 
-fn plant(drop: f64) -> CompliantPlant<quadbal::NumericDynamics> {
+fn plant(drop: f64) -> CompliantPlant<Dyn> {
     let d = dynamics();
     let ground = GroundParams::for_model(d.model());
     let mut q = nominal();

@@ -12,16 +12,18 @@
 //! positive definite (M plus a positive semi-definite term), solved by Cholesky. Without
 //! contact this is exactly semi-implicit Euler on M qdd = Q; with contact the implicit terms
 //! keep the stiff ground stable on a light foot (whose effective mass is a tenth of a kilogram)
-//! at any substep.
+//! at any substep. The matrix keeps the tree's pattern (no coupling between legs), so it is
+//! factored by block elimination of the legs ([`arrowhead`](super::arrowhead)).
 
-use nalgebra::Vector3;
+use nalgebra::{SMatrix, Vector3};
 
+use super::arrowhead;
 use super::ground::{FootContact, GroundParams};
 use super::plant::{FootReport, JointTorques, Plant, StepReport};
 use super::rigid::substeps;
 use super::{Push, SimError};
 use crate::dynamics::{Dynamics, FootJacobians, FootPositions, FootVector, MatrixV, VectorQ};
-use crate::{ContactSet, Leg, N_BASE, N_LEGS};
+use crate::{ContactSet, Leg, JOINTS_PER_LEG, N_BASE, N_LEGS};
 
 /// The default physics substep of the compliant plant (s): ten per tick of the 1 kHz
 /// controller.
@@ -154,17 +156,13 @@ impl<D: Dynamics> CompliantPlant<D> {
         let mut f;
         let mut passes = 0;
         loop {
-            let mut gj = jac;
-            for r in 0..3 * N_LEGS {
-                gj.row_mut(r).scale_mut(gains[r] * h);
-            }
-            let a = m + jac.transpose() * gj;
+            let mut a = m;
+            add_contact_terms(&mut a, &jac, &gains, h);
             let rhs = free + jac.transpose() * f_pred * h;
-            let chol = a.cholesky().ok_or(SimError::Cholesky {
+            dv = arrowhead::solve(&a, &rhs).ok_or(SimError::Cholesky {
                 which: "full",
                 time,
             })?;
-            dv = chol.solve(&rhs);
             // The forces that acted: F_pred corrected by the velocity change.
             f = f_pred - gains.component_mul(&(jac * dv));
             let mut pulled = false;
@@ -302,5 +300,38 @@ impl<D: Dynamics> Plant for CompliantPlant<D> {
             foot.slip = self.feet[j].slip(&p.column(j).into_owned());
         }
         Ok(report)
+    }
+}
+
+/// a += h J^T diag(gains) J, foot by foot: foot j's Jacobian has nonzero columns only on the
+/// body and on leg j, so only those blocks change.
+fn add_contact_terms(a: &mut MatrixV, jac: &FootJacobians, gains: &FootVector, h: f64) {
+    for leg in Leg::ALL {
+        let j = leg.index();
+        let g = gains.fixed_rows::<3>(3 * j) * h;
+        if g == Vector3::zeros() {
+            continue;
+        }
+        let r = leg.first_coordinate();
+        let jb: SMatrix<f64, 3, N_BASE> = jac.fixed_view::<3, N_BASE>(3 * j, 0).into_owned();
+        let jl: SMatrix<f64, 3, JOINTS_PER_LEG> =
+            jac.fixed_view::<3, JOINTS_PER_LEG>(3 * j, r).into_owned();
+        let mut gjb = jb;
+        let mut gjl = jl;
+        for k in 0..3 {
+            gjb.row_mut(k).scale_mut(g[k]);
+            gjl.row_mut(k).scale_mut(g[k]);
+        }
+        let bb = jb.transpose() * gjb;
+        let lb = jl.transpose() * gjb;
+        let ll = jl.transpose() * gjl;
+        let mut v = a.fixed_view_mut::<N_BASE, N_BASE>(0, 0);
+        v += bb;
+        let mut v = a.fixed_view_mut::<JOINTS_PER_LEG, N_BASE>(r, 0);
+        v += lb;
+        let mut v = a.fixed_view_mut::<N_BASE, JOINTS_PER_LEG>(0, r);
+        v += lb.transpose();
+        let mut v = a.fixed_view_mut::<JOINTS_PER_LEG, JOINTS_PER_LEG>(r, r);
+        v += ll;
     }
 }

@@ -9,6 +9,7 @@
 //! Both are generic over the [`Dynamics`](crate::Dynamics) they integrate, step without
 //! allocating, and are deterministic (the same inputs give bit-identical states).
 
+pub mod arrowhead;
 pub mod compliant;
 pub mod error;
 pub mod ground;

@@ -8,14 +8,21 @@ use quadbal::dynamics::{FootJacobians, VectorQ};
 use quadbal::numeric::kinematics::link_poses;
 use quadbal::numeric::{nominal_configuration, NumericDynamics, Tree};
 use quadbal::sim::JointTorques;
-use quadbal::{Dynamics, Model, NV, N_BASE};
+use quadbal::{Dynamics, GeneratedDynamics, Model, NV, N_BASE};
 
 pub fn model() -> Model {
     Model::from_file(concat!(env!("CARGO_MANIFEST_DIR"), "/models/starleth.toml")).unwrap()
 }
 
-/// The dynamics the plants are tested on.
-pub fn dynamics() -> NumericDynamics {
+/// The dynamics the plants are tested on: the generated code, as in the simulator's default.
+pub type Dyn = GeneratedDynamics;
+
+pub fn dynamics() -> Dyn {
+    GeneratedDynamics::new(model()).unwrap()
+}
+
+/// The numeric reference dynamics.
+pub fn numeric_dynamics() -> NumericDynamics {
     NumericDynamics::new(model())
 }
 
