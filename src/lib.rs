@@ -13,4 +13,6 @@ pub use dynamics::Dynamics;
 pub use generated_dynamics::{GeneratedDynamics, ModelMismatch};
 pub use model::{Model, ModelError};
 pub use numeric::NumericDynamics;
-pub use quadbal_generated::{ContactSet, Joint, Leg, UnknownLeg, JOINTS_PER_LEG, NQ, NV, N_BASE, N_LEGS};
+pub use quadbal_generated::{
+    ContactSet, Joint, Leg, UnknownLeg, JOINTS_PER_LEG, NQ, NV, N_BASE, N_LEGS,
+};
