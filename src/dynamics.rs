@@ -59,7 +59,7 @@ pub fn singular_stance_leg(
 ) -> Option<(crate::Leg, f64)> {
     set.stance_legs()
         .map(|leg| (leg, det[leg.index()]))
-        .find(|(_, d)| !(d.abs() >= tolerance))
+        .find(|(_, d)| d.is_nan() || d.abs() < tolerance)
 }
 
 /// The independent velocities of `set` taken from a full velocity: the 6 body rates, then the
