@@ -38,15 +38,8 @@ fn allocations(f: impl FnOnce()) -> usize {
     COUNT.with(Cell::get)
 }
 
-#[test]
-fn numeric_dynamics_never_allocates() {
-    let model =
-        Model::from_file(concat!(env!("CARGO_MANIFEST_DIR"), "/models/starleth.toml")).unwrap();
-    let q0 = nominal_configuration(&model).unwrap();
-    let d = NumericDynamics::new(model);
-    let mut q = q0;
-    q[4] = 0.1;
-    q[7] += 0.2;
+/// Heap allocations made by calling every `Dynamics` method at `q` (all 16 contact sets).
+fn trait_allocations(d: &dyn Dynamics, q: &VectorQ) -> usize {
     let v = VectorQ::from_fn(|i, _| 0.1 * (i as f64 + 1.0).sin());
     let (mut m, mut h, mut p) = (MatrixV::zeros(), VectorQ::zeros(), FootPositions::zeros());
     let (mut j, mut a, mut out) = (
@@ -54,54 +47,52 @@ fn numeric_dynamics_never_allocates() {
         FootVector::zeros(),
         VectorQ::zeros(),
     );
-    let mut straight = VectorQ::zeros();
-    straight[2] = 0.42;
-    let n = allocations(|| {
-        d.mass_matrix(&q, &mut m);
-        d.nonlinear_effects(&q, &v, &mut h);
-        d.gravity(&q, &mut h);
-        d.foot_positions(&q, &mut p);
-        d.foot_jacobians(&q, &mut j);
-        d.foot_jdot_v(&q, &v, &mut a);
-        std::hint::black_box(d.leg_jacobian_determinants(&q));
-        std::hint::black_box(d.rnea(&q, &v, &v));
+    allocations(|| {
+        d.mass_matrix(q, &mut m);
+        d.nonlinear_effects(q, &v, &mut h);
+        d.gravity(q, &mut h);
+        d.foot_positions(q, &mut p);
+        d.foot_jacobians(q, &mut j);
+        d.foot_jdot_v(q, &v, &mut a);
+        std::hint::black_box(d.leg_jacobian_determinants(q));
         for set in ContactSet::all() {
-            d.chi(set, &q, &mut m);
-            d.chidot_v(set, &q, &v, &mut out);
-            // the singular path too
-            d.chi(set, &straight, &mut m);
-            d.chidot_v(set, &straight, &v, &mut out);
+            d.chi(set, q, &mut m);
+            d.chidot_v(set, q, &v, &mut out);
         }
-    });
-    assert_eq!(n, 0, "heap allocations in NumericDynamics methods");
+    })
 }
 
-#[test]
-fn generated_dynamics_never_allocates() {
+fn model_and_state() -> (Model, VectorQ) {
     let model =
         Model::from_file(concat!(env!("CARGO_MANIFEST_DIR"), "/models/starleth.toml")).unwrap();
     let mut q = nominal_configuration(&model).unwrap();
     q[4] = 0.1;
-    let d = quadbal::GeneratedDynamics::new(model).unwrap();
-    let v = VectorQ::from_fn(|i, _| 0.1 * (i as f64 + 1.0).sin());
-    let (mut m, mut h, mut p) = (MatrixV::zeros(), VectorQ::zeros(), FootPositions::zeros());
-    let (mut j, mut a, mut out) = (
-        FootJacobians::zeros(),
-        FootVector::zeros(),
-        VectorQ::zeros(),
+    q[7] += 0.2;
+    (model, q)
+}
+
+#[test]
+fn numeric_dynamics_never_allocates() {
+    let (model, q) = model_and_state();
+    let d = NumericDynamics::new(model);
+    assert_eq!(trait_allocations(&d, &q), 0, "NumericDynamics allocates");
+    // The singular path (a straight knee) and the extra methods too.
+    let mut straight = VectorQ::zeros();
+    straight[2] = 0.42;
+    assert_eq!(
+        trait_allocations(&d, &straight),
+        0,
+        "singular path allocates"
     );
     let n = allocations(|| {
-        d.mass_matrix(&q, &mut m);
-        d.nonlinear_effects(&q, &v, &mut h);
-        d.gravity(&q, &mut h);
-        d.foot_positions(&q, &mut p);
-        d.foot_jacobians(&q, &mut j);
-        d.foot_jdot_v(&q, &v, &mut a);
-        std::hint::black_box(d.leg_jacobian_determinants(&q));
-        for set in ContactSet::all() {
-            d.chi(set, &q, &mut m);
-            d.chidot_v(set, &q, &v, &mut out);
-        }
+        std::hint::black_box(d.rnea(&q, &q, &q));
     });
-    assert_eq!(n, 0, "heap allocations in GeneratedDynamics methods");
+    assert_eq!(n, 0, "NumericDynamics::rnea allocates");
+}
+
+#[test]
+fn generated_dynamics_never_allocates() {
+    let (model, q) = model_and_state();
+    let d = quadbal::GeneratedDynamics::new(model).unwrap();
+    assert_eq!(trait_allocations(&d, &q), 0, "GeneratedDynamics allocates");
 }
