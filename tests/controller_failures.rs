@@ -245,7 +245,8 @@ fn iteration_limit_gives_a_status_and_finite_polished_forces() {
 
 #[test]
 fn invalid_settings_name_the_field() {
-    let cases: Vec<(fn(&mut Settings), &str)> = vec![
+    type Case = (fn(&mut Settings), &'static str);
+    let cases: Vec<Case> = vec![
         (|s| s.kp_body[2] = -1.0, "kp_body[2]"),
         (|s| s.kv_body[5] = f64::NAN, "kv_body[5]"),
         (|s| s.weight_body[0] = 0.0, "weight_body[0]"),

@@ -18,7 +18,6 @@ fn kkt(contacts: ContactSet, q_ref: VectorQ, friction: FrictionModel, seed: u64)
     let model = model();
     let mut s = settings();
     s.friction_model = friction;
-    let eps = s.force_regularization;
     let mu = s.friction_coefficient;
     let margin = s.margin(contacts.n_stance());
     let weights: Vec<f64> = {
@@ -36,7 +35,6 @@ fn kkt(contacts: ContactSet, q_ref: VectorQ, friction: FrictionModel, seed: u64)
     let n = n_ind + 3 * p;
     let g = model.gravity;
     let f_ref = model.total_mass() * g / p as f64;
-    let eps_phys = eps * g * g / (f_ref * f_ref);
     let mut rng = rng(seed);
     for case in 0..30 {
         // A push: 0.6-1 m/s sideways and forwards, a yaw rate: the PD law asks for lateral
@@ -47,6 +45,7 @@ fn kkt(contacts: ContactSet, q_ref: VectorQ, friction: FrictionModel, seed: u64)
         v[3] = rng.gen_range(-1.0..1.0);
         let state = State { q: q_ref, v };
         let cmd = ctrl.step(&state, &reference, contacts).unwrap();
+        let eps_phys = ctrl.last_force_weight();
         let e = eval(&d, contacts, &state);
         if std::env::var("KKT_DEBUG").is_ok() {
             for (l, f) in cmd.stance_forces() {
@@ -203,14 +202,14 @@ fn kkt(contacts: ContactSet, q_ref: VectorQ, friction: FrictionModel, seed: u64)
         let stationarity = (&k * &mult + &grad).norm() / grad.norm();
         let min_mu = mult.rows(ne, na).min();
         let max_mu = mult.rows(ne, na).amax();
-        // The cone's curved boundary is met less exactly by the interior-point iterate.
-        let tol = match friction {
-            FrictionModel::Pyramid => 1e-6,
-            FrictionModel::Cone => 1e-5,
-        };
+        // With the pyramid the active-set polish makes the solution exact; with the cone (no
+        // polish: its rows are not linear) it is the interior-point iterate at tol 1e-8, whose
+        // unloaded feet sit ~1e-3 N off the apex.
+        let tol = if cmd.polished { 1e-9 } else { 1e-4 };
         assert!(
             stationarity <= tol,
-            "case {case}: stationarity residual {stationarity:e} ({na} active rows)"
+            "case {case}: stationarity residual {stationarity:e} ({na} active rows, polished {})",
+            cmd.polished
         );
         assert!(
             min_mu >= -1e-6 * max_mu.max(1e-12),

@@ -144,6 +144,7 @@ impl<D: Dynamics> BalanceController for PseudoInverseController<D> {
             cop: centre_of_pressure(contacts, &t.feet, &forces, 0.0),
             support,
             status: QpStatus::Unconstrained,
+            polished: false,
             iterations: 0,
             solve_time: Duration::ZERO,
             tick_time: start.elapsed(),

@@ -85,19 +85,19 @@ impl SupportPolygon {
         pts[..n].sort_unstable_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
         let mut hull = [Vector2::zeros(); 2 * N_LEGS];
         let mut k = 0;
-        for i in 0..n {
-            while k >= 2 && cross(&hull[k - 2], &hull[k - 1], &pts[i]) <= 0.0 {
+        for p in &pts[..n] {
+            while k >= 2 && cross(&hull[k - 2], &hull[k - 1], p) <= 0.0 {
                 k -= 1;
             }
-            hull[k] = pts[i];
+            hull[k] = *p;
             k += 1;
         }
         let lower = k + 1;
-        for i in (0..n.saturating_sub(1)).rev() {
-            while k >= lower && cross(&hull[k - 2], &hull[k - 1], &pts[i]) <= 0.0 {
+        for p in pts[..n.saturating_sub(1)].iter().rev() {
+            while k >= lower && cross(&hull[k - 2], &hull[k - 1], p) <= 0.0 {
                 k -= 1;
             }
-            hull[k] = pts[i];
+            hull[k] = *p;
             k += 1;
         }
         let n_hull = if n <= 1 { n } else { k - 1 };

@@ -8,7 +8,7 @@
 //!
 //! | rows | cone | meaning |
 //! |---|---|---|
-//! | p | nonneg | F_z,i >= f_min (`-F_z,i <= -f_min`) |
+//! | p if f_min > 0 | nonneg | F_z,i >= f_min (`-F_z,i <= -f_min`); F_z >= 0 is implied by the friction rows |
 //! | n_cop | nonneg | COP rows: sum_i c_ki F_z,i <= 0, each divided by max_i abs(c_ki) |
 //! | 24 (optional) | nonneg | +-tau_j(z) <= tau_max,j, each divided by tau_max,j |
 //! | 4p (pyramid) | nonneg | +-F_x - mu_A F_z <= 0, +-F_y - mu_A F_z <= 0 |
@@ -84,6 +84,8 @@ pub struct Layout {
     /// Stance feet p and swing legs s.
     pub p: usize,
     pub s: usize,
+    /// Rows F_z,i >= f_min: p if f_min > 0, else none.
+    pub n_fz: usize,
     pub n_cop: usize,
     pub n_tau: usize,
     pub friction: FrictionModel,
@@ -130,8 +132,15 @@ impl Layout {
             }
             slacks.friction = next();
         }
+        // F_z >= 0 is implied by the pyramid rows (|F_x| <= mu_A F_z) and by the cone: the
+        // F_z rows are only there for a positive minimum normal force.
+        let n_fz = if settings.min_normal_force > 0.0 {
+            p
+        } else {
+            0
+        };
         let row_fz = 0;
-        let row_cop = row_fz + p;
+        let row_cop = row_fz + n_fz;
         let row_tau = row_cop + n_cop;
         let row_tan = row_tau + n_tau;
         let row_slack = row_tan + if pyramid { 4 * p } else { 0 };
@@ -143,6 +152,7 @@ impl Layout {
             contacts,
             p,
             s,
+            n_fz,
             n_cop,
             n_tau,
             friction: settings.friction_model,
@@ -178,6 +188,13 @@ impl Layout {
         cones
     }
 }
+
+/// Regularisation of the polish's KKT matrix (scaled units, data O(1)).
+const POLISH_DELTA: f64 = 1e-9;
+/// Iterative-refinement steps of the polish against the unregularised KKT matrix.
+const POLISH_REFINEMENTS: usize = 3;
+/// Most rows of a primary QP: F_z rows, COP rows, torque rows, pyramid rows.
+const MAX_ROWS: usize = N_LEGS + N_LEGS + TORQUE_ROWS + 4 * N_LEGS;
 
 /// A dense column-major buffer that records which entries were written (the pattern).
 #[derive(Debug, Clone)]
@@ -264,6 +281,7 @@ pub fn clarabel_settings(settings: &Settings) -> DefaultSettings<f64> {
         tol_feas: s.tol_feas,
         iterative_refinement_enable: s.iterative_refinement,
         equilibrate_enable: s.equilibrate,
+        max_step_fraction: s.max_step_fraction,
         ..DefaultSettings::default()
     }
 }
@@ -276,11 +294,11 @@ impl Buffers {
         let sl = l.slacks;
         let (a, b, p, q) = (&mut self.a, &mut self.b, &mut self.p, &mut self.q);
         let mu = self.mu;
-        for j in 0..NX {
+        for (j, qj) in q.iter_mut().enumerate().take(NX) {
             for i in 0..=j {
                 p.set(i, j, d.hessian[(i, j)]);
             }
-            q[j] = d.gradient[j];
+            *qj = d.gradient[j];
         }
         let slack_weights = [sl.normal_force, sl.cop, sl.torque, sl.friction];
         for (col, w) in slack_weights.iter().zip(self.weights) {
@@ -289,7 +307,7 @@ impl Buffers {
                 q[c] = w;
             }
         }
-        for i in 0..l.p {
+        for i in 0..l.n_fz {
             let r = l.row_fz + i;
             a.set(r, l.force_col(i, 2), -1.0);
             if let Some(c) = sl.normal_force {
@@ -434,6 +452,158 @@ impl QpInstance {
         }
         self.solver.solve();
         (self.solver.solution.status, self.solver.solution.iterations)
+    }
+
+    /// Active-set polish of the last primary solve (after OSQP's "solution polishing"): takes
+    /// the rows the interior-point solution marks active (dual z_i > slack s_i), solves the
+    /// equality-constrained QP min 1/2 z^T P z + q^T z s.t. A_act z = b_act exactly (LU of its
+    /// KKT matrix), and accepts the result only if it satisfies every row to `tol` (scaled
+    /// units, where the data are O(1)) with nonnegative multipliers: it is then the QP's exact
+    /// solution (to rounding), whatever tolerance the interior-point method stopped at. A foot
+    /// with three or more of its four pyramid rows active is at the apex (F = 0): its rows are
+    /// replaced by F = 0 and its multiplier y checked against the pyramid's dual cone,
+    /// |y_x| + |y_y| <= -y_z / mu_A. A row violated by the polished point is added to the
+    /// active set and the polish repeated, twice at most. Not attempted for the relaxed QP or
+    /// when a friction cone is active (its row is not linear). Returns whether `out` was
+    /// written.
+    pub fn polish(&self, data: &QpData, tol: f64, out: &mut SVector<f64, NX>) -> bool {
+        let l = &self.layout;
+        if l.relaxed || l.n != NX || l.m > MAX_ROWS {
+            return false;
+        }
+        let (s, z) = (&self.solver.solution.s, &self.solver.solution.z);
+        if s.len() != l.m || z.len() != l.m {
+            return false;
+        }
+        // An active cone: the slack at the cone's boundary relative to its multiplier.
+        for i in 0..(l.m - l.n_nonneg) / 3 {
+            let r = l.n_nonneg + 3 * i;
+            let margin = s[r] - (s[r + 1] * s[r + 1] + s[r + 2] * s[r + 2]).sqrt();
+            if z[r] > margin {
+                return false;
+            }
+        }
+        let pyramid = l.friction == FrictionModel::Pyramid;
+        let mut active = [false; MAX_ROWS];
+        for r in 0..l.n_nonneg {
+            active[r] = z[r] > s[r];
+        }
+        let a = &self.buf.a;
+        let row_dot = |r: usize, x: &SVector<f64, NX>| -> f64 {
+            (0..NX).map(|c| a.val[r + a.m * c] * x[c]).sum()
+        };
+        for _attempt in 0..3 {
+            // Feet at the apex of their pyramid.
+            let mut apex = [false; N_LEGS];
+            if pyramid {
+                for (i, flag) in apex.iter_mut().enumerate().take(l.p) {
+                    let r0 = l.row_tan + 4 * i;
+                    let on = |k: usize| active[r0 + k];
+                    let count = (0..4).filter(|&k| on(k)).count();
+                    *flag = count >= 3 || (on(0) && on(1)) || (on(2) && on(3));
+                }
+            }
+            // The equality rows: (row of A or a unit row on a force column, right-hand side).
+            const N: usize = 2 * NX;
+            let mut kkt = SMatrix::<f64, N, N>::identity();
+            let mut rhs = SVector::<f64, N>::zeros();
+            kkt.fixed_view_mut::<NX, NX>(0, 0).copy_from(&data.hessian);
+            for j in 0..NX {
+                rhs[j] = -self.buf.q[j];
+            }
+            let mut k = 0;
+            for r in 0..l.n_nonneg {
+                let in_apex_foot = pyramid
+                    && r >= l.row_tan
+                    && r < l.row_tan + 4 * l.p
+                    && apex[(r - l.row_tan) / 4];
+                if !active[r] || in_apex_foot {
+                    continue;
+                }
+                if k == NX {
+                    return false;
+                }
+                for c in 0..NX {
+                    let v = a.val[r + a.m * c];
+                    kkt[(NX + k, c)] = v;
+                    kkt[(c, NX + k)] = v;
+                }
+                kkt[(NX + k, NX + k)] = 0.0;
+                rhs[NX + k] = self.buf.b[r];
+                k += 1;
+            }
+            let first_apex = k;
+            for (i, _) in apex.iter().enumerate().take(l.p).filter(|(_, &f)| f) {
+                for comp in 0..3 {
+                    if k == NX {
+                        return false;
+                    }
+                    let c = l.force_col(i, comp);
+                    kkt[(NX + k, c)] = 1.0;
+                    kkt[(c, NX + k)] = 1.0;
+                    kkt[(NX + k, NX + k)] = 0.0;
+                    k += 1;
+                }
+            }
+            // Dependent active rows make the KKT matrix singular: factorise the
+            // quasi-definite [P + d I, A^T; A, -d I] and refine against the exact one.
+            let mut reg = kkt;
+            for j in 0..NX {
+                reg[(j, j)] += POLISH_DELTA;
+            }
+            for i in 0..k {
+                reg[(NX + i, NX + i)] = -POLISH_DELTA;
+            }
+            let lu = reg.lu();
+            let Some(mut sol) = lu.solve(&rhs) else {
+                return false;
+            };
+            for _ in 0..POLISH_REFINEMENTS {
+                let r = rhs - kkt * sol;
+                match lu.solve(&r) {
+                    Some(d) => sol += d,
+                    None => return false,
+                }
+            }
+            if !sol.iter().all(|v| v.is_finite()) {
+                return false;
+            }
+            // In [P A^T; A 0] [z; y] = [-q; b], y are the multipliers of Clarabel's convention
+            // (P z + q + A^T y = 0): an inequality's must be >= 0, an apex foot's must be a
+            // nonnegative combination of its four pyramid rows.
+            for i in 0..first_apex {
+                if sol[NX + i] < -tol {
+                    return false;
+                }
+            }
+            for f in 0..(k - first_apex) / 3 {
+                let y = NX + first_apex + 3 * f;
+                if sol[y].abs() + sol[y + 1].abs() > -sol[y + 2] / self.buf.mu + tol {
+                    return false;
+                }
+            }
+            let zp: SVector<f64, NX> = sol.fixed_rows::<NX>(0).into_owned();
+            let mut violated = false;
+            for (r, act) in active.iter_mut().enumerate().take(l.n_nonneg) {
+                if row_dot(r, &zp) > self.buf.b[r] + tol {
+                    violated = true;
+                    *act = true;
+                }
+            }
+            if violated {
+                continue;
+            }
+            for i in 0..(l.m - l.n_nonneg) / 3 {
+                let r = l.n_nonneg + 3 * i;
+                let sv: [f64; 3] = std::array::from_fn(|t| self.buf.b[r + t] - row_dot(r + t, &zp));
+                if sv[0] + tol < (sv[1] * sv[1] + sv[2] * sv[2]).sqrt() {
+                    return false;
+                }
+            }
+            out.copy_from(&zp);
+            return true;
+        }
+        false
     }
 
     /// The primal solution of the last solve (length `layout.n`).

@@ -46,6 +46,8 @@ struct Workspace {
     /// a_b = gx x + g0.
     gx: SMatrix<f64, N_BASE, NX>,
     g0: SVector<f64, N_BASE>,
+    /// The weight of ||F - F_0||^2 (per N^2) against W in the last tick's cost.
+    force_weight: f64,
 }
 
 /// The QP balance controller over dynamics `D`.
@@ -108,6 +110,7 @@ impl<D: Dynamics> QpController<D> {
                 data: QpData::default(),
                 gx: SMatrix::zeros(),
                 g0: SVector::zeros(),
+                force_weight: 0.0,
             },
         };
         let state = State {
@@ -163,6 +166,23 @@ impl<D: Dynamics> QpController<D> {
         v[contacts.bits() as usize]
             .as_ref()
             .map(QpInstance::dense_problem)
+    }
+
+    /// The last tick's cost in physical units is (qdd_ind - qdd_ind^d)^T W (qdd_ind -
+    /// qdd_ind^d) + w ||F - F_0||^2 with F_0 the pseudo-inverse forces of the desired
+    /// accelerations; this is w (per N^2, against W per (m/s^2)^2).
+    pub fn last_force_weight(&self) -> f64 {
+        self.ws.force_weight
+    }
+
+    /// Solves the primary QP of `contacts` again on the data of the last tick (no dynamics, no
+    /// assembly): the QP solve alone, for benchmarks. Returns Clarabel's iterations, `None` for
+    /// flight.
+    pub fn resolve_qp(&mut self, contacts: ContactSet) -> Option<u32> {
+        let data = &self.ws.data;
+        self.primary[contacts.bits() as usize]
+            .as_mut()
+            .map(|qp| qp.solve(data).1)
     }
 
     fn scaling(&self, contacts: ContactSet) -> Scaling {
@@ -222,7 +242,8 @@ impl<D: Dynamics> QpController<D> {
         let u = lu.u();
         let diag = u.diagonal().abs();
         let rcond = diag.min() / diag.max();
-        if !(rcond > 1e-12) {
+        // Also rejects NaN.
+        if rcond.is_nan() || rcond <= 1e-12 {
             return Err(ControlError::SingularBaseInertia { rcond });
         }
         let sol = lu
@@ -247,34 +268,38 @@ impl<D: Dynamics> QpController<D> {
         let wgn = SMatrix::<f64, N_BASE, NX>::from_fn(|r, c| wb[r] * gn[(r, c)]);
         let mut hess = gn.tr_mul(&wgn);
         let mut grad = wgn.tr_mul(&rb);
-        // The force regularisation pulls towards F_0, the smallest forces that produce the
-        // desired accelerations (the pseudo-inverse solution), rather than towards zero: it then
-        // only picks the internal forces (the null space of J_ua^T) and leaves the accelerations
-        // unbiased whenever F_0 (or any force with its wrench) is admissible.
-        let qdd_d = t.full_acceleration(&ws.desired);
-        let b_d = m1 * qdd_d + t.h.fixed_rows::<N_BASE>(0);
-        let f0 = min_norm_forces(contacts, &t.jac, &b_d);
-        for k in 0..NX {
-            if k < 3 * s {
-                let w = st.weight_swing[k % 3];
-                hess[(k, k)] += w;
-                grad[k] -= w * ws.desired[N_BASE + k] / sc.accel;
-            } else {
-                let i = (k - 3 * s) / 3;
-                let leg = contacts.stance_legs().nth(i).unwrap_or(Leg::LF);
-                let target = f0[((k - 3 * s) % 3, leg.index())] / sc.force;
-                hess[(k, k)] += st.force_regularization;
-                grad[k] -= st.force_regularization * target;
-            }
+        for k in 0..3 * s {
+            let w = st.weight_swing[k % 3];
+            hess[(k, k)] += w;
+            grad[k] -= w * ws.desired[N_BASE + k] / sc.accel;
         }
+        // Normalise the cost by its largest curvature, then add the force regularisation
+        // eps ||z_F - z_F0||^2 relative to it. It pulls towards F_0, the smallest forces that
+        // produce the desired accelerations (the pseudo-inverse solution), rather than towards
+        // zero: it then fixes the internal forces (the null space of J_ua^T) and leaves the
+        // accelerations unbiased whenever F_0's wrench is admissible.
         let norm = hess.diagonal().max();
         let norm = if norm > 0.0 && norm.is_finite() {
             norm
         } else {
             1.0
         };
-        ws.data.hessian = hess * (2.0 / norm);
-        ws.data.gradient = grad * (2.0 / norm);
+        hess /= norm;
+        grad /= norm;
+        let qdd_d = t.full_acceleration(&ws.desired);
+        let b_d = m1 * qdd_d + t.h.fixed_rows::<N_BASE>(0);
+        let f0 = min_norm_forces(contacts, &t.jac, &b_d);
+        let eps = st.force_regularization;
+        for (i, leg) in contacts.stance_legs().enumerate() {
+            for c in 0..3 {
+                let k = 3 * s + 3 * i + c;
+                hess[(k, k)] += eps;
+                grad[k] -= eps * f0[(c, leg.index())] / sc.force;
+            }
+        }
+        ws.force_weight = eps * norm * sc.accel * sc.accel / (sc.force * sc.force);
+        ws.data.hessian = hess;
+        ws.data.gradient = grad;
 
         // COP rows, each scaled to a largest coefficient of 1.
         let support = SupportPolygon::new(contacts, &t.feet, st.margin(contacts.n_stance()));
@@ -428,6 +453,7 @@ impl<D: Dynamics> BalanceController for QpController<D> {
         let mut z = SVector::<f64, NX>::zeros();
         let mut iterations = 0;
         let mut status;
+        let mut polished = false;
         if let Some(qp) = self.primary[idx].as_mut() {
             let (st, it) = qp.solve(&self.ws.data);
             iterations += it;
@@ -438,7 +464,15 @@ impl<D: Dynamics> BalanceController for QpController<D> {
                 _ => QpStatus::Inaccurate,
             };
             if usable(st, qp.x()) {
-                z.copy_from_slice(&qp.x()[..NX]);
+                let solver = &self.settings.solver;
+                polished = solver.polish
+                    && matches!(st, SolverStatus::Solved | SolverStatus::AlmostSolved)
+                    && qp.polish(&self.ws.data, solver.polish_tol, &mut z);
+                if polished {
+                    status = QpStatus::Solved;
+                } else {
+                    z.copy_from_slice(&qp.x()[..NX]);
+                }
             } else {
                 let relaxed = self.relaxed[idx].as_mut().ok_or(ControlError::QpFailed {
                     status: status_name(st),
@@ -529,6 +563,7 @@ impl<D: Dynamics> BalanceController for QpController<D> {
             cop,
             support,
             status,
+            polished,
             iterations,
             solve_time,
             tick_time: start.elapsed(),

@@ -117,6 +117,8 @@ pub struct Command {
     pub support: SupportPolygon,
     /// How the QP went.
     pub status: QpStatus,
+    /// Whether the QP's solution is the active-set polish of Clarabel's (exact to rounding).
+    pub polished: bool,
     /// Clarabel's iterations (both solves if the fallback ran).
     pub iterations: u32,
     /// Wall time of the QP solve(s).

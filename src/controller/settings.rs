@@ -34,16 +34,27 @@ pub struct SolverSettings {
     /// is off: an equilibration computed once at construction would otherwise be reapplied to
     /// every later tick's data.
     pub equilibrate: bool,
+    /// Largest fraction of the step to the boundary of the cone (`max_step_fraction`).
+    pub max_step_fraction: f64,
+    /// Active-set polish of the interior-point solution (see `QpInstance::polish`): when the
+    /// rows Clarabel marks active give a feasible, dual-feasible equality-constrained solution,
+    /// use it. It makes the result exact (to rounding) at a loose `tol_gap`/`tol_feas`.
+    pub polish: bool,
+    /// Primal and dual feasibility tolerance of the polished solution (scaled units).
+    pub polish_tol: f64,
 }
 
 impl Default for SolverSettings {
     fn default() -> Self {
         SolverSettings {
             max_iter: 50,
-            tol_gap: 1e-9,
-            tol_feas: 1e-9,
+            tol_gap: 1e-8,
+            tol_feas: 1e-8,
             iterative_refinement: false,
             equilibrate: false,
+            max_step_fraction: 0.99,
+            polish: true,
+            polish_tol: 1e-9,
         }
     }
 }
@@ -96,13 +107,17 @@ pub struct Settings {
     pub weight_body: [f64; 6],
     /// Diagonal of W on each swing leg's joint accelerations (HAA, HFE, KFE). Default 1.
     pub weight_swing: [f64; 3],
-    /// Force regularisation eps of the cost: eps ||(F - F_0) / f_ref||^2 with f_ref = m g / p,
-    /// the nominal per-foot load (the forces in the QP's own units), against unit acceleration
-    /// weights in units of g; F_0 is the smallest force producing the desired accelerations
-    /// (the pseudo-inverse solution). It makes the Hessian positive definite and the force
+    /// Force regularisation eps: the cost, normalised by its largest curvature (the largest
+    /// diagonal element of its Hessian in the QP's scaled variables: forces in units of
+    /// f_ref = m g / p, accelerations in units of g), gets eps ||(F - F_0) / f_ref||^2, with F_0
+    /// the smallest forces producing the desired accelerations (the pseudo-inverse solution).
+    /// It makes the Hessian positive definite (condition number at most 1/eps) and the force
     /// distribution unique (the internal forces closest to F_0's, i.e. zero), without biasing
-    /// the accelerations when F_0's wrench is admissible. In physical units: eps g^2 / f_ref^2
-    /// per N^2 against W per (m/s^2)^2. Default 1e-7.
+    /// the accelerations whenever F_0's wrench is admissible. Default 1e-5: the interior-point
+    /// solution then pins the internal forces to about tol / eps, and the polish makes them
+    /// exact. The weight in physical units is [`QpController::last_force_weight`].
+    ///
+    /// [`QpController::last_force_weight`]: crate::controller::QpController::last_force_weight
     pub force_regularization: f64,
     /// Friction coefficient mu. Default: the model's (0.25).
     pub friction_coefficient: f64,
@@ -234,6 +249,10 @@ impl Settings {
         }
         positive("solver.tol_gap", self.solver.tol_gap)?;
         positive("solver.tol_feas", self.solver.tol_feas)?;
+        if !(self.solver.max_step_fraction > 0.0 && self.solver.max_step_fraction < 1.0) {
+            return bad("solver.max_step_fraction", "must be in (0, 1)");
+        }
+        positive("solver.polish_tol", self.solver.polish_tol)?;
         if self.solver.tol_gap >= 1e-2 {
             return bad("solver.tol_gap", "must be < 1e-2");
         }
@@ -257,7 +276,7 @@ impl Default for Settings {
             kv_foot: 20.0,
             weight_body: [1.0; 6],
             weight_swing: [1.0; 3],
-            force_regularization: 1e-7,
+            force_regularization: 1e-5,
             friction_coefficient: 0.25,
             friction_model: FrictionModel::Pyramid,
             min_normal_force: 0.0,

@@ -104,8 +104,7 @@ impl Terms {
         for leg in contacts.stance_legs() {
             let det = self.det[leg.index()];
             let r = (det / nominal_det[leg.index()]).abs();
-            // `!(r >= ratio)` also catches NaN.
-            if !(r >= ratio) {
+            if r.is_nan() || r < ratio {
                 return Err(ControlError::SingularLeg { leg, det, ratio: r });
             }
         }

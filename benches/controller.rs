@@ -1,0 +1,122 @@
+//! One control tick of the balance controller (dynamics terms, chi, PD law, elimination, QP
+//! assembly, Clarabel solve, torques), the QP solve alone, the dynamics terms alone, and the
+//! pseudo-inverse baseline; four and three feet.
+
+use std::hint::black_box;
+use std::time::{Duration, Instant};
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use quadbal::controller::{
+    BalanceController, PseudoInverseController, QpController, Reference, Settings, State,
+};
+use quadbal::dynamics::{Dynamics, FootJacobians, FootPositions, MatrixV, VectorQ};
+use quadbal::{ContactSet, Leg, Model, NumericDynamics};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+fn model() -> Model {
+    Model::from_file(concat!(env!("CARGO_MANIFEST_DIR"), "/models/starleth.toml")).unwrap()
+}
+
+fn states(n: usize) -> Vec<State> {
+    let nominal = quadbal::numeric::ik::nominal_configuration(&model()).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    (0..n)
+        .map(|_| {
+            let mut q = nominal;
+            let mut v = VectorQ::zeros();
+            for i in 0..18 {
+                q[i] += rng.gen_range(-0.02..0.02);
+                v[i] = rng.gen_range(-0.3..0.3);
+            }
+            State { q, v }
+        })
+        .collect()
+}
+
+fn sets() -> [(&'static str, ContactSet); 2] {
+    [
+        ("4feet", ContactSet::ALL),
+        ("3feet", ContactSet::ALL.without(Leg::LF)),
+    ]
+}
+
+fn bench_tick<D: Dynamics, C: BalanceController>(
+    c: &mut Criterion,
+    name: &str,
+    ctrl: &mut C,
+    dynamics: &D,
+) {
+    let states = states(64);
+    let nominal = quadbal::numeric::ik::nominal_configuration(dynamics.model()).unwrap();
+    let reference = Reference::at_rest(nominal);
+    for (label, set) in sets() {
+        let mut i = 0;
+        c.bench_function(&format!("{name}/{label}"), |b| {
+            b.iter(|| {
+                i = (i + 1) % states.len();
+                ctrl.step(&states[i], &reference, set).unwrap()
+            })
+        });
+    }
+}
+
+fn benches(c: &mut Criterion) {
+    let settings = Settings::for_model(&model());
+    let numeric = NumericDynamics::new(model());
+
+    let mut qp = QpController::new(NumericDynamics::new(model()), settings.clone()).unwrap();
+    bench_tick(c, "tick_qp_numeric", &mut qp, &numeric);
+
+    let mut pinv =
+        PseudoInverseController::new(NumericDynamics::new(model()), settings.clone()).unwrap();
+    bench_tick(c, "tick_pinv_numeric", &mut pinv, &numeric);
+
+    // The QP solve alone (data update and Clarabel), on the data of each state's tick.
+    let states = states(64);
+    let reference = Reference::at_rest(*qp.nominal());
+    for (label, set) in sets() {
+        let mut i = 0;
+        c.bench_function(&format!("qp_solve/{label}"), |b| {
+            b.iter_custom(|iters| {
+                let mut total = Duration::ZERO;
+                for _ in 0..iters {
+                    i = (i + 1) % states.len();
+                    qp.step(&states[i], &reference, set).unwrap();
+                    let t = Instant::now();
+                    black_box(qp.resolve_qp(set));
+                    total += t.elapsed();
+                }
+                total
+            })
+        });
+    }
+
+    // The dynamics terms a tick evaluates, alone.
+    for (label, set) in sets() {
+        let mut i = 0;
+        let mut m = MatrixV::zeros();
+        let mut h = VectorQ::zeros();
+        let mut j = FootJacobians::zeros();
+        let mut p = FootPositions::zeros();
+        let mut chi = MatrixV::zeros();
+        let mut cv = VectorQ::zeros();
+        c.bench_function(&format!("terms_numeric/{label}"), |b| {
+            b.iter(|| {
+                i = (i + 1) % states.len();
+                let s = &states[i];
+                let det = numeric.leg_jacobian_determinants(&s.q);
+                numeric.mass_matrix(&s.q, &mut m);
+                numeric.nonlinear_effects(&s.q, &s.v, &mut h);
+                numeric.foot_positions(&s.q, &mut p);
+                numeric.foot_jacobians(&s.q, &mut j);
+                numeric.chi(set, &s.q, &mut chi);
+                numeric.chidot_v(set, &s.q, &s.v, &mut cv);
+                (det, m[(0, 0)], cv[0])
+            })
+        });
+    }
+}
+
+criterion_group!(controller, benches);
+criterion_main!(controller);
