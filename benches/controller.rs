@@ -10,7 +10,7 @@ use quadbal::controller::{
     BalanceController, PseudoInverseController, QpController, Reference, Settings, State,
 };
 use quadbal::dynamics::{Dynamics, FootJacobians, FootPositions, MatrixV, VectorQ};
-use quadbal::{ContactSet, Leg, Model, NumericDynamics};
+use quadbal::{ContactSet, GeneratedDynamics, Leg, Model, NumericDynamics};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -65,6 +65,10 @@ fn benches(c: &mut Criterion) {
     let settings = Settings::for_model(&model());
     let numeric = NumericDynamics::new(model());
 
+    let generated = GeneratedDynamics::new(model()).unwrap();
+    let mut qp_gen = QpController::new(generated.clone(), settings.clone()).unwrap();
+    bench_tick(c, "tick_qp_generated", &mut qp_gen, &generated);
+
     let mut qp = QpController::new(NumericDynamics::new(model()), settings.clone()).unwrap();
     bench_tick(c, "tick_qp_numeric", &mut qp, &numeric);
 
@@ -93,6 +97,11 @@ fn benches(c: &mut Criterion) {
     }
 
     // The dynamics terms a tick evaluates, alone.
+    bench_terms(c, "terms_generated", &generated, &states);
+    bench_terms(c, "terms_numeric", &numeric, &states);
+}
+
+fn bench_terms<D: Dynamics>(c: &mut Criterion, name: &str, dynamics: &D, states: &[State]) {
     for (label, set) in sets() {
         let mut i = 0;
         let mut m = MatrixV::zeros();
@@ -101,17 +110,17 @@ fn benches(c: &mut Criterion) {
         let mut p = FootPositions::zeros();
         let mut chi = MatrixV::zeros();
         let mut cv = VectorQ::zeros();
-        c.bench_function(&format!("terms_numeric/{label}"), |b| {
+        c.bench_function(&format!("{name}/{label}"), |b| {
             b.iter(|| {
                 i = (i + 1) % states.len();
                 let s = &states[i];
-                let det = numeric.leg_jacobian_determinants(&s.q);
-                numeric.mass_matrix(&s.q, &mut m);
-                numeric.nonlinear_effects(&s.q, &s.v, &mut h);
-                numeric.foot_positions(&s.q, &mut p);
-                numeric.foot_jacobians(&s.q, &mut j);
-                numeric.chi(set, &s.q, &mut chi);
-                numeric.chidot_v(set, &s.q, &s.v, &mut cv);
+                let det = dynamics.leg_jacobian_determinants(&s.q);
+                dynamics.mass_matrix(&s.q, &mut m);
+                dynamics.nonlinear_effects(&s.q, &s.v, &mut h);
+                dynamics.foot_positions(&s.q, &mut p);
+                dynamics.foot_jacobians(&s.q, &mut j);
+                dynamics.chi(set, &s.q, &mut chi);
+                dynamics.chidot_v(set, &s.q, &s.v, &mut cv);
                 (det, m[(0, 0)], cv[0])
             })
         });

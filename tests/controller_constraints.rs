@@ -5,16 +5,27 @@
 mod controller_support;
 
 use controller_support::*;
-use quadbal::controller::{BalanceController, FrictionModel, QpController, QpStatus};
-use quadbal::ContactSet;
+use quadbal::controller::{BalanceController, FrictionModel, QpController, QpStatus, Settings};
+use quadbal::{ContactSet, Dynamics, GeneratedDynamics};
 
 fn check(contacts: ContactSet, friction: FrictionModel, seed: u64) {
-    let mut settings = settings();
-    settings.friction_model = friction;
+    let mut s = settings();
+    s.friction_model = friction;
+    let ctrl = QpController::new(dynamics(), s.clone()).unwrap();
+    run(ctrl, &s, contacts, friction, seed);
+}
+
+/// The controller on any dynamics; every check against the numeric dynamics.
+fn run<D: Dynamics>(
+    mut ctrl: QpController<D>,
+    settings: &Settings,
+    contacts: ContactSet,
+    friction: FrictionModel,
+    seed: u64,
+) {
     let margin = settings.margin(contacts.n_stance());
     let mu = settings.friction_coefficient;
     let d = dynamics();
-    let mut ctrl = QpController::new(dynamics(), settings).unwrap();
     let reference = at_rest();
     let mut rng = rng(seed);
     let mut iters = Vec::new();
@@ -76,4 +87,14 @@ fn four_feet_cone() {
 #[test]
 fn three_feet_cone() {
     check(three_feet(), FrictionModel::Cone, 4);
+}
+
+#[test]
+fn generated_dynamics_against_the_numeric_plant() {
+    // The controller on the generated code; the plant check uses the numeric M and h.
+    for (set, seed) in [(four_feet(), 5), (three_feet(), 6)] {
+        let s = settings();
+        let ctrl = QpController::new(GeneratedDynamics::new(model()).unwrap(), s.clone()).unwrap();
+        run(ctrl, &s, set, FrictionModel::Pyramid, seed);
+    }
 }

@@ -488,6 +488,10 @@ impl QpInstance {
         for r in 0..l.n_nonneg {
             active[r] = z[r] > s[r];
         }
+        let Some(chol) = data.hessian.cholesky() else {
+            return false;
+        };
+        let z_u = -chol.solve(&SVector::<f64, NX>::from_column_slice(&self.buf.q[..NX]));
         let a = &self.buf.a;
         let row_dot = |r: usize, x: &SVector<f64, NX>| -> f64 {
             (0..NX).map(|c| a.val[r + a.m * c] * x[c]).sum()
@@ -503,14 +507,10 @@ impl QpInstance {
                     *flag = count >= 3 || (on(0) && on(1)) || (on(2) && on(3));
                 }
             }
-            // The equality rows: (row of A or a unit row on a force column, right-hand side).
-            const N: usize = 2 * NX;
-            let mut kkt = SMatrix::<f64, N, N>::identity();
-            let mut rhs = SVector::<f64, N>::zeros();
-            kkt.fixed_view_mut::<NX, NX>(0, 0).copy_from(&data.hessian);
-            for j in 0..NX {
-                rhs[j] = -self.buf.q[j];
-            }
+            // The equality rows A_k z = b_k: active rows of A, and unit rows on the force
+            // components of apex feet (b = 0). Unused rows stay zero.
+            let mut ak = SMatrix::<f64, NX, NX>::zeros();
+            let mut bk = SVector::<f64, NX>::zeros();
             let mut k = 0;
             for r in 0..l.n_nonneg {
                 let in_apex_foot = pyramid
@@ -524,12 +524,9 @@ impl QpInstance {
                     return false;
                 }
                 for c in 0..NX {
-                    let v = a.val[r + a.m * c];
-                    kkt[(NX + k, c)] = v;
-                    kkt[(c, NX + k)] = v;
+                    ak[(k, c)] = a.val[r + a.m * c];
                 }
-                kkt[(NX + k, NX + k)] = 0.0;
-                rhs[NX + k] = self.buf.b[r];
+                bk[k] = self.buf.b[r];
                 k += 1;
             }
             let first_apex = k;
@@ -538,51 +535,51 @@ impl QpInstance {
                     if k == NX {
                         return false;
                     }
-                    let c = l.force_col(i, comp);
-                    kkt[(NX + k, c)] = 1.0;
-                    kkt[(c, NX + k)] = 1.0;
-                    kkt[(NX + k, NX + k)] = 0.0;
+                    ak[(k, l.force_col(i, comp))] = 1.0;
                     k += 1;
                 }
             }
-            // Dependent active rows make the KKT matrix singular: factorise the
-            // quasi-definite [P + d I, A^T; A, -d I] and refine against the exact one.
-            let mut reg = kkt;
-            for j in 0..NX {
-                reg[(j, j)] += POLISH_DELTA;
+            // Range-space solve of [P A_k^T; A_k 0] [z; y] = [-q; b_k] (P is positive definite):
+            // S y = A_k z_u - b_k with S = A_k P^-1 A_k^T and z_u = -P^-1 q, then
+            // z = z_u - P^-1 A_k^T y. Dependent rows (an apex foot's, or COP rows meeting
+            // force rows) make S singular: it is factorised as S + d I and y refined against S.
+            let w = chol.solve(&ak.transpose());
+            let mut schur = ak * w;
+            for i in k..NX {
+                schur[(i, i)] = 1.0;
             }
+            let mut reg = schur;
             for i in 0..k {
-                reg[(NX + i, NX + i)] = -POLISH_DELTA;
+                reg[(i, i)] += POLISH_DELTA;
             }
-            let lu = reg.lu();
-            let Some(mut sol) = lu.solve(&rhs) else {
+            let Some(reg_chol) = reg.cholesky() else {
                 return false;
             };
+            let rhs = ak * z_u - bk;
+            let mut y = reg_chol.solve(&rhs);
             for _ in 0..POLISH_REFINEMENTS {
-                let r = rhs - kkt * sol;
-                match lu.solve(&r) {
-                    Some(d) => sol += d,
-                    None => return false,
-                }
+                let r = rhs - schur * y;
+                y += reg_chol.solve(&r);
             }
-            if !sol.iter().all(|v| v.is_finite()) {
+            let zp: SVector<f64, NX> = z_u - w * y;
+            if !(zp.iter().all(|v| v.is_finite()) && y.iter().all(|v| v.is_finite())) {
                 return false;
             }
+            let sol = y;
             // In [P A^T; A 0] [z; y] = [-q; b], y are the multipliers of Clarabel's convention
             // (P z + q + A^T y = 0): an inequality's must be >= 0, an apex foot's must be a
             // nonnegative combination of its four pyramid rows.
             for i in 0..first_apex {
-                if sol[NX + i] < -tol {
+                if sol[i] < -tol {
                     return false;
                 }
             }
             for f in 0..(k - first_apex) / 3 {
-                let y = NX + first_apex + 3 * f;
+                let y = first_apex + 3 * f;
                 if sol[y].abs() + sol[y + 1].abs() > -sol[y + 2] / self.buf.mu + tol {
                     return false;
                 }
             }
-            let zp: SVector<f64, NX> = sol.fixed_rows::<NX>(0).into_owned();
             let mut violated = false;
             for (r, act) in active.iter_mut().enumerate().take(l.n_nonneg) {
                 if row_dot(r, &zp) > self.buf.b[r] + tol {
