@@ -492,6 +492,7 @@ impl QpInstance {
             return false;
         };
         let z_u = -chol.solve(&SVector::<f64, NX>::from_column_slice(&self.buf.q[..NX]));
+        let l_factor = chol.l();
         let a = &self.buf.a;
         let row_dot = |r: usize, x: &SVector<f64, NX>| -> f64 {
             (0..NX).map(|c| a.val[r + a.m * c] * x[c]).sum()
@@ -543,8 +544,11 @@ impl QpInstance {
             // S y = A_k z_u - b_k with S = A_k P^-1 A_k^T and z_u = -P^-1 q, then
             // z = z_u - P^-1 A_k^T y. Dependent rows (an apex foot's, or COP rows meeting
             // force rows) make S singular: it is factorised as S + d I and y refined against S.
-            let w = chol.solve(&ak.transpose());
-            let mut schur = ak * w;
+            // With P = L L^T: V = L^-1 A_k^T, S = V^T V, P^-1 A_k^T y = L^-T (V y).
+            let Some(v) = l_factor.solve_lower_triangular(&ak.transpose()) else {
+                return false;
+            };
+            let mut schur = v.tr_mul(&v);
             for i in k..NX {
                 schur[(i, i)] = 1.0;
             }
@@ -561,7 +565,10 @@ impl QpInstance {
                 let r = rhs - schur * y;
                 y += reg_chol.solve(&r);
             }
-            let zp: SVector<f64, NX> = z_u - w * y;
+            let Some(back) = l_factor.tr_solve_lower_triangular(&(v * y)) else {
+                return false;
+            };
+            let zp: SVector<f64, NX> = z_u - back;
             if !(zp.iter().all(|v| v.is_finite()) && y.iter().all(|v| v.is_finite())) {
                 return false;
             }
