@@ -7,6 +7,8 @@ pub mod dynamics;
 pub mod generated_dynamics;
 pub mod model;
 pub mod numeric;
+pub mod report;
+pub mod scenario;
 pub mod sim;
 
 pub use dynamics::Dynamics;

@@ -2,6 +2,7 @@
 
 pub mod args;
 pub mod dynamics;
+pub mod simulate;
 
 /// Rows of a column-major matrix, for JSON output (matrices are printed as arrays of rows).
 pub fn rows<const R: usize, const C: usize>(m: &nalgebra::SMatrix<f64, R, C>) -> Vec<Vec<f64>> {

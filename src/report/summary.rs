@@ -1,0 +1,282 @@
+//! `summary.json`: the figures of merit of a run.
+//!
+//! - the body pose error is measured against the gait's desired pose at each tick (walking: the
+//!   planned path): position error |p - p_d| (m), angle error |(yaw, pitch, roll) - desired|
+//!   (rad, Euclidean norm of the wrapped Euler-angle errors);
+//! - `settle_time_s`: time from the end of the push (from 0 without one) after which both
+//!   errors stay within the tolerances to the end of the run; `null` if they are outside at the
+//!   end;
+//! - the contact figures are over the feet the gait has on the ground at each tick, from the
+//!   plant's forces (rigid plant: the forces the pinned feet need; compliant: the ground's);
+//! - `recovered`: the run finished, the body settled within `window` of the push's end, no
+//!   stance foot lifted off (or would have: F_z < 0), none slipped more than `max_slip`
+//!   (compliant) and none needed more friction than mu (rigid: |F_t| > mu F_z would slip).
+
+use serde::Serialize;
+
+use super::record::{RunInfo, Sample};
+use crate::controller::pd::wrap_angle;
+use crate::controller::QpStatus;
+use crate::Leg;
+
+/// Median, 99th percentile and maximum (microseconds).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
+pub struct Percentiles {
+    pub median: f64,
+    pub p99: f64,
+    pub max: f64,
+}
+
+impl Percentiles {
+    /// Of `values` (sorted in place).
+    pub fn of(values: &mut [f64]) -> Self {
+        if values.is_empty() {
+            return Percentiles::default();
+        }
+        values.sort_by(f64::total_cmp);
+        let at = |p: f64| values[((values.len() - 1) as f64 * p).round() as usize];
+        Percentiles {
+            median: at(0.5),
+            p99: at(0.99),
+            max: values[values.len() - 1],
+        }
+    }
+}
+
+/// How many ticks ended with each controller status.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
+pub struct StatusCounts {
+    pub solved: usize,
+    pub almost_solved: usize,
+    pub solved_relaxed: usize,
+    pub max_iterations: usize,
+    pub inaccurate: usize,
+    pub unconstrained: usize,
+}
+
+/// The contents of `summary.json`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Summary {
+    pub scenario: String,
+    pub plant: String,
+    pub controller: String,
+    /// Simulated time (s) and ticks done.
+    pub duration_s: f64,
+    pub ticks: usize,
+    /// Push window (s), if any.
+    pub push_start_s: Option<f64>,
+    pub push_end_s: Option<f64>,
+    pub recovered: bool,
+    /// Why `recovered` is false (empty when it is true).
+    pub not_recovered_because: Vec<String>,
+    pub settle_time_s: Option<f64>,
+    pub max_position_error_m: f64,
+    pub max_angle_error_rad: f64,
+    /// Errors at the end of the run.
+    pub final_position_error_m: f64,
+    pub final_angle_error_rad: f64,
+    /// |F_t| / F_z over the stance feet and time (`null`: a pull with a tangential force).
+    pub max_friction_ratio: f64,
+    /// The slip limit mu, and the controller's bound (mu / sqrt 2 with the pyramid).
+    pub friction_coefficient: f64,
+    pub controller_friction_bound: f64,
+    pub min_normal_force_n: f64,
+    pub min_cop_margin_m: f64,
+    pub max_foot_slip_m: f64,
+    pub lift_off: bool,
+    /// Ticks in which the plant reported a (would-be) slip / lift-off of a stance foot.
+    pub slip_ticks: usize,
+    pub lift_off_ticks: usize,
+    pub qp_solve_us: Percentiles,
+    pub controller_tick_us: Percentiles,
+    pub qp_status: StatusCounts,
+    /// Simulated seconds per wall-clock second of the loop.
+    pub realtime_factor: f64,
+    pub wall_time_s: f64,
+    pub failure: Option<String>,
+    /// The plot files written (names in the output directory).
+    pub plots: Vec<String>,
+}
+
+/// Position and angle errors of the body at `s` against its desired pose.
+pub fn pose_errors(s: &Sample) -> (f64, f64) {
+    let dp = (0..3)
+        .map(|i| (s.q[i] - s.q_des[i]).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    let da = (3..6)
+        .map(|i| wrap_angle(s.q[i] - s.q_des[i]).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    (dp, da)
+}
+
+impl Summary {
+    /// The summary of a run.
+    pub fn new(info: &RunInfo, samples: &[Sample]) -> Self {
+        let push_end = info.push.map(|(_, e)| e).unwrap_or(0.0);
+        let mut max_p: f64 = 0.0;
+        let mut max_a: f64 = 0.0;
+        let mut last_bad: Option<f64> = None;
+        let mut max_ratio: f64 = 0.0;
+        let mut min_fz = f64::INFINITY;
+        let mut min_margin = f64::INFINITY;
+        let mut max_slip: f64 = 0.0;
+        let (mut slip_ticks, mut lift_ticks) = (0, 0);
+        let mut status = StatusCounts::default();
+        let dt = info.control_period;
+        for s in samples {
+            let (dp, da) = pose_errors(s);
+            max_p = max_p.max(dp);
+            max_a = max_a.max(da);
+            if dp > info.position_tolerance || da > info.angle_tolerance {
+                last_bad = Some(s.t);
+            }
+            let mut slipped = false;
+            let mut lifted = false;
+            for leg in s.contacts.stance_legs() {
+                let j = leg.index();
+                let r = s.friction_ratio[j];
+                if r.is_nan() || r > max_ratio {
+                    max_ratio = if r.is_nan() { f64::INFINITY } else { r };
+                }
+                min_fz = min_fz.min(s.force[(2, j)]);
+                max_slip = max_slip.max(s.slip[j]);
+                slipped |= s.slipping[j];
+                lifted |= s.lift_off[j];
+            }
+            slip_ticks += slipped as usize;
+            lift_ticks += lifted as usize;
+            if s.cop_margin.is_finite() {
+                min_margin = min_margin.min(s.cop_margin);
+            }
+            match s.status {
+                QpStatus::Solved => status.solved += 1,
+                QpStatus::AlmostSolved => status.almost_solved += 1,
+                QpStatus::SolvedRelaxed(_) => status.solved_relaxed += 1,
+                QpStatus::MaxIterations => status.max_iterations += 1,
+                QpStatus::Inaccurate => status.inaccurate += 1,
+                QpStatus::Unconstrained => status.unconstrained += 1,
+            }
+        }
+        let finished = info.failure.is_none();
+        let end = samples.last().map(|s| s.t).unwrap_or(0.0);
+        let settle_time = match last_bad {
+            _ if !finished => None,
+            None => Some(0.0),
+            Some(t) if finished && t + dt <= end => Some((t + dt - push_end).max(0.0)),
+            Some(_) => None,
+        };
+        let (fp, fa) = samples.last().map(pose_errors).unwrap_or((0.0, 0.0));
+        let rigid = info.plant == "rigid";
+        let lift_off = lift_ticks > 0 || min_fz < 0.0;
+        let mut why = Vec::new();
+        if let Some(f) = &info.failure {
+            why.push(format!("the run stopped: {f}"));
+        }
+        match settle_time {
+            Some(t) if t <= info.window => {}
+            Some(t) => why.push(format!(
+                "the body settled {t:.3} s after the push, later than {} s",
+                info.window
+            )),
+            None => why.push(format!(
+                "the body is not back within {} m and {} rad at the end",
+                info.position_tolerance, info.angle_tolerance
+            )),
+        }
+        if lift_off {
+            why.push("a stance foot lifted off (or would have)".to_owned());
+        }
+        if rigid && max_ratio > info.mu * (1.0 + 1e-6) {
+            why.push(format!(
+                "a stance foot needed a friction ratio of {max_ratio:.3} > mu = {}",
+                info.mu
+            ));
+        }
+        if !rigid && max_slip > info.max_slip {
+            why.push(format!(
+                "a stance foot slipped {:.2} mm > {:.2} mm",
+                max_slip * 1e3,
+                info.max_slip * 1e3
+            ));
+        }
+        let mut solve: Vec<f64> = samples.iter().map(|s| s.solve_us).collect();
+        let mut tick: Vec<f64> = samples.iter().map(|s| s.tick_us).collect();
+        let simulated = samples.len() as f64 * dt;
+        Summary {
+            scenario: info.scenario.clone(),
+            plant: info.plant.to_owned(),
+            controller: info.controller.to_owned(),
+            duration_s: simulated,
+            ticks: samples.len(),
+            push_start_s: info.push.map(|p| p.0),
+            push_end_s: info.push.map(|p| p.1),
+            recovered: why.is_empty(),
+            not_recovered_because: why,
+            settle_time_s: settle_time,
+            max_position_error_m: max_p,
+            max_angle_error_rad: max_a,
+            final_position_error_m: fp,
+            final_angle_error_rad: fa,
+            max_friction_ratio: max_ratio,
+            friction_coefficient: info.mu,
+            controller_friction_bound: info.mu_controller,
+            min_normal_force_n: if min_fz.is_finite() { min_fz } else { 0.0 },
+            min_cop_margin_m: if min_margin.is_finite() {
+                min_margin
+            } else {
+                0.0
+            },
+            max_foot_slip_m: max_slip,
+            lift_off,
+            slip_ticks,
+            lift_off_ticks: lift_ticks,
+            qp_solve_us: Percentiles::of(&mut solve),
+            controller_tick_us: Percentiles::of(&mut tick),
+            qp_status: status,
+            realtime_factor: if info.wall_time > 0.0 {
+                simulated / info.wall_time
+            } else {
+                0.0
+            },
+            wall_time_s: info.wall_time,
+            failure: info.failure.clone(),
+            plots: Vec::new(),
+        }
+    }
+
+    /// Pretty JSON.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("a summary serializes")
+    }
+
+    /// A one-line verdict for the terminal.
+    pub fn verdict(&self) -> String {
+        format!(
+            "{} on {} with {}: {} (settle {}, max error {:.1} mm / {:.4} rad, friction ratio {:.3} (mu {}), min Fz {:.1} N, min COP margin {:.1} mm, slip {:.2} mm, lift-off {}, QP median {:.0} us, {:.0}x real time)",
+            self.scenario,
+            self.plant,
+            self.controller,
+            if self.recovered { "recovered" } else { "NOT recovered" },
+            self.settle_time_s
+                .map(|t| format!("{t:.3} s"))
+                .unwrap_or_else(|| "never".to_owned()),
+            self.max_position_error_m * 1e3,
+            self.max_angle_error_rad,
+            self.max_friction_ratio,
+            self.friction_coefficient,
+            self.min_normal_force_n,
+            self.min_cop_margin_m * 1e3,
+            self.max_foot_slip_m * 1e3,
+            self.lift_off,
+            self.qp_solve_us.median,
+            self.realtime_factor,
+        )
+    }
+}
+
+/// The legs, for column names.
+pub fn leg_names() -> [&'static str; 4] {
+    Leg::ALL.map(|l| l.name())
+}

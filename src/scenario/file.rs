@@ -1,0 +1,739 @@
+//! The scenario file: its TOML format, a strict parser and the validation of every value.
+//!
+//! ```toml
+//! name = "standing-push"              # optional, default: the file's stem
+//! description = "..."                 # optional
+//! duration = 3.0                      # simulated time (s)
+//! control_rate = 1000.0               # controller ticks per second (Hz)
+//! controller = "qp"                   # qp | pseudo-inverse
+//! plant = "rigid"                     # rigid | compliant
+//!
+//! [physics]                           # optional
+//! rigid_substep = 0.001               # integration step of the rigid plant (s)
+//! compliant_substep = 0.0001          # integration step of the compliant plant (s)
+//!
+//! [push]                              # optional: no push without it
+//! force = [200.0, 0.0, 0.0]           # N, world frame
+//! point = [0.0, 0.0, 0.0]             # application point in the body frame (m)
+//! start = 0.5                         # s
+//! duration = 0.1                      # s
+//!
+//! [gait]
+//! kind = "stand"                      # stand | crawl (see `GaitSpec`)
+//! ```
+//!
+//! Optional tables `[recovery]` (the criteria of `recovered`), `[controller_settings]` (gains,
+//! margins) and `[ground]` (the compliant ground) override the documented defaults. Unknown
+//! keys, values of the wrong type, and values out of range are errors naming the field.
+
+use std::path::{Path, PathBuf};
+
+use nalgebra::{Vector2, Vector3};
+use serde::Deserialize;
+
+use crate::controller::{FrictionModel, Settings};
+use crate::sim::{GroundParams, Push, COMPLIANT_SUBSTEP, RIGID_SUBSTEP};
+use crate::Leg;
+
+/// Why a scenario could not be read.
+#[derive(Debug, thiserror::Error)]
+pub enum ScenarioError {
+    /// The file could not be read.
+    #[error("{path}: cannot read scenario file: {source}")]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    /// A name that is neither a file nor a shipped scenario.
+    #[error("no scenario `{name}`: not a file, not scenarios/{name}.toml, and not one of the shipped scenarios ({known})")]
+    UnknownName { name: String, known: String },
+    /// Not TOML, a missing or unknown key, or a value of the wrong type.
+    #[error("{path}: field `{field}`: {message}")]
+    Syntax {
+        path: PathBuf,
+        field: String,
+        message: String,
+    },
+    /// Well-formed TOML whose values do not make a scenario.
+    #[error("{path}: field `{field}`: {message}")]
+    Invalid {
+        path: PathBuf,
+        field: String,
+        message: String,
+    },
+}
+
+impl ScenarioError {
+    /// The dotted path of the offending field (empty when there is none).
+    pub fn field(&self) -> &str {
+        match self {
+            ScenarioError::Io { .. } | ScenarioError::UnknownName { .. } => "",
+            ScenarioError::Syntax { field, .. } | ScenarioError::Invalid { field, .. } => field,
+        }
+    }
+}
+
+/// Which balance controller runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ControllerKind {
+    /// The QP controller of SPEC section 4.
+    Qp,
+    /// The paper's pseudo-inverse baseline, eq. (20-21).
+    PseudoInverse,
+}
+
+impl ControllerKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            ControllerKind::Qp => "qp",
+            ControllerKind::PseudoInverse => "pseudo-inverse",
+        }
+    }
+}
+
+impl std::str::FromStr for ControllerKind {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "qp" => Ok(ControllerKind::Qp),
+            "pseudo-inverse" => Ok(ControllerKind::PseudoInverse),
+            _ => Err(format!(
+                "unknown controller `{s}` (expected qp or pseudo-inverse)"
+            )),
+        }
+    }
+}
+
+/// Which plant is simulated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PlantKind {
+    /// Stance feet pinned (the paper's).
+    Rigid,
+    /// Full dynamics on a compliant ground where feet slip and lift off.
+    Compliant,
+}
+
+impl PlantKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            PlantKind::Rigid => "rigid",
+            PlantKind::Compliant => "compliant",
+        }
+    }
+}
+
+impl std::str::FromStr for PlantKind {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "rigid" => Ok(PlantKind::Rigid),
+            "compliant" => Ok(PlantKind::Compliant),
+            _ => Err(format!("unknown plant `{s}` (expected rigid or compliant)")),
+        }
+    }
+}
+
+/// The integration steps of the plants.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Physics {
+    /// Substep of the rigid plant (s). Default 1 ms, one per control tick.
+    pub rigid_substep: f64,
+    /// Substep of the compliant plant (s). Default 0.1 ms.
+    pub compliant_substep: f64,
+}
+
+impl Default for Physics {
+    fn default() -> Self {
+        Physics {
+            rigid_substep: RIGID_SUBSTEP,
+            compliant_substep: COMPLIANT_SUBSTEP,
+        }
+    }
+}
+
+/// A crawl: the legs of `sequence` swing one after the other. Before each swing the body
+/// moves (a quintic in time, at rest at both ends) to the point nearest to it that lies at least
+/// `body_margin` inside the triangle of the three other feet; the foot then swings by `step`
+/// along a quintic (zero velocity and acceleration at lift-off and touch-down) at most
+/// `step_height` above the straight line between its lift-off and touch-down points. After the
+/// last touch-down the body moves back over the centroid of the four feet.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CrawlSpec {
+    /// The swinging legs, in order.
+    pub sequence: Vec<Leg>,
+    /// When the first body shift begins (s).
+    pub start: f64,
+    /// Duration of each body shift (s).
+    pub shift_duration: f64,
+    /// Duration of each swing (s).
+    pub swing_duration: f64,
+    /// Horizontal displacement of each swinging foot (m, world x and y).
+    pub step: Vector2<f64>,
+    /// Apex height of the swing above the straight line (m).
+    pub step_height: f64,
+    /// Distance (m) of the body position inside the support triangle during a swing.
+    pub body_margin: f64,
+    /// Vertical offset of the touch-down target (m, negative: below the lift-off height).
+    pub touchdown_offset: f64,
+    /// Duration of the final shift back over the four feet (s); 0: no final shift.
+    pub final_shift_duration: f64,
+}
+
+impl CrawlSpec {
+    /// When the last phase (the final shift) ends.
+    pub fn end(&self) -> f64 {
+        self.start
+            + self.sequence.len() as f64 * (self.shift_duration + self.swing_duration)
+            + self.final_shift_duration
+    }
+}
+
+/// The gait: what the feet and the body are asked to do.
+#[derive(Debug, Clone, PartialEq)]
+pub enum GaitSpec {
+    /// All four feet down, the body held in its initial pose.
+    Stand,
+    /// A statically stable crawl.
+    Crawl(CrawlSpec),
+}
+
+/// What `recovered` means.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RecoveryCriteria {
+    /// Time after the push ends within which the body must be back (s). Default 2.
+    pub window: f64,
+    /// Largest body position error once back (m). Default 5 mm.
+    pub position_tolerance: f64,
+    /// Largest body angle error once back (rad). Default 0.01.
+    pub angle_tolerance: f64,
+    /// Largest slip of a stance foot (m, compliant plant). Default 1 mm.
+    pub max_slip: f64,
+}
+
+impl Default for RecoveryCriteria {
+    fn default() -> Self {
+        RecoveryCriteria {
+            window: 2.0,
+            position_tolerance: 0.005,
+            angle_tolerance: 0.01,
+            max_slip: 0.001,
+        }
+    }
+}
+
+/// Overrides of the controller's settings (the rest keep [`Settings::for_model`]).
+#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SettingsOverrides {
+    pub kp_body: Option<[f64; 6]>,
+    pub kv_body: Option<[f64; 6]>,
+    pub kp_swing: Option<f64>,
+    pub kv_swing: Option<f64>,
+    pub kp_foot: Option<f64>,
+    pub kv_foot: Option<f64>,
+    pub margin_four_feet: Option<f64>,
+    pub margin_three_feet: Option<f64>,
+    pub min_normal_force: Option<f64>,
+    pub friction_model: Option<FrictionModel>,
+}
+
+impl SettingsOverrides {
+    /// `base` with the overrides applied.
+    pub fn apply(&self, mut base: Settings) -> Settings {
+        macro_rules! set {
+            ($($f:ident),*) => { $( if let Some(x) = self.$f { base.$f = x; } )* };
+        }
+        set!(
+            kp_body,
+            kv_body,
+            kp_swing,
+            kv_swing,
+            kp_foot,
+            kv_foot,
+            margin_four_feet,
+            margin_three_feet,
+            min_normal_force,
+            friction_model
+        );
+        base
+    }
+}
+
+/// Overrides of the compliant ground (the rest keep [`GroundParams::for_model`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GroundOverrides {
+    pub normal_stiffness: Option<f64>,
+    pub normal_damping: Option<f64>,
+    pub tangential_stiffness: Option<f64>,
+    pub tangential_damping: Option<f64>,
+    pub friction_coefficient: Option<f64>,
+}
+
+impl GroundOverrides {
+    /// `base` with the overrides applied.
+    pub fn apply(&self, mut base: GroundParams) -> GroundParams {
+        macro_rules! set {
+            ($($f:ident),*) => { $( if let Some(x) = self.$f { base.$f = x; } )* };
+        }
+        set!(
+            normal_stiffness,
+            normal_damping,
+            tangential_stiffness,
+            tangential_damping,
+            friction_coefficient
+        );
+        base
+    }
+}
+
+/// A validated scenario.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scenario {
+    pub name: String,
+    pub description: String,
+    /// Where it was read from (a path, or `<builtin>/NAME.toml`).
+    pub source: PathBuf,
+    /// Simulated time (s).
+    pub duration: f64,
+    /// Controller rate (Hz).
+    pub control_rate: f64,
+    pub controller: ControllerKind,
+    pub plant: PlantKind,
+    pub physics: Physics,
+    pub push: Option<Push>,
+    pub gait: GaitSpec,
+    pub recovery: RecoveryCriteria,
+    pub controller_settings: SettingsOverrides,
+    pub ground: GroundOverrides,
+}
+
+impl Scenario {
+    /// The control period (s).
+    pub fn control_period(&self) -> f64 {
+        1.0 / self.control_rate
+    }
+
+    /// Number of control ticks: the duration in whole control periods.
+    pub fn ticks(&self) -> usize {
+        (self.duration * self.control_rate - 1e-9).ceil().max(0.0) as usize
+    }
+
+    /// The push, or no push.
+    pub fn push_or_none(&self) -> Push {
+        self.push.unwrap_or(Push::NONE)
+    }
+
+    /// The substep of the plant of this scenario.
+    pub fn substep(&self) -> f64 {
+        match self.plant {
+            PlantKind::Rigid => self.physics.rigid_substep,
+            PlantKind::Compliant => self.physics.compliant_substep,
+        }
+    }
+
+    /// Reads and validates a scenario file.
+    pub fn from_file(path: impl AsRef<Path>) -> Result<Self, ScenarioError> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
+            path: path.to_owned(),
+            source,
+        })?;
+        Self::from_toml_str(&text, path)
+    }
+
+    /// Parses and validates scenario text; `path` names it in errors (and its stem is the
+    /// default name).
+    pub fn from_toml_str(text: &str, path: impl AsRef<Path>) -> Result<Self, ScenarioError> {
+        parse(text, path.as_ref())
+    }
+
+    /// Resolves `name_or_path`: an existing file (or anything with a path separator or a
+    /// `.toml` extension) is read as is; a bare name is `scenarios/<name>.toml` in the working
+    /// directory if that exists, else the shipped scenario of that name.
+    pub fn resolve(name_or_path: &str) -> Result<Self, ScenarioError> {
+        let as_path = Path::new(name_or_path);
+        let looks_like_path = name_or_path.contains(std::path::MAIN_SEPARATOR)
+            || name_or_path.contains('/')
+            || as_path.extension().is_some_and(|e| e == "toml");
+        if looks_like_path || as_path.is_file() {
+            return Self::from_file(as_path);
+        }
+        let local = Path::new("scenarios").join(format!("{name_or_path}.toml"));
+        if local.is_file() {
+            return Self::from_file(&local);
+        }
+        match BUILTIN.iter().find(|(n, _)| *n == name_or_path) {
+            Some((n, text)) => Self::from_toml_str(text, format!("<builtin>/{n}.toml")),
+            None => Err(ScenarioError::UnknownName {
+                name: name_or_path.to_owned(),
+                known: BUILTIN
+                    .iter()
+                    .map(|(n, _)| *n)
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            }),
+        }
+    }
+}
+
+/// The shipped scenarios, compiled in (the files in `scenarios/`).
+pub const BUILTIN: [(&str, &str); 3] = [
+    (
+        "standing-push",
+        include_str!("../../scenarios/standing-push.toml"),
+    ),
+    (
+        "oblique-push",
+        include_str!("../../scenarios/oblique-push.toml"),
+    ),
+    (
+        "walking-push",
+        include_str!("../../scenarios/walking-push.toml"),
+    ),
+];
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawScenario {
+    name: Option<String>,
+    description: Option<String>,
+    duration: f64,
+    control_rate: f64,
+    controller: ControllerKind,
+    plant: PlantKind,
+    physics: Option<RawPhysics>,
+    push: Option<RawPush>,
+    gait: RawGait,
+    recovery: Option<RawRecovery>,
+    controller_settings: Option<SettingsOverrides>,
+    ground: Option<GroundOverrides>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawPhysics {
+    rigid_substep: Option<f64>,
+    compliant_substep: Option<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawPush {
+    force: [f64; 3],
+    point: Option<[f64; 3]>,
+    start: f64,
+    duration: f64,
+}
+
+#[derive(Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+enum RawGait {
+    Stand {},
+    Crawl(RawCrawl),
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawCrawl {
+    sequence: Vec<String>,
+    start: f64,
+    shift_duration: f64,
+    swing_duration: f64,
+    step: [f64; 2],
+    step_height: f64,
+    body_margin: f64,
+    touchdown_offset: Option<f64>,
+    final_shift_duration: Option<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawRecovery {
+    window: Option<f64>,
+    position_tolerance: Option<f64>,
+    angle_tolerance: Option<f64>,
+    max_slip: Option<f64>,
+}
+
+fn parse(text: &str, path: &Path) -> Result<Scenario, ScenarioError> {
+    let de = toml::Deserializer::new(text);
+    let raw: RawScenario = serde_path_to_error::deserialize(de).map_err(|e| {
+        let field = e.path().to_string();
+        // toml's message starts with a location banner; keep its last line, the reason.
+        let inner = e.into_inner();
+        let reason = inner
+            .message()
+            .lines()
+            .last()
+            .unwrap_or("invalid TOML")
+            .to_owned();
+        let at = inner
+            .span()
+            .map(|s| {
+                let line = text[..s.start.min(text.len())].matches('\n').count() + 1;
+                format!(" (line {line})")
+            })
+            .unwrap_or_default();
+        ScenarioError::Syntax {
+            path: path.to_owned(),
+            field: if field == "." { String::new() } else { field },
+            message: format!("{reason}{at}"),
+        }
+    })?;
+    Validator { path }.scenario(raw)
+}
+
+struct Validator<'a> {
+    path: &'a Path,
+}
+
+impl Validator<'_> {
+    fn fail(&self, field: impl Into<String>, message: impl Into<String>) -> ScenarioError {
+        ScenarioError::Invalid {
+            path: self.path.to_owned(),
+            field: field.into(),
+            message: message.into(),
+        }
+    }
+
+    fn finite(&self, field: &str, values: &[f64]) -> Result<(), ScenarioError> {
+        match values.iter().find(|x| !x.is_finite()) {
+            Some(x) => Err(self.fail(field, format!("{x} is not a finite number"))),
+            None => Ok(()),
+        }
+    }
+
+    fn positive(&self, field: &str, x: f64) -> Result<f64, ScenarioError> {
+        self.finite(field, &[x])?;
+        if x > 0.0 {
+            Ok(x)
+        } else {
+            Err(self.fail(field, format!("must be positive, got {x}")))
+        }
+    }
+
+    fn nonnegative(&self, field: &str, x: f64) -> Result<f64, ScenarioError> {
+        self.finite(field, &[x])?;
+        if x >= 0.0 {
+            Ok(x)
+        } else {
+            Err(self.fail(field, format!("must not be negative, got {x}")))
+        }
+    }
+
+    fn scenario(&self, raw: RawScenario) -> Result<Scenario, ScenarioError> {
+        let name = match raw.name {
+            Some(n) if n.trim().is_empty() => return Err(self.fail("name", "must not be empty")),
+            Some(n) => n,
+            None => self
+                .path
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| "scenario".to_owned()),
+        };
+        let duration = self.positive("duration", raw.duration)?;
+        let control_rate = self.positive("control_rate", raw.control_rate)?;
+        let period = 1.0 / control_rate;
+        if duration < period {
+            return Err(self.fail(
+                "duration",
+                format!("{duration} s is shorter than one control period ({period} s)"),
+            ));
+        }
+        let mut physics = Physics::default();
+        if let Some(p) = raw.physics {
+            for (field, value, slot) in [
+                (
+                    "physics.rigid_substep",
+                    p.rigid_substep,
+                    &mut physics.rigid_substep,
+                ),
+                (
+                    "physics.compliant_substep",
+                    p.compliant_substep,
+                    &mut physics.compliant_substep,
+                ),
+            ] {
+                if let Some(h) = value {
+                    self.positive(field, h)?;
+                    if h > period * (1.0 + 1e-9) {
+                        return Err(self.fail(
+                            field,
+                            format!("{h} s is longer than the control period ({period} s)"),
+                        ));
+                    }
+                    *slot = h;
+                }
+            }
+        }
+        let push = raw.push.map(|p| self.push(p, duration)).transpose()?;
+        let gait = self.gait(raw.gait, duration)?;
+        let recovery = self.recovery(raw.recovery)?;
+        let controller_settings = raw.controller_settings.unwrap_or_default();
+        let mut probe = controller_settings.apply(Settings::default());
+        probe.friction_coefficient = 0.25;
+        probe.validate().map_err(|e| match e {
+            crate::controller::ControlError::InvalidSettings { field, reason } => self.fail(
+                format!(
+                    "controller_settings.{}",
+                    field.split('[').next().unwrap_or(field)
+                ),
+                format!("`{field}` {reason}"),
+            ),
+            other => self.fail("controller_settings", other.to_string()),
+        })?;
+        let ground = raw.ground.unwrap_or_default();
+        for (field, value) in [
+            ("ground.normal_stiffness", ground.normal_stiffness),
+            ("ground.tangential_stiffness", ground.tangential_stiffness),
+            ("ground.friction_coefficient", ground.friction_coefficient),
+        ] {
+            if let Some(x) = value {
+                self.positive(field, x)?;
+            }
+        }
+        for (field, value) in [
+            ("ground.normal_damping", ground.normal_damping),
+            ("ground.tangential_damping", ground.tangential_damping),
+        ] {
+            if let Some(x) = value {
+                self.nonnegative(field, x)?;
+            }
+        }
+        Ok(Scenario {
+            name,
+            description: raw.description.unwrap_or_default(),
+            source: self.path.to_owned(),
+            duration,
+            control_rate,
+            controller: raw.controller,
+            plant: raw.plant,
+            physics,
+            push,
+            gait,
+            recovery,
+            controller_settings,
+            ground,
+        })
+    }
+
+    fn push(&self, p: RawPush, duration: f64) -> Result<Push, ScenarioError> {
+        self.finite("push.force", &p.force)?;
+        let point = p.point.unwrap_or([0.0; 3]);
+        self.finite("push.point", &point)?;
+        let start = self.nonnegative("push.start", p.start)?;
+        let length = self.nonnegative("push.duration", p.duration)?;
+        if start >= duration {
+            return Err(self.fail(
+                "push.start",
+                format!("the push starts at {start} s, not within the simulated {duration} s"),
+            ));
+        }
+        if start + length > duration * (1.0 + 1e-12) {
+            return Err(self.fail(
+                "push.duration",
+                format!(
+                    "the push ends at {} s, after the simulated {duration} s",
+                    start + length
+                ),
+            ));
+        }
+        Ok(Push {
+            force: Vector3::from(p.force),
+            point: Vector3::from(point),
+            start,
+            duration: length,
+        })
+    }
+
+    fn gait(&self, g: RawGait, duration: f64) -> Result<GaitSpec, ScenarioError> {
+        let c = match g {
+            RawGait::Stand {} => return Ok(GaitSpec::Stand),
+            RawGait::Crawl(c) => c,
+        };
+        if c.sequence.is_empty() {
+            return Err(self.fail("gait.sequence", "must name at least one leg"));
+        }
+        let mut sequence = Vec::with_capacity(c.sequence.len());
+        for (i, name) in c.sequence.iter().enumerate() {
+            let leg: Leg = name.parse().map_err(|e: crate::UnknownLeg| {
+                self.fail(format!("gait.sequence[{i}]"), e.to_string())
+            })?;
+            sequence.push(leg);
+        }
+        self.finite("gait.step", &c.step)?;
+        let spec = CrawlSpec {
+            sequence,
+            start: self.nonnegative("gait.start", c.start)?,
+            shift_duration: self.positive("gait.shift_duration", c.shift_duration)?,
+            swing_duration: self.positive("gait.swing_duration", c.swing_duration)?,
+            step: Vector2::from(c.step),
+            step_height: self.nonnegative("gait.step_height", c.step_height)?,
+            body_margin: self.nonnegative("gait.body_margin", c.body_margin)?,
+            touchdown_offset: {
+                let x = c.touchdown_offset.unwrap_or(0.0);
+                self.finite("gait.touchdown_offset", &[x])?;
+                if x > 0.0 {
+                    return Err(self.fail(
+                        "gait.touchdown_offset",
+                        format!("must not be positive (a target above the ground), got {x}"),
+                    ));
+                }
+                x
+            },
+            final_shift_duration: self.nonnegative(
+                "gait.final_shift_duration",
+                c.final_shift_duration.unwrap_or(c.shift_duration),
+            )?,
+        };
+        if spec.step.norm() > 0.3 {
+            return Err(self.fail(
+                "gait.step",
+                format!(
+                    "a step of {:.3} m is beyond the legs' reach",
+                    spec.step.norm()
+                ),
+            ));
+        }
+        if spec.step_height > 0.2 {
+            return Err(self.fail(
+                "gait.step_height",
+                format!("{} m is beyond the legs' reach", spec.step_height),
+            ));
+        }
+        if spec.end() > duration * (1.0 + 1e-12) {
+            return Err(self.fail(
+                "gait",
+                format!(
+                    "the crawl ends at {} s, after the simulated {duration} s",
+                    spec.end()
+                ),
+            ));
+        }
+        Ok(GaitSpec::Crawl(spec))
+    }
+
+    fn recovery(&self, r: Option<RawRecovery>) -> Result<RecoveryCriteria, ScenarioError> {
+        let mut out = RecoveryCriteria::default();
+        let Some(r) = r else {
+            return Ok(out);
+        };
+        if let Some(x) = r.window {
+            out.window = self.positive("recovery.window", x)?;
+        }
+        if let Some(x) = r.position_tolerance {
+            out.position_tolerance = self.positive("recovery.position_tolerance", x)?;
+        }
+        if let Some(x) = r.angle_tolerance {
+            out.angle_tolerance = self.positive("recovery.angle_tolerance", x)?;
+        }
+        if let Some(x) = r.max_slip {
+            out.max_slip = self.nonnegative("recovery.max_slip", x)?;
+        }
+        Ok(out)
+    }
+}

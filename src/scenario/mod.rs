@@ -1,0 +1,12 @@
+//! Scenarios: the file format ([`file`]), the reference generator of the gait ([`gait`]) and
+//! the simulation loop ([`run`]).
+
+pub mod file;
+pub mod gait;
+pub mod run;
+
+pub use file::{
+    ControllerKind, CrawlSpec, GaitSpec, PlantKind, RecoveryCriteria, Scenario, ScenarioError,
+};
+pub use gait::{Gait, GaitError, GaitSample};
+pub use run::{run, Run, RunError};
