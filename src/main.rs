@@ -20,6 +20,8 @@ struct Cli {
 enum Command {
     /// Print M, h, G, foot positions, Jacobians, chi and chidot v at one state as JSON.
     Dynamics(cli::dynamics::DynamicsArgs),
+    /// One control tick of the balance controller at a state, as JSON.
+    Solve(cli::solve::SolveArgs),
     /// Run a scenario; write timeseries.csv, summary.json and the plots into --out.
     Simulate(cli::simulate::SimulateArgs),
 }
@@ -28,6 +30,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Dynamics(args) => cli::dynamics::run(args).map_err(|e| e.to_string()),
+        Command::Solve(args) => cli::solve::run(args).map_err(|e| e.to_string()),
         Command::Simulate(args) => cli::simulate::run(args).map_err(|e| e.to_string()),
     };
     match result {

@@ -1,0 +1,135 @@
+//! `quadbal solve`: one control tick of the QP controller (or the pseudo-inverse baseline) at
+//! a given state, printed as JSON.
+
+use std::path::PathBuf;
+
+use serde::Serialize;
+
+use super::args::{vector_q, ArgError};
+use crate::controller::{
+    BalanceController, Command, ControlError, PseudoInverseController, QpController, QpStatus,
+    Reference, Settings, State,
+};
+use crate::dynamics::VectorQ;
+use crate::numeric::{nominal_configuration, IkError};
+use crate::{ContactSet, GeneratedDynamics, Model};
+
+/// Which controller computes the tick.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ControllerKind {
+    /// The QP of eq. (37) on Clarabel.
+    Qp,
+    /// The paper's baseline: PD accelerations, Moore-Penrose forces (eq. 20-21).
+    PseudoInverse,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct SolveArgs {
+    /// Model file.
+    #[arg(long, default_value = "models/starleth.toml")]
+    pub model: PathBuf,
+    /// Configuration q (18 comma-separated numbers); default: the nominal stance.
+    #[arg(long, allow_hyphen_values = true)]
+    pub q: Option<String>,
+    /// Velocity v = dq/dt (18 numbers); default: at rest.
+    #[arg(long, allow_hyphen_values = true)]
+    pub v: Option<String>,
+    /// Stance legs, e.g. `LF,RF,LH,RH`.
+    #[arg(long, default_value = "LF,RF,LH,RH")]
+    pub stance: String,
+    /// Desired q (the body pose and swing-leg joints are tracked); default: the nominal stance.
+    #[arg(long, allow_hyphen_values = true)]
+    pub q_ref: Option<String>,
+    /// Desired v; default: zero.
+    #[arg(long, allow_hyphen_values = true)]
+    pub v_ref: Option<String>,
+    #[arg(long, value_enum, default_value = "qp")]
+    pub controller: ControllerKind,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum SolveCliError {
+    #[error(transparent)]
+    Model(#[from] crate::ModelError),
+    #[error(transparent)]
+    Mismatch(#[from] crate::ModelMismatch),
+    #[error(transparent)]
+    Arg(#[from] ArgError),
+    #[error("--stance: {0}")]
+    Stance(#[from] crate::UnknownLeg),
+    #[error("nominal stance: {0}")]
+    Nominal(#[from] IkError),
+    #[error(transparent)]
+    Control(#[from] ControlError),
+}
+
+/// What `quadbal solve` prints.
+#[derive(Debug, Serialize)]
+pub struct SolveReport {
+    pub controller: &'static str,
+    pub stance: String,
+    /// Joint torques (N m), LF RF LH RH x HAA HFE KFE.
+    pub tau: Vec<f64>,
+    /// PD accelerations of the independent coordinates (eq. 22).
+    pub qdd_ind_desired: Vec<f64>,
+    /// Admissible accelerations the QP chose.
+    pub qdd_ind: Vec<f64>,
+    /// [Fx, Fy, Fz] of the ground on each stance foot (world frame), in leg order.
+    pub forces: Vec<[f64; 3]>,
+    /// Centre of pressure (world x, y); null without normal force.
+    pub cop: Option<[f64; 2]>,
+    /// Vertices of the support polygon (world x, y), and its margin (m).
+    pub support_polygon: Vec<[f64; 2]>,
+    pub margin_m: f64,
+    pub status: QpStatus,
+    pub iterations: u32,
+    pub solve_time_us: f64,
+    pub tick_time_us: f64,
+}
+
+fn report(name: &'static str, c: &Command) -> SolveReport {
+    SolveReport {
+        controller: name,
+        stance: c.contacts.to_string(),
+        tau: c.tau.iter().copied().collect(),
+        qdd_ind_desired: c.qdd_ind_desired_slice().to_vec(),
+        qdd_ind: c.qdd_ind_slice().to_vec(),
+        forces: c.stance_forces().map(|(_, f)| [f.x, f.y, f.z]).collect(),
+        cop: c.cop.map(|p| [p.x, p.y]),
+        support_polygon: c.support.vertices().iter().map(|p| [p.x, p.y]).collect(),
+        margin_m: c.support.margin(),
+        status: c.status,
+        iterations: c.iterations,
+        solve_time_us: c.solve_time.as_secs_f64() * 1e6,
+        tick_time_us: c.tick_time.as_secs_f64() * 1e6,
+    }
+}
+
+pub fn run(args: &SolveArgs) -> Result<String, SolveCliError> {
+    let model = Model::from_file(&args.model)?;
+    let nominal = nominal_configuration(&model)?;
+    let parse = |flag, text: &Option<String>, default: VectorQ| match text {
+        Some(t) => vector_q(flag, t),
+        None => Ok(default),
+    };
+    let state = State {
+        q: parse("q", &args.q, nominal)?,
+        v: parse("v", &args.v, VectorQ::zeros())?,
+    };
+    let mut reference = Reference::at_rest(parse("q-ref", &args.q_ref, nominal)?);
+    reference.v = parse("v-ref", &args.v_ref, VectorQ::zeros())?;
+    let contacts: ContactSet = args.stance.parse()?;
+    let settings = Settings::for_model(&model);
+    let dynamics = GeneratedDynamics::new(model)?;
+    let out = match args.controller {
+        ControllerKind::Qp => {
+            let mut c = QpController::new(dynamics, settings)?;
+            report("qp", &c.step(&state, &reference, contacts)?)
+        }
+        ControllerKind::PseudoInverse => {
+            let mut c = PseudoInverseController::new(dynamics, settings)?;
+            report("pseudo-inverse", &c.step(&state, &reference, contacts)?)
+        }
+    };
+    Ok(serde_json::to_string_pretty(&out).expect("plain numbers and strings serialize"))
+}

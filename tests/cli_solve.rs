@@ -1,0 +1,106 @@
+//! `quadbal solve`: one control tick as JSON, and clear errors for bad input.
+
+use std::process::Command;
+
+use serde_json::Value;
+
+fn run(args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_quadbal"))
+        .arg("solve")
+        .args(args)
+        .output()
+        .expect("the binary runs");
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn json(args: &[&str]) -> Value {
+    let (ok, out, err) = run(args);
+    assert!(ok, "{err}");
+    serde_json::from_str(&out).unwrap()
+}
+
+fn total_fz(j: &Value) -> f64 {
+    j["forces"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f[2].as_f64().unwrap())
+        .sum()
+}
+
+#[test]
+fn standing_at_rest_carries_the_weight() {
+    for controller in ["qp", "pseudo-inverse"] {
+        let j = json(&["--controller", controller]);
+        assert_eq!(j["tau"].as_array().unwrap().len(), 12);
+        assert_eq!(j["forces"].as_array().unwrap().len(), 4);
+        assert!(
+            (total_fz(&j) - 50.0 * 9.81).abs() < 1e-6,
+            "{controller}: {}",
+            total_fz(&j)
+        );
+        assert!(j["solve_time_us"].as_f64().unwrap() >= 0.0);
+    }
+    assert_eq!(json(&[])["status"]["kind"], "solved");
+}
+
+#[test]
+fn three_feet_give_three_forces_and_nine_swing_accelerations() {
+    let j = json(&["--stance", "RF,LH,RH"]);
+    assert_eq!(j["forces"].as_array().unwrap().len(), 3);
+    assert_eq!(j["qdd_ind"].as_array().unwrap().len(), 9);
+    assert_eq!(j["stance"], "RF,LH,RH");
+}
+
+#[test]
+fn a_fast_body_gets_bounded_forces() {
+    // 1 m/s sideways: the PD law asks for 10 m/s^2, more than friction allows.
+    let v = "0,1,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0";
+    let j = json(&["--v", v]);
+    let desired = j["qdd_ind_desired"][1].as_f64().unwrap();
+    let admissible = j["qdd_ind"][1].as_f64().unwrap();
+    assert!((desired + 10.0).abs() < 1e-9, "{desired}");
+    assert!(
+        admissible.abs() < desired.abs(),
+        "the QP must limit the acceleration"
+    );
+    let mu_a = 0.25 / 2f64.sqrt();
+    for f in j["forces"].as_array().unwrap() {
+        let (fx, fy, fz) = (
+            f[0].as_f64().unwrap(),
+            f[1].as_f64().unwrap(),
+            f[2].as_f64().unwrap(),
+        );
+        assert!(
+            fz >= -1e-7 && fx.abs() <= mu_a * fz + 1e-7 && fy.abs() <= mu_a * fz + 1e-7,
+            "{f}"
+        );
+    }
+}
+
+#[test]
+fn bad_input_gets_a_clear_error() {
+    let straight = "0,0,0.42,0,0,0,0,0,0,0,0.6,-1.2,0,0.6,-1.2,0,0.6,-1.2";
+    for (args, expected) in [
+        (
+            vec!["--q", "1,2"],
+            "--q: expected 18 comma-separated numbers, got 2",
+        ),
+        (
+            vec!["--v", "0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,nan"],
+            "--v: item 18 (`nan`) is not finite",
+        ),
+        (vec!["--controller", "lqr"], "invalid value 'lqr'"),
+        (vec!["--stance", "LF,XX"], "unknown leg `XX`"),
+        (vec!["--q", straight], "stance leg LF is singular"),
+    ] {
+        let (ok, out, err) = run(&args);
+        assert!(!ok, "{args:?} must fail");
+        assert!(out.is_empty(), "nothing on stdout on error: {out}");
+        assert!(err.contains(expected), "`{err}` lacks `{expected}`");
+    }
+}
