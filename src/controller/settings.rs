@@ -16,23 +16,37 @@ pub enum FrictionModel {
 }
 
 /// Clarabel's settings that the controller exposes (all others are Clarabel's defaults, except
-/// presolve, zero-dropping and verbosity, which are always off).
+/// presolve, zero-dropping and verbosity, which are always off so the sparsity pattern stays
+/// fixed and the data can be updated in place).
+///
+/// The defaults were chosen with `tests/controller_tuning.rs` (an ignored test that prints the
+/// table) against the accuracy tests: at `tol` 1e-8 the interior-point method takes a median of
+/// 9 iterations (4 feet) or 10 (3 feet) and the active-set polish succeeds on about 97% of
+/// states with binding rows (100% when nothing binds), making those solutions exact; the rest
+/// are accurate to about 1e-8 in the scaled units, inside the 1e-7 of the tests. 1e-7 and 1e-6
+/// save at most one iteration but the polish then fails more often (90%, 73% success) and the
+/// admissible == desired test fails without it; 1e-9 costs an iteration for what the polish
+/// already gives. Iterative refinement costs 40-80% more per solve and changes no result at the
+/// tested accuracy; Clarabel's equilibration changes neither the iterations nor the accuracy
+/// (the controller scales rows and variables itself) and is off so that a fresh and an updated
+/// solver compute with identical data. A larger `max_step_fraction` (0.995, 0.999) saves an
+/// iteration on some three-foot problems only.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SolverSettings {
-    /// Maximum interior-point iterations. The QPs converge in 6-12 iterations near the stance;
-    /// 50 leaves ample room and bounds the worst-case tick.
+    /// Maximum interior-point iterations. The QPs converge in 8-13 iterations near the
+    /// stance; 50 leaves ample room and bounds the worst-case tick.
     pub max_iter: u32,
-    /// Absolute and relative duality-gap tolerance (`tol_gap_abs`, `tol_gap_rel`).
+    /// Absolute and relative duality-gap tolerance (`tol_gap_abs`, `tol_gap_rel`). Default 1e-8.
     pub tol_gap: f64,
     /// Primal and dual feasibility tolerance (`tol_feas`). Variables are scaled to O(1), so this
-    /// is about the relative accuracy of the forces; the force polish makes friction exact anyway.
+    /// is about the relative accuracy of the forces; the force polish makes friction exact
+    /// anyway. Default 1e-8.
     pub tol_feas: f64,
-    /// Clarabel's iterative refinement of each KKT solve. The scaled problem is small and well
-    /// conditioned, so the accuracy tests pass without it and it costs about a third of a solve.
+    /// Clarabel's iterative refinement of each KKT solve. Default off.
     pub iterative_refinement: bool,
-    /// Clarabel's own Ruiz equilibration. The controller scales rows and variables itself, so it
-    /// is off: an equilibration computed once at construction would otherwise be reapplied to
-    /// every later tick's data.
+    /// Clarabel's own Ruiz equilibration. Default off: the controller scales rows and variables
+    /// itself, and an equilibration computed once at construction would be reapplied to every
+    /// later tick's data.
     pub equilibrate: bool,
     /// Largest fraction of the step to the boundary of the cone (`max_step_fraction`).
     pub max_step_fraction: f64,
