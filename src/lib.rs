@@ -10,6 +10,7 @@ pub mod numeric;
 pub mod report;
 pub mod scenario;
 pub mod sim;
+pub mod sweep;
 
 pub use dynamics::Dynamics;
 pub use generated_dynamics::{GeneratedDynamics, ModelMismatch};

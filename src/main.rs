@@ -24,6 +24,8 @@ enum Command {
     Solve(cli::solve::SolveArgs),
     /// Run a scenario; write timeseries.csv, summary.json and the plots into --out.
     Simulate(cli::simulate::SimulateArgs),
+    /// Push-recovery capability map: the largest push recovered from, per direction.
+    Sweep(cli::sweep::SweepArgs),
 }
 
 fn main() -> ExitCode {
@@ -32,6 +34,7 @@ fn main() -> ExitCode {
         Command::Dynamics(args) => cli::dynamics::run(args).map_err(|e| e.to_string()),
         Command::Solve(args) => cli::solve::run(args).map_err(|e| e.to_string()),
         Command::Simulate(args) => cli::simulate::run(args).map_err(|e| e.to_string()),
+        Command::Sweep(args) => cli::sweep::run(args),
     };
     match result {
         Ok(text) => {

@@ -3,6 +3,7 @@
 pub mod args;
 pub mod dynamics;
 pub mod solve;
+pub mod sweep;
 pub mod simulate;
 
 /// Rows of a column-major matrix, for JSON output (matrices are printed as arrays of rows).

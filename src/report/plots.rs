@@ -129,7 +129,7 @@ fn err<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> PlotError + '_ {
 
 /// Renders to a temporary file beside `path` (the encoder needs the `.png` name), then
 /// renames it.
-fn render(
+pub(crate) fn render(
     path: &Path,
     size: (u32, u32),
     draw: impl FnOnce(&DrawingArea<BitMapBackend, plotters::coord::Shift>) -> Result<(), String>,
