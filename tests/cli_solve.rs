@@ -94,7 +94,7 @@ fn bad_input_gets_a_clear_error() {
             vec!["--v", "0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,nan"],
             "--v: item 18 (`nan`) is not finite",
         ),
-        (vec!["--controller", "lqr"], "invalid value 'lqr'"),
+        (vec!["--controller", "lqr"], "unknown controller `lqr`"),
         (vec!["--stance", "LF,XX"], "unknown leg `XX`"),
         (vec!["--q", straight], "stance leg LF is singular"),
     ] {

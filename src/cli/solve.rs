@@ -12,16 +12,8 @@ use crate::controller::{
 };
 use crate::dynamics::VectorQ;
 use crate::numeric::{nominal_configuration, IkError};
+use crate::scenario::ControllerKind;
 use crate::{ContactSet, GeneratedDynamics, Model};
-
-/// Which controller computes the tick.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum ControllerKind {
-    /// The QP of eq. (37) on Clarabel.
-    Qp,
-    /// The paper's baseline: PD accelerations, Moore-Penrose forces (eq. 20-21).
-    PseudoInverse,
-}
 
 #[derive(Debug, clap::Args)]
 pub struct SolveArgs {
@@ -43,7 +35,8 @@ pub struct SolveArgs {
     /// Desired v; default: zero.
     #[arg(long, allow_hyphen_values = true)]
     pub v_ref: Option<String>,
-    #[arg(long, value_enum, default_value = "qp")]
+    /// `qp` (eq. 37 on Clarabel) or `pseudo-inverse` (the baseline of eq. 20-21).
+    #[arg(long, default_value = "qp")]
     pub controller: ControllerKind,
 }
 
