@@ -61,7 +61,7 @@ fn check(name: &str, plant: PlantKind) -> (Run, Summary) {
             }
         }
         assert!(
-            !(x.cop_margin < 0.0),
+            x.cop_margin >= 0.0,
             "{tag}: COP {} m outside at {}",
             -x.cop_margin,
             x.t

@@ -80,6 +80,8 @@ impl Series {
 struct Panel {
     title: String,
     y_label: String,
+    /// Smallest y span shown (a constant signal with rounding noise stays a flat line).
+    min_span: f64,
     series: Vec<Series>,
 }
 
@@ -87,16 +89,33 @@ fn time_series(samples: &[Sample], f: impl Fn(&Sample) -> f64) -> Vec<(f64, f64)
     samples.iter().map(|s| (s.t, f(s))).collect()
 }
 
-/// Runs of consecutive finite points (NaN breaks a line).
-fn segments(points: &[(f64, f64)]) -> Vec<Vec<(f64, f64)>> {
+/// Steps shorter than this (in units of the axes' spans) are dropped from a drawn path.
+const MIN_STEP: f64 = 1.5e-3;
+
+/// Runs of consecutive finite points (NaN breaks a line). A step longer than `jump` (in
+/// units of `scale` per axis) is drawn as a path of its own: plotters joins the segments of a
+/// thick path with unlimited miters, which turn a sharp corner into a long spike.
+fn segments(points: &[(f64, f64)], scale: (f64, f64), jump: f64) -> Vec<Vec<(f64, f64)>> {
     let mut out = Vec::new();
-    let mut cur = Vec::new();
+    let mut cur: Vec<(f64, f64)> = Vec::new();
     for &(x, y) in points {
-        if x.is_finite() && y.is_finite() {
-            cur.push((x, y));
-        } else if !cur.is_empty() {
-            out.push(std::mem::take(&mut cur));
+        if !(x.is_finite() && y.is_finite()) {
+            if !cur.is_empty() {
+                out.push(std::mem::take(&mut cur));
+            }
+            continue;
         }
+        if let Some(&(px, py)) = cur.last() {
+            let d = (((x - px) / scale.0).powi(2) + ((y - py) / scale.1).powi(2)).sqrt();
+            if d > jump {
+                out.push(std::mem::take(&mut cur));
+                out.push(vec![(px, py), (x, y)]);
+            } else if d < MIN_STEP {
+                // Sub-pixel steps: thick paths of them render as hollow outlines.
+                continue;
+            }
+        }
+        cur.push((x, y));
     }
     if !cur.is_empty() {
         out.push(cur);
@@ -121,6 +140,13 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
         1e-3 * lo.abs().max(1e-3)
     };
     (lo - pad, hi + pad)
+}
+
+/// A tick label with as many decimals as a tenth of `span` needs.
+fn tick_label(v: f64, span: f64) -> String {
+    let decimals = (-(span / 10.0).log10()).ceil().clamp(0.0, 9.0) as usize;
+    let v = if v.abs() < span * 1e-9 { 0.0 } else { v };
+    format!("{v:.decimals$}")
 }
 
 fn err<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> PlotError + '_ {
@@ -183,12 +209,18 @@ fn draw_panel(
     info: &RunInfo,
 ) -> Result<(), String> {
     let (x0, x1) = (0.0, info.duration.max(info.control_period));
-    let (y0, y1) = range(
+    let (mut y0, mut y1) = range(
         panel
             .series
             .iter()
             .flat_map(|s| s.points.iter().map(|p| p.1)),
     );
+    if y1 - y0 < panel.min_span {
+        let c = 0.5 * (y0 + y1);
+        (y0, y1) = (c - 0.5 * panel.min_span, c + 0.5 * panel.min_span);
+    }
+    let span = y1 - y0;
+    let y_format = move |v: &f64| tick_label(*v, span);
     let mut chart = ChartBuilder::on(area)
         .caption(&panel.title, (FAMILY, 17))
         .margin(10)
@@ -200,6 +232,7 @@ fn draw_panel(
         .configure_mesh()
         .x_desc("t (s)")
         .y_desc(panel.y_label.as_str())
+        .y_label_formatter(&y_format)
         .label_style((FAMILY, 12))
         .axis_desc_style((FAMILY, 13))
         .light_line_style(RGBColor(235, 235, 235))
@@ -218,7 +251,7 @@ fn draw_panel(
     for s in &panel.series {
         let style = s.color.stroke_width(2);
         let mut labelled = false;
-        for seg in segments(&s.points) {
+        for seg in segments(&s.points, (x1 - x0, span), 0.03) {
             let anno = if s.dashed {
                 chart
                     .draw_series(DashedLineSeries::new(seg, 6, 4, style))
@@ -257,6 +290,7 @@ fn body_pose(samples: &[Sample]) -> Vec<Panel> {
         .map(|i| Panel {
             title: format!("body {}", COORD[i]),
             y_label: format!("{} ({})", COORD[i], UNIT[i]),
+            min_span: 2e-3,
             series: vec![
                 Series::new(
                     "desired",
@@ -276,6 +310,7 @@ fn accelerations(samples: &[Sample]) -> Vec<Panel> {
         .map(|i| Panel {
             title: format!("body {} acceleration", COORD[i]),
             y_label: format!("{} ({})", COORD[i], unit[i]),
+            min_span: 0.05,
             series: vec![
                 Series::new(
                     "desired (PD)",
@@ -301,6 +336,7 @@ fn torques(samples: &[Sample]) -> Vec<Panel> {
         .map(|&leg| Panel {
             title: format!("{} joint torques", leg.name()),
             y_label: "torque (N m)".into(),
+            min_span: 1.0,
             series: ["HAA", "HFE", "KFE"]
                 .iter()
                 .enumerate()
@@ -374,11 +410,13 @@ fn contact_forces(samples: &[Sample], info: &RunInfo) -> Vec<Panel> {
         panels.push(Panel {
             title: format!("{} tangential forces and slip limits", leg.name()),
             y_label: "force (N)".into(),
+            min_span: 2.0,
             series,
         });
         panels.push(Panel {
             title: format!("{} normal force", leg.name()),
             y_label: "F_z (N)".into(),
+            min_span: 2.0,
             series: vec![Series::new("F_z", BLUE_, false, time_series(samples, fz))],
         });
     }
@@ -396,6 +434,7 @@ fn swing_tip(samples: &[Sample]) -> Vec<Panel> {
             panels.push(Panel {
                 title: format!("{} foot {axis}", leg.name()),
                 y_label: format!("{axis} (m)"),
+                min_span: 2e-3,
                 series: vec![
                     Series::new(
                         "target",
@@ -427,6 +466,7 @@ fn swing_accelerations(samples: &[Sample]) -> Vec<Panel> {
             panels.push(Panel {
                 title: format!("{} foot {axis} acceleration", leg.name()),
                 y_label: format!("{axis} (m/s²)"),
+                min_span: 0.05,
                 series: vec![
                     Series::new(
                         "desired (PD)",
@@ -456,12 +496,12 @@ fn cop_figure(
     info: &RunInfo,
 ) -> Result<(), PlotError> {
     // Distinct stance sets in order, each with the polygon at its first tick.
-    let mut polygons: Vec<(ContactSet, Polyline, Polyline)> = Vec::new();
+    let mut polygons: Vec<(ContactSet, f64, Polyline, Polyline)> = Vec::new();
     for s in samples {
         if polygons.last().map(|p| p.0) != Some(s.contacts) {
             let verts: Vec<(f64, f64)> = s.support.vertices().iter().map(|v| (v.x, v.y)).collect();
             let shrunk = shrunk_vertices(s);
-            polygons.push((s.contacts, verts, shrunk));
+            polygons.push((s.contacts, s.t, verts, shrunk));
         }
     }
     let cop: Vec<(f64, f64)> = samples.iter().map(|s| (s.cop.x, s.cop.y)).collect();
@@ -506,7 +546,7 @@ fn cop_figure(
             .draw()
             .map_err(|e| e.to_string())?;
         let colors = [GREY_, GREEN_, PURPLE_, RED_, ORANGE_];
-        for (k, (set, verts, shrunk)) in polygons.iter().enumerate() {
+        for (k, (set, since, verts, shrunk)) in polygons.iter().enumerate() {
             let c = colors[k % colors.len()];
             if verts.len() >= 2 {
                 let mut closed = verts.clone();
@@ -514,7 +554,7 @@ fn cop_figure(
                 chart
                     .draw_series(LineSeries::new(closed, c.stroke_width(2)))
                     .map_err(|e| e.to_string())?
-                    .label(format!("support {set}"))
+                    .label(format!("support {set} from {since:.2} s"))
                     .legend(move |(x, y)| {
                         PathElement::new([(x, y), (x + 20, y)], c.stroke_width(2))
                     });
@@ -548,9 +588,10 @@ fn cop_figure(
                 .legend(|(x, y)| Circle::new((x + 10, y), 5, BLACK.stroke_width(1)));
         }
         let mut labelled = false;
-        for seg in segments(&cop) {
+        for seg in segments(&cop, (x1 - x0, y1 - y0), 0.02) {
             let a = chart
-                .draw_series(LineSeries::new(seg, BLUE_.stroke_width(2)))
+                // One pixel: the steps of the COP are tiny, and thick paths of them render badly.
+                .draw_series(LineSeries::new(seg, BLUE_.stroke_width(1)))
                 .map_err(|e| e.to_string())?;
             if !labelled {
                 a.label("COP").legend(|(x, y)| {
@@ -571,6 +612,7 @@ fn cop_figure(
         let margin = Panel {
             title: "COP distance inside the support polygon".into(),
             y_label: "margin (m)".into(),
+            min_span: 2e-3,
             series: vec![
                 Series::new(
                     "COP margin",
@@ -581,7 +623,7 @@ fn cop_figure(
                 Series::new(
                     "controller's margin",
                     RED_,
-                    true,
+                    false,
                     time_series(samples, |s| {
                         if s.support.edges().is_empty() {
                             f64::NAN
