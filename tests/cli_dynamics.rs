@@ -115,3 +115,19 @@ fn a_straight_stance_knee_is_refused_not_divided_by() {
     assert!(!ok);
     assert!(err.contains("stance leg LF is singular"), "{err}");
 }
+
+#[test]
+fn a_closed_output_pipe_is_not_a_crash() {
+    use std::process::Stdio;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_quadbal"))
+        .args(["dynamics", "--q", Q, "--v", V])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take()); // the reader goes away before the output is written
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+}
