@@ -16,12 +16,16 @@ def main():
         s = json.loads(f.read_text())
         settle = s["settle_time_s"]
         qp = s["qp_solve_us"]
+
+        def num(x, scale=1.0, fmt=".1f"):
+            return "-" if x is None else format(scale * x, fmt)
+
         print(f"| {s['scenario']} | {s['plant']} | {s['controller']} | "
               f"{'yes' if s['recovered'] else '**no**'} | "
               f"{'-' if settle is None else f'{settle:.3f}'} | "
-              f"{1000 * s['max_position_error_m']:.1f} / {s['max_angle_error_rad']:.4f} | "
-              f"{s['max_friction_ratio']:.3f} | {s['min_normal_force_n']:.1f} | "
-              f"{1000 * s['min_cop_margin_m']:.1f} | {1000 * s['max_foot_slip_m']:.2f} | "
+              f"{num(s['max_position_error_m'], 1000)} / {num(s['max_angle_error_rad'], 1, '.4f')} | "
+              f"{num(s['max_friction_ratio'], 1, '.3f')} | {num(s['min_normal_force_n'])} | "
+              f"{num(s['min_cop_margin_m'], 1000)} | {num(s['max_foot_slip_m'], 1000, '.2f')} | "
               f"{'yes' if s['lift_off'] else 'no'} | {qp['median']:.0f} / {qp['p99']:.0f} | "
               f"{s['realtime_factor']:.0f}x |")
 
