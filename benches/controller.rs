@@ -76,6 +76,33 @@ fn benches(c: &mut Criterion) {
         PseudoInverseController::new(NumericDynamics::new(model()), settings.clone()).unwrap();
     bench_tick(c, "tick_pinv_numeric", &mut pinv, &numeric);
 
+    // A slow trajectory at 1 kHz (the body swaying 1 cm at 1 Hz, with a sideways velocity
+    // error large enough for friction to bind): consecutive ticks, where the warm-started
+    // active set usually solves the QP without Clarabel.
+    let nominal = *qp_gen.nominal();
+    let trajectory: Vec<State> = (0..1000)
+        .map(|k| {
+            let t = k as f64 * 1e-3;
+            let w = 2.0 * std::f64::consts::PI;
+            let mut q = nominal;
+            let mut v = VectorQ::zeros();
+            q[0] += 0.01 * (w * t).sin();
+            v[0] = 0.01 * w * (w * t).cos();
+            v[1] = -0.4;
+            State { q, v }
+        })
+        .collect();
+    let reference = Reference::at_rest(nominal);
+    for (label, set) in sets() {
+        let mut i = 0;
+        c.bench_function(&format!("tick_qp_generated_trajectory/{label}"), |b| {
+            b.iter(|| {
+                i = (i + 1) % trajectory.len();
+                qp_gen.step(&trajectory[i], &reference, set).unwrap()
+            })
+        });
+    }
+
     // The QP solve alone (data update and Clarabel), on the data of each state's tick.
     let states = states(64);
     let reference = Reference::at_rest(*qp.nominal());

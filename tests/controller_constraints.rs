@@ -8,11 +8,16 @@ use controller_support::*;
 use quadbal::controller::{BalanceController, FrictionModel, QpController, QpStatus, Settings};
 use quadbal::{ContactSet, Dynamics, GeneratedDynamics};
 
+/// With and without the warm start (so that both the warm-started active-set solve and
+/// Clarabel with its polish are checked).
 fn check(contacts: ContactSet, friction: FrictionModel, seed: u64) {
-    let mut s = settings();
-    s.friction_model = friction;
-    let ctrl = QpController::new(dynamics(), s.clone()).unwrap();
-    run(ctrl, &s, contacts, friction, seed);
+    for warm in [true, false] {
+        let mut s = settings();
+        s.friction_model = friction;
+        s.solver.warm_start = warm;
+        let ctrl = QpController::new(dynamics(), s.clone()).unwrap();
+        run(ctrl, &s, contacts, friction, seed);
+    }
 }
 
 /// The controller on any dynamics; every check against the numeric dynamics.
@@ -29,6 +34,7 @@ fn run<D: Dynamics>(
     let reference = at_rest();
     let mut rng = rng(seed);
     let mut iters = Vec::new();
+    let mut warm = 0;
     for n in 0..200 {
         let state = random_state(&mut rng);
         let cmd = ctrl.step(&state, &reference, contacts).unwrap();
@@ -38,6 +44,7 @@ fn run<D: Dynamics>(
             cmd.status
         );
         iters.push(cmd.iterations);
+        warm += cmd.warm_started as usize;
         let e = eval(&d, contacts, &state);
         let fric = friction_violation(&cmd, mu, friction);
         assert!(fric <= 1e-7, "case {n}: friction violated by {fric:e} N");
@@ -63,9 +70,11 @@ fn run<D: Dynamics>(
     }
     iters.sort_unstable();
     eprintln!(
-        "{contacts} {friction:?}: iterations median {} max {}",
+        "{contacts} {friction:?} warm start {}: iterations median {} max {}, {} of 200 without Clarabel",
+        settings.solver.warm_start,
         iters[iters.len() / 2],
-        iters[iters.len() - 1]
+        iters[iters.len() - 1],
+        warm
     );
 }
 

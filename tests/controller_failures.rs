@@ -231,6 +231,7 @@ fn infeasible_torque_limits_relax_before_friction() {
 fn iteration_limit_gives_a_status_and_finite_polished_forces() {
     let mut s = settings();
     s.solver.max_iter = 2;
+    s.solver.warm_start = false;
     let mut qp = QpController::new(dynamics(), s.clone()).unwrap();
     let mut v = VectorQ::zeros();
     v[1] = -0.5;

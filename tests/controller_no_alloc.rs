@@ -1,14 +1,14 @@
-//! `step` performs no heap allocation after construction and one warm-up tick, except one
-//! inside Clarabel's `solve`: a counting global allocator over many ticks, for both
-//! controllers, four and three feet, pyramid and cone, with and without the optional rows.
+//! `step` performs no heap allocation after construction and one warm-up tick, except inside
+//! Clarabel's `solve`: a counting global allocator over many ticks, for both controllers, four
+//! and three feet, pyramid and cone, with and without the warm start, the optional rows and the
+//! relaxed fallback. Ticks in which Clarabel does not run (warm-started, pseudo-inverse) must not
+//! allocate at all.
 //!
-//! The one allocation per QP solve is Clarabel 0.11.1's internal timers (no setting disables
+//! The allocation per Clarabel solve is Clarabel 0.11.1's internal timers (no setting disables
 //! them): `Info::reset` calls `Timers::reset_timer("solve")`, which clears the "solve" timer's
 //! map of sub-timers and so drops the nested `InnerTimer`s with their own `HashMap`s; the next
 //! `timeit!` inside the iteration loop (`SubTimersMap::start_subtimer`, timers.rs:82) then
-//! allocates a fresh table for the nested map. The controller's own code allocates nothing,
-//! which the pseudo-inverse controller (same terms, PD law and torques, no QP) shows with a
-//! count of zero.
+//! allocates a fresh 404-byte table for the nested map (and once in a while a second one).
 
 mod controller_support;
 
@@ -49,38 +49,57 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
-/// Allocations, bytes and QP solves during the steps over `states` and `sets`, after one
-/// warm-up step per contact set.
-fn count<C: BalanceController>(
-    ctrl: &mut C,
-    sets: &[ContactSet],
-    states: &[State],
-) -> (usize, usize, usize) {
+/// Over the steps on `states` and `sets` after one warm-up step per contact set: the
+/// allocations in ticks where Clarabel did not run (warm-started, or the pseudo-inverse), and
+/// in ticks where it did, with the number of its solves.
+fn count<C: BalanceController>(ctrl: &mut C, sets: &[ContactSet], states: &[State]) -> Counts {
     let reference = at_rest();
     for &set in sets {
         ctrl.step(&states[0], &reference, set).unwrap();
     }
-    let mut solves = 0;
-    ALLOCATIONS.store(0, Ordering::SeqCst);
-    BYTES.store(0, Ordering::SeqCst);
-    COUNTING.store(true, Ordering::SeqCst);
+    let mut counts = Counts::default();
     for state in states {
         for &set in sets {
+            ALLOCATIONS.store(0, Ordering::SeqCst);
+            BYTES.store(0, Ordering::SeqCst);
+            COUNTING.store(true, Ordering::SeqCst);
             let cmd = ctrl.step(state, &reference, set);
-            solves += match &cmd {
-                Ok(c) if c.status == QpStatus::Unconstrained => 0,
+            COUNTING.store(false, Ordering::SeqCst);
+            let n = ALLOCATIONS.load(Ordering::SeqCst);
+            let solves = match &cmd {
+                Ok(c) if c.status == QpStatus::Unconstrained || c.warm_started => 0,
                 Ok(c) if matches!(c.status, QpStatus::SolvedRelaxed(_)) => 2,
                 _ => 1,
             };
+            if solves == 0 {
+                counts.without_clarabel += n;
+            } else {
+                counts.with_clarabel += n;
+                counts.bytes += BYTES.load(Ordering::SeqCst);
+                counts.solves += solves;
+            }
             std::hint::black_box(&cmd);
         }
     }
-    COUNTING.store(false, Ordering::SeqCst);
-    (
-        ALLOCATIONS.load(Ordering::SeqCst),
-        BYTES.load(Ordering::SeqCst),
-        solves,
-    )
+    counts
+}
+
+#[derive(Debug, Default)]
+struct Counts {
+    without_clarabel: usize,
+    with_clarabel: usize,
+    bytes: usize,
+    solves: usize,
+}
+
+fn check(name: &str, c: &Counts) {
+    eprintln!("{name}: {c:?}");
+    assert_eq!(c.without_clarabel, 0, "{name}: {c:?}");
+    // Clarabel's timers: one allocation per solve, rarely two (a table growing).
+    assert!(
+        c.with_clarabel >= c.solves && c.with_clarabel <= c.solves + c.solves / 50 + 1,
+        "{name}: {c:?}"
+    );
 }
 
 // One test function: the counter is global and the test harness runs tests in threads.
@@ -90,33 +109,38 @@ fn step_does_not_allocate() {
     let states: Vec<State> = (0..200).map(|_| random_state(&mut rng)).collect();
     let sets = [four_feet(), three_feet()];
     for friction in [FrictionModel::Pyramid, FrictionModel::Cone] {
-        let mut s = settings();
-        s.friction_model = friction;
-        let mut qp = QpController::new(dynamics(), s).unwrap();
-        let (n, bytes, solves) = count(&mut qp, &sets, &states);
-        eprintln!("QpController ({friction:?}): {n} allocations, {bytes} bytes, {solves} solves");
-        assert_eq!(
-            n, solves,
-            "QpController ({friction:?}): {n} allocations, {solves} solves"
-        );
+        for warm in [true, false] {
+            let mut s = settings();
+            s.friction_model = friction;
+            s.solver.warm_start = warm;
+            let mut qp = QpController::new(dynamics(), s).unwrap();
+            check(
+                &format!("QpController ({friction:?}, warm start {warm})"),
+                &count(&mut qp, &sets, &states),
+            );
+        }
     }
     let mut s = settings();
     s.torque_limits = true;
     s.min_normal_force = 5.0;
     let mut qp = QpController::new(dynamics(), s).unwrap();
-    let (n, bytes, solves) = count(&mut qp, &sets, &states);
-    eprintln!(
-        "QpController (torque limits, f_min): {n} allocations, {bytes} bytes, {solves} solves"
+    check(
+        "QpController (torque limits, f_min)",
+        &count(&mut qp, &sets, &states),
     );
-    assert_eq!(
-        n, solves,
-        "QpController (torque limits, f_min): {n} allocations, {solves} solves"
-    );
+    // The relaxed fallback every tick.
+    let mut s = settings();
+    s.margin_four_feet = 0.3;
+    s.margin_three_feet = 0.3;
+    s.min_normal_force = 20.0;
+    let mut qp = QpController::new(dynamics(), s).unwrap();
+    check("QpController (relaxed)", &count(&mut qp, &sets, &states));
 
     let mut pinv = PseudoInverseController::new(dynamics(), settings()).unwrap();
-    let (n, _, _) = count(&mut pinv, &sets, &states);
+    let c = count(&mut pinv, &sets, &states);
     assert_eq!(
-        n, 0,
-        "PseudoInverseController allocated {n} times in 400 ticks"
+        c.without_clarabel + c.with_clarabel,
+        0,
+        "PseudoInverseController: {c:?}"
     );
 }

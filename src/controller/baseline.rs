@@ -145,6 +145,7 @@ impl<D: Dynamics> BalanceController for PseudoInverseController<D> {
             support,
             status: QpStatus::Unconstrained,
             polished: false,
+            warm_started: false,
             iterations: 0,
             solve_time: Duration::ZERO,
             tick_time: start.elapsed(),

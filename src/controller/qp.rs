@@ -260,6 +260,9 @@ struct Buffers {
 /// One Clarabel solver for one contact set (primary or relaxed), its pattern and buffers.
 pub struct QpInstance {
     pub layout: Layout,
+    /// The active set of the last successful polish or warm start.
+    last_active: [bool; MAX_ROWS],
+    last_active_valid: bool,
     buf: Buffers,
     a_index: Vec<usize>,
     p_index: Vec<usize>,
@@ -422,6 +425,8 @@ impl QpInstance {
         })?;
         Ok(QpInstance {
             layout,
+            last_active: [false; MAX_ROWS],
+            last_active_valid: false,
             a_nz: am.nzval.clone(),
             p_nz: pm.nzval.clone(),
             buf,
@@ -466,8 +471,9 @@ impl QpInstance {
     /// active set and the polish repeated, twice at most. Not attempted for the relaxed QP or
     /// when a friction cone is active (its row is not linear). Returns whether `out` was
     /// written.
-    pub fn polish(&self, data: &QpData, tol: f64, out: &mut SVector<f64, NX>) -> bool {
-        let l = &self.layout;
+    pub fn polish(&mut self, data: &QpData, tol: f64, out: &mut SVector<f64, NX>) -> bool {
+        let l = self.layout;
+        self.last_active_valid = false;
         if l.relaxed || l.n != NX || l.m > MAX_ROWS {
             return false;
         }
@@ -483,11 +489,53 @@ impl QpInstance {
                 return false;
             }
         }
-        let pyramid = l.friction == FrictionModel::Pyramid;
         let mut active = [false; MAX_ROWS];
-        for r in 0..l.n_nonneg {
-            active[r] = z[r] > s[r];
+        for (r, act) in active.iter_mut().enumerate().take(l.n_nonneg) {
+            *act = z[r] > s[r];
         }
+        let ok = self.solve_active_set(data, tol, &mut active, out);
+        self.last_active = active;
+        self.last_active_valid = ok;
+        ok
+    }
+
+    /// The warm start: the active-set solve of [`QpInstance::polish`] from the active set of
+    /// the last successful polish or warm start (the empty set the first time: the
+    /// unconstrained minimiser), on `data` (written into the buffers here). If it verifies
+    /// (every row satisfied to `tol`, multipliers nonnegative: the KKT conditions, sufficient
+    /// for this convex QP) it is the QP's exact solution and Clarabel need not run. Returns
+    /// whether `out` was written.
+    pub fn warm_start(&mut self, data: &QpData, tol: f64, out: &mut SVector<f64, NX>) -> bool {
+        let l = self.layout;
+        if l.relaxed || l.n != NX || l.m > MAX_ROWS {
+            return false;
+        }
+        self.buf.fill(data);
+        let mut active = if self.last_active_valid {
+            self.last_active
+        } else {
+            [false; MAX_ROWS]
+        };
+        let ok = self.solve_active_set(data, tol, &mut active, out);
+        if ok {
+            self.last_active = active;
+            self.last_active_valid = true;
+        }
+        ok
+    }
+
+    /// Solves the equality-constrained QP on `active` (grown by violated rows, shrunk by rows
+    /// with negative multipliers, four tries in all) and verifies the KKT conditions; see
+    /// [`QpInstance::polish`]. The buffers must hold the current data.
+    fn solve_active_set(
+        &self,
+        data: &QpData,
+        tol: f64,
+        active: &mut [bool; MAX_ROWS],
+        out: &mut SVector<f64, NX>,
+    ) -> bool {
+        let l = &self.layout;
+        let pyramid = l.friction == FrictionModel::Pyramid;
         let Some(chol) = data.hessian.cholesky() else {
             return false;
         };
@@ -497,7 +545,7 @@ impl QpInstance {
         let row_dot = |r: usize, x: &SVector<f64, NX>| -> f64 {
             (0..NX).map(|c| a.val[r + a.m * c] * x[c]).sum()
         };
-        for _attempt in 0..3 {
+        for _attempt in 0..4 {
             // Feet at the apex of their pyramid.
             let mut apex = [false; N_LEGS];
             if pyramid {
@@ -513,6 +561,7 @@ impl QpInstance {
             let mut ak = SMatrix::<f64, NX, NX>::zeros();
             let mut bk = SVector::<f64, NX>::zeros();
             let mut k = 0;
+            let mut rows = [usize::MAX; NX];
             for r in 0..l.n_nonneg {
                 let in_apex_foot = pyramid
                     && r >= l.row_tan
@@ -528,6 +577,7 @@ impl QpInstance {
                     ak[(k, c)] = a.val[r + a.m * c];
                 }
                 bk[k] = self.buf.b[r];
+                rows[k] = r;
                 k += 1;
             }
             let first_apex = k;
@@ -576,10 +626,16 @@ impl QpInstance {
             // In [P A^T; A 0] [z; y] = [-q; b], y are the multipliers of Clarabel's convention
             // (P z + q + A^T y = 0): an inequality's must be >= 0, an apex foot's must be a
             // nonnegative combination of its four pyramid rows.
+            // A row with a negative multiplier leaves the active set (the most negative first).
+            let mut worst = (0.0, usize::MAX);
             for i in 0..first_apex {
-                if sol[i] < -tol {
-                    return false;
+                if sol[i] < -tol && sol[i] < worst.0 {
+                    worst = (sol[i], rows[i]);
                 }
+            }
+            if worst.1 != usize::MAX {
+                active[worst.1] = false;
+                continue;
             }
             for f in 0..(k - first_apex) / 3 {
                 let y = first_apex + 3 * f;

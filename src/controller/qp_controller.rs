@@ -454,7 +454,17 @@ impl<D: Dynamics> BalanceController for QpController<D> {
         let mut iterations = 0;
         let mut status;
         let mut polished = false;
-        if let Some(qp) = self.primary[idx].as_mut() {
+        let solver = self.settings.solver;
+        let warm = match self.primary[idx].as_mut() {
+            Some(qp) if solver.warm_start => {
+                qp.warm_start(&self.ws.data, solver.polish_tol, &mut z)
+            }
+            _ => false,
+        };
+        if warm {
+            status = QpStatus::Solved;
+            polished = true;
+        } else if let Some(qp) = self.primary[idx].as_mut() {
             let (st, it) = qp.solve(&self.ws.data);
             iterations += it;
             status = match st {
@@ -464,7 +474,6 @@ impl<D: Dynamics> BalanceController for QpController<D> {
                 _ => QpStatus::Inaccurate,
             };
             if usable(st, qp.x()) {
-                let solver = &self.settings.solver;
                 polished = solver.polish
                     && matches!(st, SolverStatus::Solved | SolverStatus::AlmostSolved)
                     && qp.polish(&self.ws.data, solver.polish_tol, &mut z);
@@ -564,6 +573,7 @@ impl<D: Dynamics> BalanceController for QpController<D> {
             support,
             status,
             polished,
+            warm_started: warm,
             iterations,
             solve_time,
             tick_time: start.elapsed(),

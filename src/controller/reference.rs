@@ -119,7 +119,9 @@ pub struct Command {
     pub status: QpStatus,
     /// Whether the QP's solution is the active-set polish of Clarabel's (exact to rounding).
     pub polished: bool,
-    /// Clarabel's iterations (both solves if the fallback ran).
+    /// Whether the warm-started active set solved the QP (exactly; Clarabel was not called).
+    pub warm_started: bool,
+    /// Clarabel's iterations (both solves if the fallback ran; 0 when warm-started).
     pub iterations: u32,
     /// Wall time of the QP solve(s).
     pub solve_time: Duration,

@@ -56,6 +56,12 @@ pub struct SolverSettings {
     pub polish: bool,
     /// Primal and dual feasibility tolerance of the polished solution (scaled units).
     pub polish_tol: f64,
+    /// Before calling Clarabel, try the active set of the previous tick of the same contact set
+    /// (the empty set at first): solve the equality-constrained QP on it and, if the KKT
+    /// conditions verify (every row satisfied, multipliers nonnegative; sufficient for this
+    /// convex QP), take that exact solution and skip the interior-point solve. At 1 kHz the
+    /// active set rarely changes between ticks. `Command::iterations` is 0 for such a tick.
+    pub warm_start: bool,
 }
 
 impl Default for SolverSettings {
@@ -69,6 +75,7 @@ impl Default for SolverSettings {
             max_step_fraction: 0.99,
             polish: true,
             polish_tol: 1e-9,
+            warm_start: true,
         }
     }
 }
