@@ -1,14 +1,10 @@
-//! `step` performs no heap allocation after construction and one warm-up tick, except inside
-//! Clarabel's `solve`: a counting global allocator over many ticks, for both controllers, four
-//! and three feet, pyramid and cone, with and without the warm start, the optional rows and the
-//! relaxed fallback. Ticks in which Clarabel does not run (warm-started, pseudo-inverse) must not
-//! allocate at all.
+//! `step` performs no heap allocation after construction and one warm-up tick: a counting
+//! global allocator over many ticks, for both controllers, four and three feet, pyramid and
+//! cone, with and without the warm start, the optional rows and the relaxed fallback, counted
+//! separately for ticks in which Clarabel solves and those it does not.
 //!
-//! The allocation per Clarabel solve is Clarabel 0.11.1's internal timers (no setting disables
-//! them): `Info::reset` calls `Timers::reset_timer("solve")`, which clears the "solve" timer's
-//! map of sub-timers and so drops the nested `InnerTimer`s with their own `HashMap`s; the next
-//! `timeit!` inside the iteration loop (`SubTimersMap::start_subtimer`, timers.rs:82) then
-//! allocates a fresh 404-byte table for the nested map (and once in a while a second one).
+//! Clarabel 0.11.1 as published allocates once per solve in its timers; the vendored copy
+//! (vendor/clarabel/PATCH.md) resets them in place, and this test is what holds it to that.
 
 mod controller_support;
 
@@ -94,11 +90,11 @@ struct Counts {
 
 fn check(name: &str, c: &Counts) {
     eprintln!("{name}: {c:?}");
+    assert!(c.solves > 0, "{name}: Clarabel never ran: {c:?}");
     assert_eq!(c.without_clarabel, 0, "{name}: {c:?}");
-    // Clarabel's timers: one allocation per solve, rarely two (a table growing).
-    assert!(
-        c.with_clarabel >= c.solves && c.with_clarabel <= c.solves + c.solves / 50 + 1,
-        "{name}: {c:?}"
+    assert_eq!(
+        c.with_clarabel, 0,
+        "{name}: allocations inside Clarabel's solve: {c:?}"
     );
 }
 

@@ -411,7 +411,7 @@ impl QpInstance {
         buf.fill(data);
         let (pm, p_index) = buf.p.csc(layout.n, true);
         let (am, a_index) = buf.a.csc(layout.n, false);
-        let solver = DefaultSolver::new(
+        let mut solver = DefaultSolver::new(
             &pm,
             &buf.q,
             &am,
@@ -423,6 +423,10 @@ impl QpInstance {
             contacts,
             message: e.to_string(),
         })?;
+        // One solve at construction: Clarabel creates its per-phase timers on first use, so
+        // without it the first tick that reaches a phase would allocate. Clarabel always starts
+        // from its default point, so this solve does not influence any later one.
+        solver.solve();
         Ok(QpInstance {
             layout,
             last_active: [false; MAX_ROWS],
