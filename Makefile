@@ -54,7 +54,8 @@ lint:
 test: codegen-check lint test-rust test-python
 
 bench:
-	cargo bench --bench dynamics
+	cargo bench --bench dynamics --bench controller
+	python3 scripts/bench_table.py target/criterion
 
 clean-venv:
 	rm -rf $(VENV)
