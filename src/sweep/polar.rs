@@ -34,6 +34,11 @@ pub fn write_polar_plot(path: &Path, points: &[SweepPoint]) -> Result<(), PlotEr
     render(path, (720 * cases.len().max(1) as u32, 760), |root| {
         let panels = root.split_evenly((1, cases.len().max(1)));
         for (panel, case) in panels.iter().zip(&cases) {
+            // Equal scales on both axes, so that a circle of constant force looks round: the
+            // plotting area is what is left of the panel after the margins, labels and caption.
+            let (w, h) = panel.dim_in_pixel();
+            let aspect = (f64::from(w) - 16.0 - 40.0 - 56.0) / (f64::from(h) - 32.0 - 40.0 - 30.0);
+            let x_extent = extent * aspect.max(0.1);
             let mut chart = ChartBuilder::on(panel)
                 .caption(
                     format!("largest recovered 0.1 s push: {case}"),
@@ -43,7 +48,7 @@ pub fn write_polar_plot(path: &Path, points: &[SweepPoint]) -> Result<(), PlotEr
                 .margin_right(40)
                 .x_label_area_size(40)
                 .y_label_area_size(56)
-                .build_cartesian_2d(-extent..extent, -extent..extent)
+                .build_cartesian_2d(-x_extent..x_extent, -extent..extent)
                 .map_err(|e| e.to_string())?;
             chart
                 .configure_mesh()
