@@ -7,6 +7,9 @@ use serde::Deserialize;
 
 use crate::EmitError;
 
+/// (rows, cols) of each input or output of a function.
+pub type Shapes = Vec<(usize, usize)>;
+
 /// The IR format this emitter reads.
 pub const FORMAT: &str = "quadbal-ir";
 /// The IR version this emitter reads.
@@ -108,12 +111,13 @@ impl Port {
         out
     }
 
-    pub fn len(&self) -> usize {
+    /// Number of elements of the dense matrix.
+    pub fn n_elements(&self) -> usize {
         self.nrow * self.ncol
     }
 
     pub fn is_dense(&self) -> bool {
-        self.row.len() == self.len()
+        self.row.len() == self.n_elements()
     }
 }
 
@@ -163,11 +167,7 @@ impl Ir {
     }
 
     /// The (rows, cols) of each input and output that a function of this kind must have.
-    pub fn expected_shapes(
-        &self,
-        kind: Kind,
-        set: Option<u8>,
-    ) -> (Vec<(usize, usize)>, Vec<(usize, usize)>) {
+    pub fn expected_shapes(&self, kind: Kind, set: Option<u8>) -> (Shapes, Shapes) {
         let (nq, nv, nl) = (self.dims.nq, self.dims.nv, self.dims.n_legs);
         let ni = set.map(|s| self.n_ind(s)).unwrap_or(0);
         match kind {

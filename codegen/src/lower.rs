@@ -174,7 +174,11 @@ pub fn lower(ir: &Ir, f: &Function) -> Result<Body, EmitError> {
     }
 
     let outputs: Vec<Vec<usize>> = f.outputs.iter().map(|p| p.dense_indices()).collect();
-    let mut written: Vec<Vec<bool>> = f.outputs.iter().map(|p| vec![false; p.len()]).collect();
+    let mut written: Vec<Vec<bool>> = f
+        .outputs
+        .iter()
+        .map(|p| vec![false; p.n_elements()])
+        .collect();
     let max_slot = f
         .instruction_output
         .iter()
@@ -202,7 +206,7 @@ pub fn lower(ir: &Ir, f: &Function) -> Result<Body, EmitError> {
             Op::Input => {
                 let (i, nz) = (index(f, k, inp, 0)?, index(f, k, inp, 1)?);
                 let port = f.inputs.get(i).ok_or_else(|| bad(f, k, "no such input"))?;
-                if nz >= port.len() {
+                if nz >= port.n_elements() {
                     return Err(bad(f, k, "input element out of range"));
                 }
                 inputs_used[i] = true;
