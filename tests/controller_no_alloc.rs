@@ -7,43 +7,15 @@
 //! (vendor/clarabel/PATCH.md) resets them in place, and this test is what holds it to that.
 
 mod controller_support;
-
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+#[path = "support/counting_alloc.rs"]
+mod counting_alloc;
 
 use controller_support::*;
+use counting_alloc::allocations;
 use quadbal::controller::{
     BalanceController, FrictionModel, PseudoInverseController, QpController, QpStatus, State,
 };
 use quadbal::ContactSet;
-
-struct Counting;
-
-static COUNTING: AtomicBool = AtomicBool::new(false);
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-static BYTES: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        if COUNTING.load(Ordering::Relaxed) {
-            ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-            BYTES.fetch_add(layout.size(), Ordering::Relaxed);
-        }
-        System.alloc(layout)
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        System.dealloc(ptr, layout)
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        if COUNTING.load(Ordering::Relaxed) {
-            ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        }
-        System.realloc(ptr, layout, new_size)
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
 
 /// Over the steps on `states` and `sets` after one warm-up step per contact set: the
 /// allocations in ticks where Clarabel did not run (warm-started, or the pseudo-inverse), and
@@ -56,12 +28,8 @@ fn count<C: BalanceController>(ctrl: &mut C, sets: &[ContactSet], states: &[Stat
     let mut counts = Counts::default();
     for state in states {
         for &set in sets {
-            ALLOCATIONS.store(0, Ordering::SeqCst);
-            BYTES.store(0, Ordering::SeqCst);
-            COUNTING.store(true, Ordering::SeqCst);
-            let cmd = ctrl.step(state, &reference, set);
-            COUNTING.store(false, Ordering::SeqCst);
-            let n = ALLOCATIONS.load(Ordering::SeqCst);
+            let (allocated, cmd) = allocations(|| ctrl.step(state, &reference, set));
+            let n = allocated.count;
             let solves = match &cmd {
                 Ok(c) if c.status == QpStatus::Unconstrained || c.warm_started => 0,
                 Ok(c) if matches!(c.status, QpStatus::SolvedRelaxed(_)) => 2,
@@ -71,7 +39,7 @@ fn count<C: BalanceController>(ctrl: &mut C, sets: &[ContactSet], states: &[Stat
                 counts.without_clarabel += n;
             } else {
                 counts.with_clarabel += n;
-                counts.bytes += BYTES.load(Ordering::SeqCst);
+                counts.bytes += allocated.bytes;
                 counts.solves += solves;
             }
             std::hint::black_box(&cmd);

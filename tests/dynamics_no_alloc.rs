@@ -1,42 +1,14 @@
-//! No method of `NumericDynamics` or `GeneratedDynamics` touches the heap: a counting global allocator, armed on this
-//! thread only, around calls of every method of the `Dynamics` trait and of the extra ones.
+//! No method of `NumericDynamics` or `GeneratedDynamics` touches the heap: a counting global
+//! allocator, armed on this thread only, around calls of every method of the `Dynamics` trait
+//! and of the extra ones.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
+#[path = "support/counting_alloc.rs"]
+mod counting_alloc;
 
+use counting_alloc::allocations;
 use quadbal::dynamics::{FootJacobians, FootPositions, FootVector, MatrixV, VectorQ};
 use quadbal::numeric::nominal_configuration;
 use quadbal::{ContactSet, Dynamics, Model, NumericDynamics};
-
-struct Counting;
-
-thread_local! {
-    static ARMED: Cell<bool> = const { Cell::new(false) };
-    static COUNT: Cell<usize> = const { Cell::new(0) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        if ARMED.with(Cell::get) {
-            COUNT.with(|c| c.set(c.get() + 1));
-        }
-        System.alloc(layout)
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        System.dealloc(ptr, layout)
-    }
-}
-
-#[global_allocator]
-static ALLOCATOR: Counting = Counting;
-
-fn allocations(f: impl FnOnce()) -> usize {
-    COUNT.with(|c| c.set(0));
-    ARMED.with(|a| a.set(true));
-    f();
-    ARMED.with(|a| a.set(false));
-    COUNT.with(Cell::get)
-}
 
 /// Heap allocations made by calling every `Dynamics` method at `q` (all 16 contact sets).
 fn trait_allocations(d: &dyn Dynamics, q: &VectorQ) -> usize {
@@ -47,7 +19,7 @@ fn trait_allocations(d: &dyn Dynamics, q: &VectorQ) -> usize {
         FootVector::zeros(),
         VectorQ::zeros(),
     );
-    allocations(|| {
+    let (allocated, ()) = allocations(|| {
         d.mass_matrix(q, &mut m);
         d.nonlinear_effects(q, &v, &mut h);
         d.gravity(q, &mut h);
@@ -59,7 +31,8 @@ fn trait_allocations(d: &dyn Dynamics, q: &VectorQ) -> usize {
             d.chi(set, q, &mut m);
             d.chidot_v(set, q, &v, &mut out);
         }
-    })
+    });
+    allocated.count
 }
 
 fn model_and_state() -> (Model, VectorQ) {
@@ -84,10 +57,8 @@ fn numeric_dynamics_never_allocates() {
         0,
         "singular path allocates"
     );
-    let n = allocations(|| {
-        std::hint::black_box(d.rnea(&q, &q, &q));
-    });
-    assert_eq!(n, 0, "NumericDynamics::rnea allocates");
+    let (allocated, _) = allocations(|| std::hint::black_box(d.rnea(&q, &q, &q)));
+    assert_eq!(allocated.count, 0, "NumericDynamics::rnea allocates");
 }
 
 #[test]
@@ -95,4 +66,12 @@ fn generated_dynamics_never_allocates() {
     let (model, q) = model_and_state();
     let d = quadbal::GeneratedDynamics::new(model).unwrap();
     assert_eq!(trait_allocations(&d, &q), 0, "GeneratedDynamics allocates");
+}
+
+#[test]
+fn the_counter_sees_an_allocation() {
+    let (allocated, v) = allocations(|| std::hint::black_box(vec![0u8; 100]));
+    assert_eq!(v.len(), 100);
+    assert_eq!(allocated.count, 1);
+    assert_eq!(allocated.bytes, 100);
 }
