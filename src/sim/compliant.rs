@@ -19,8 +19,7 @@ use nalgebra::{SMatrix, Vector3};
 
 use super::arrowhead;
 use super::ground::{FootContact, GroundParams};
-use super::plant::{FootReport, JointTorques, Plant, StepReport};
-use super::rigid::substeps;
+use super::plant::{checked_substeps, FootReport, JointTorques, Plant, StepReport};
 use super::{Push, SimError};
 use crate::dynamics::{Dynamics, FootJacobians, FootPositions, FootVector, MatrixV, VectorQ};
 use crate::{ContactSet, Leg, JOINTS_PER_LEG, N_BASE, N_LEGS};
@@ -239,22 +238,7 @@ impl<D: Dynamics> Plant for CompliantPlant<D> {
 
     fn step(&mut self, tau: &JointTorques, push: &Push, dt: f64) -> Result<StepReport, SimError> {
         let t0 = self.time;
-        if !(dt.is_finite() && dt > 0.0) {
-            return Err(SimError::InvalidStep { dt });
-        }
-        if !tau.iter().all(|x| x.is_finite()) {
-            return Err(SimError::NonFinite {
-                what: "joint torque",
-                time: t0,
-            });
-        }
-        if !push.is_valid() {
-            return Err(SimError::NonFinite {
-                what: "push",
-                time: t0,
-            });
-        }
-        let n = substeps(dt, self.substep);
+        let n = checked_substeps(tau, push, dt, self.substep, t0)?;
         let h = dt / n as f64;
         let (q0, v0, feet0) = (self.q, self.v, self.feet);
         let mut mean = FootPositions::zeros();

@@ -119,3 +119,28 @@ pub trait Plant {
     /// where its window overlaps the step.
     fn step(&mut self, tau: &JointTorques, push: &Push, dt: f64) -> Result<StepReport, SimError>;
 }
+
+/// Checks the inputs of a plant step (a positive finite `dt`, finite torques, a valid push) and
+/// returns the number of equal substeps of at most `max_substep` (to a relative 1e-9) that make
+/// up `dt`. `time` is the plant's time, for the error.
+pub(crate) fn checked_substeps(
+    tau: &JointTorques,
+    push: &Push,
+    dt: f64,
+    max_substep: f64,
+    time: f64,
+) -> Result<u32, SimError> {
+    if !(dt.is_finite() && dt > 0.0) {
+        return Err(SimError::InvalidStep { dt });
+    }
+    if !tau.iter().all(|x| x.is_finite()) {
+        return Err(SimError::NonFinite {
+            what: "joint torque",
+            time,
+        });
+    }
+    if !push.is_valid() {
+        return Err(SimError::NonFinite { what: "push", time });
+    }
+    Ok(((dt / max_substep) * (1.0 - 1e-9)).ceil().max(1.0) as u32)
+}

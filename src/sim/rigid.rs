@@ -18,7 +18,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::plant::{FootReport, JointTorques, Plant, StepReport};
+use super::plant::{checked_substeps, FootReport, JointTorques, Plant, StepReport};
 use super::{Push, SimError};
 use crate::dynamics::{
     independent_velocity, singular_stance_leg, Dynamics, FootJacobians, FootPositions, MatrixV,
@@ -304,22 +304,7 @@ impl<D: Dynamics> Plant for RigidPlant<D> {
 
     fn step(&mut self, tau: &JointTorques, push: &Push, dt: f64) -> Result<StepReport, SimError> {
         let t0 = self.time;
-        if !(dt.is_finite() && dt > 0.0) {
-            return Err(SimError::InvalidStep { dt });
-        }
-        if !tau.iter().all(|x| x.is_finite()) {
-            return Err(SimError::NonFinite {
-                what: "joint torque",
-                time: t0,
-            });
-        }
-        if !push.is_valid() {
-            return Err(SimError::NonFinite {
-                what: "push",
-                time: t0,
-            });
-        }
-        let n = substeps(dt, self.substep);
+        let n = checked_substeps(tau, push, dt, self.substep, t0)?;
         let h = dt / n as f64;
         let (q0, v0) = (self.q, self.v);
         let mut mean = FootPositions::zeros();
@@ -366,9 +351,4 @@ impl<D: Dynamics> Plant for RigidPlant<D> {
         }
         Ok(report)
     }
-}
-
-/// The number of equal substeps of at most `max` (to a relative 1e-9) that make up `dt`.
-pub(crate) fn substeps(dt: f64, max: f64) -> u32 {
-    ((dt / max) * (1.0 - 1e-9)).ceil().max(1.0) as u32
 }
