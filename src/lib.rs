@@ -11,6 +11,7 @@ pub mod report;
 pub mod scenario;
 pub mod sim;
 pub mod sweep;
+mod toml_file;
 
 pub use dynamics::Dynamics;
 pub use generated_dynamics::{GeneratedDynamics, ModelMismatch};

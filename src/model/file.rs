@@ -149,33 +149,10 @@ pub(super) fn load(path: &Path) -> Result<Model, ModelError> {
 }
 
 pub(super) fn parse(text: &str, path: &Path) -> Result<Model, ModelError> {
-    let syntax = |field: String, message: String| ModelError::Syntax {
+    let raw: RawModel = crate::toml_file::deserialize(text).map_err(|e| ModelError::Syntax {
         path: path.to_owned(),
-        field,
-        message,
-    };
-    let de = toml::Deserializer::new(text);
-    let raw: RawModel = serde_path_to_error::deserialize(de).map_err(|e| {
-        let field = e.path().to_string();
-        // toml's message starts with a location banner; keep its last line, the reason.
-        let inner = e.into_inner();
-        let reason = inner
-            .message()
-            .lines()
-            .last()
-            .unwrap_or("invalid TOML")
-            .to_owned();
-        let at = inner
-            .span()
-            .map(|s| {
-                let line = text[..s.start].matches('\n').count() + 1;
-                format!(" (line {line})")
-            })
-            .unwrap_or_default();
-        syntax(
-            if field == "." { String::new() } else { field },
-            format!("{reason}{at}"),
-        )
+        field: e.field,
+        message: e.message,
     })?;
     let sha256 = format!("{:x}", Sha256::digest(text.as_bytes()));
     Validator { path }.model(raw, sha256)
@@ -195,19 +172,11 @@ impl Validator<'_> {
     }
 
     fn finite(&self, field: &str, values: &[f64]) -> Result<(), ModelError> {
-        match values.iter().find(|x| !x.is_finite()) {
-            Some(x) => Err(self.fail(field, format!("{x} is not a finite number"))),
-            None => Ok(()),
-        }
+        crate::toml_file::finite(values).map_err(|m| self.fail(field, m))
     }
 
     fn positive(&self, field: &str, x: f64) -> Result<f64, ModelError> {
-        self.finite(field, &[x])?;
-        if x > 0.0 {
-            Ok(x)
-        } else {
-            Err(self.fail(field, format!("must be positive, got {x}")))
-        }
+        crate::toml_file::positive(x).map_err(|m| self.fail(field, m))
     }
 
     fn vector(&self, field: &str, v: [f64; 3]) -> Result<Vector3<f64>, ModelError> {

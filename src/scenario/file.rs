@@ -460,30 +460,12 @@ struct RawRecovery {
 }
 
 fn parse(text: &str, path: &Path) -> Result<Scenario, ScenarioError> {
-    let de = toml::Deserializer::new(text);
-    let raw: RawScenario = serde_path_to_error::deserialize(de).map_err(|e| {
-        let field = e.path().to_string();
-        // toml's message starts with a location banner; keep its last line, the reason.
-        let inner = e.into_inner();
-        let reason = inner
-            .message()
-            .lines()
-            .last()
-            .unwrap_or("invalid TOML")
-            .to_owned();
-        let at = inner
-            .span()
-            .map(|s| {
-                let line = text[..s.start.min(text.len())].matches('\n').count() + 1;
-                format!(" (line {line})")
-            })
-            .unwrap_or_default();
-        ScenarioError::Syntax {
+    let raw: RawScenario =
+        crate::toml_file::deserialize(text).map_err(|e| ScenarioError::Syntax {
             path: path.to_owned(),
-            field: if field == "." { String::new() } else { field },
-            message: format!("{reason}{at}"),
-        }
-    })?;
+            field: e.field,
+            message: e.message,
+        })?;
     Validator { path }.scenario(raw)
 }
 
@@ -501,19 +483,11 @@ impl Validator<'_> {
     }
 
     fn finite(&self, field: &str, values: &[f64]) -> Result<(), ScenarioError> {
-        match values.iter().find(|x| !x.is_finite()) {
-            Some(x) => Err(self.fail(field, format!("{x} is not a finite number"))),
-            None => Ok(()),
-        }
+        crate::toml_file::finite(values).map_err(|m| self.fail(field, m))
     }
 
     fn positive(&self, field: &str, x: f64) -> Result<f64, ScenarioError> {
-        self.finite(field, &[x])?;
-        if x > 0.0 {
-            Ok(x)
-        } else {
-            Err(self.fail(field, format!("must be positive, got {x}")))
-        }
+        crate::toml_file::positive(x).map_err(|m| self.fail(field, m))
     }
 
     fn nonnegative(&self, field: &str, x: f64) -> Result<f64, ScenarioError> {
