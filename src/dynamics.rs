@@ -17,6 +17,34 @@ pub type FootPositions = SMatrix<f64, 3, N_LEGS>;
 pub type FootJacobians = SMatrix<f64, { 3 * N_LEGS }, NV>;
 pub type FootVector = SVector<f64, { 3 * N_LEGS }>;
 
+/// The terms of one state that every control tick and every compliant-plant substep needs:
+/// what [`Dynamics::all_terms`] evaluates together (Pinocchio's `computeAllTerms`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AllTerms {
+    /// M(q).
+    pub mass_matrix: MatrixV,
+    /// h(q, v).
+    pub nonlinear_effects: VectorQ,
+    /// World foot positions.
+    pub foot_positions: FootPositions,
+    /// World-frame foot-tip velocity Jacobians.
+    pub foot_jacobians: FootJacobians,
+    /// det J_L,j of each leg.
+    pub leg_jacobian_determinants: [f64; N_LEGS],
+}
+
+impl Default for AllTerms {
+    fn default() -> Self {
+        AllTerms {
+            mass_matrix: MatrixV::zeros(),
+            nonlinear_effects: VectorQ::zeros(),
+            foot_positions: FootPositions::zeros(),
+            foot_jacobians: FootJacobians::zeros(),
+            leg_jacobian_determinants: [0.0; N_LEGS],
+        }
+    }
+}
+
 /// Rigid-body dynamics and contact kinematics of the model.
 ///
 /// Implementations write every element of their outputs and never allocate.
@@ -43,6 +71,31 @@ pub trait Dynamics {
     /// chidot(q, qd) qd_ind with qd = chi(q) qd_ind, of eq. (13). Reads the first `set.n_ind()`
     /// entries of `v_ind`.
     fn chidot_v(&self, set: ContactSet, q: &VectorQ, v_ind: &VectorQ, out: &mut VectorQ);
+
+    /// M, h, the foot positions, the foot Jacobians and the leg-Jacobian determinants at
+    /// (q, v), in one call, so that an implementation can share the work they have in common
+    /// (the joints' sines and cosines, the link rotations). Equal to the five separate calls.
+    fn all_terms(&self, q: &VectorQ, v: &VectorQ, out: &mut AllTerms) {
+        self.mass_matrix(q, &mut out.mass_matrix);
+        self.nonlinear_effects(q, v, &mut out.nonlinear_effects);
+        self.foot_positions(q, &mut out.foot_positions);
+        self.foot_jacobians(q, &mut out.foot_jacobians);
+        out.leg_jacobian_determinants = self.leg_jacobian_determinants(q);
+    }
+
+    /// chi(q) and chidot(q, chi v_ind) v_ind for `set`, in one call: equal to [`Dynamics::chi`]
+    /// then [`Dynamics::chidot_v`], which share the stance legs' Jacobian inverses.
+    fn contact_terms(
+        &self,
+        set: ContactSet,
+        q: &VectorQ,
+        v_ind: &VectorQ,
+        chi: &mut MatrixV,
+        chidot_v: &mut VectorQ,
+    ) {
+        self.chi(set, q, chi);
+        self.chidot_v(set, q, v_ind, chidot_v);
+    }
 }
 
 /// |det J_L,j| (m^3) below which a stance leg counts as singular and chi is not formed. A leg of
