@@ -1,58 +1,206 @@
-//! Solving M x = b for the joint-space inertia of the quadruped (plus contact terms that keep its
-//! pattern) by block elimination of the legs.
+//! Solving A x = b for the joint-space inertia of the quadruped plus foot terms J_j^T G J_j, by
+//! block elimination of the legs.
 //!
 //! The robot is a tree: the body, then four 3-joint legs that are not each other's ancestors,
 //! so the leg-leg blocks of M between different legs are zero ("arrowhead" pattern). A term
 //! J_j^T G J_j of foot j only touches the body and leg j, so it keeps the pattern. Eliminating
 //! each leg's 3x3 block (Cholesky) leaves a 6x6 Schur complement on the body: a few hundred
-//! flops instead of the dense 18x18 factorization.
+//! flops instead of the dense 18x18 factorization. The blocks are kept in plain arrays and the
+//! factorizations written out, since this runs at every substep of the compliant plant.
 
-use nalgebra::{Matrix3, SMatrix, Vector3, Vector6};
+// Index loops are the clearest way to write small dense factorizations.
+#![allow(clippy::needless_range_loop)]
 
-use crate::dynamics::{MatrixV, VectorQ};
-use crate::{Leg, JOINTS_PER_LEG, N_BASE};
+use crate::dynamics::{FootJacobians, MatrixV, VectorQ};
+use crate::{Leg, JOINTS_PER_LEG, N_BASE, N_LEGS};
 
-/// x with A x = b, reading only the body rows, the diagonal leg blocks and the body-leg blocks
-/// of the symmetric positive definite `a` (its leg-leg blocks between different legs must be
-/// zero). `None` if a block is not positive definite.
-pub fn solve(a: &MatrixV, b: &VectorQ) -> Option<VectorQ> {
-    let mut schur: SMatrix<f64, N_BASE, N_BASE> = a.fixed_view::<N_BASE, N_BASE>(0, 0).into_owned();
-    let mut c: Vector6<f64> = b.fixed_rows::<N_BASE>(0).into_owned();
-    let mut x_legs = [SMatrix::<f64, JOINTS_PER_LEG, N_BASE>::zeros(); 4];
-    let mut y_legs = [Vector3::<f64>::zeros(); 4];
-    for leg in Leg::ALL {
-        let r = leg.first_coordinate();
-        let all: Matrix3<f64> = a
-            .fixed_view::<JOINTS_PER_LEG, JOINTS_PER_LEG>(r, r)
-            .into_owned();
-        let alb: SMatrix<f64, JOINTS_PER_LEG, N_BASE> =
-            a.fixed_view::<JOINTS_PER_LEG, N_BASE>(r, 0).into_owned();
-        let chol = all.cholesky()?;
-        let x = chol.solve(&alb);
-        let y = chol.solve(&b.fixed_rows::<JOINTS_PER_LEG>(r).into_owned());
-        schur -= alb.transpose() * x;
-        c -= alb.transpose() * y;
-        x_legs[leg.index()] = x;
-        y_legs[leg.index()] = y;
+const B: usize = N_BASE;
+const L: usize = JOINTS_PER_LEG;
+
+/// The blocks of a symmetric matrix with the arrowhead pattern: the body block, each leg's
+/// diagonal block and each leg's coupling to the body. Only lower triangles are read by
+/// [`Arrowhead::solve`], but all entries are kept up to date.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Arrowhead {
+    /// A[0..6, 0..6], `body[r][c]`.
+    body: [[f64; B]; B],
+    /// A[leg, leg] of each leg, `legs[j][r][c]`.
+    legs: [[[f64; L]; L]; N_LEGS],
+    /// A[leg, 0..6] of each leg (3 x 6), `coupling[j][r][c]`.
+    coupling: [[[f64; B]; L]; N_LEGS],
+}
+
+impl Arrowhead {
+    /// The blocks of `a`. Its leg-leg blocks between different legs are not read (they must
+    /// be zero for [`Arrowhead::solve`] to solve `a`).
+    pub fn from_dense(a: &MatrixV) -> Self {
+        let mut out = Arrowhead {
+            body: [[0.0; B]; B],
+            legs: [[[0.0; L]; L]; N_LEGS],
+            coupling: [[[0.0; B]; L]; N_LEGS],
+        };
+        for r in 0..B {
+            for c in 0..B {
+                out.body[r][c] = a[(r, c)];
+            }
+        }
+        for leg in Leg::ALL {
+            let (j, first) = (leg.index(), leg.first_coordinate());
+            for r in 0..L {
+                for c in 0..L {
+                    out.legs[j][r][c] = a[(first + r, first + c)];
+                }
+                for c in 0..B {
+                    out.coupling[j][r][c] = a[(first + r, c)];
+                }
+            }
+        }
+        out
     }
-    let xb = schur.cholesky()?.solve(&c);
-    let mut out = VectorQ::zeros();
-    out.fixed_rows_mut::<N_BASE>(0).copy_from(&xb);
-    for leg in Leg::ALL {
-        let j = leg.index();
-        out.fixed_rows_mut::<JOINTS_PER_LEG>(leg.first_coordinate())
-            .copy_from(&(y_legs[j] - x_legs[j] * xb));
+
+    /// Adds J_j^T diag(g) J_j, J_j the rows of foot `leg` in `jac` (non-zero on the body and
+    /// on the leg's own joints only).
+    pub fn add_foot_term(&mut self, leg: Leg, jac: &FootJacobians, g: &[f64; 3]) {
+        let (j, first) = (leg.index(), leg.first_coordinate());
+        for (k, &gk) in g.iter().enumerate() {
+            if gk == 0.0 {
+                continue;
+            }
+            let row = 3 * j + k;
+            let jb: [f64; B] = std::array::from_fn(|c| jac[(row, c)]);
+            let jl: [f64; L] = std::array::from_fn(|c| jac[(row, first + c)]);
+            for r in 0..B {
+                let s = gk * jb[r];
+                for c in 0..B {
+                    self.body[r][c] += s * jb[c];
+                }
+            }
+            for r in 0..L {
+                let s = gk * jl[r];
+                for c in 0..L {
+                    self.legs[j][r][c] += s * jl[c];
+                }
+                for c in 0..B {
+                    self.coupling[j][r][c] += s * jb[c];
+                }
+            }
+        }
     }
-    Some(out)
+
+    /// x with A x = b, or `None` if a pivot of the block Cholesky factorization is not
+    /// positive (A not positive definite) or not finite.
+    pub fn solve(&self, b: &VectorQ) -> Option<VectorQ> {
+        let mut schur = self.body;
+        let mut c: [f64; B] = std::array::from_fn(|i| b[i]);
+        // Per leg: X = A_ll^-1 A_lb (3 x 6) and y = A_ll^-1 b_l.
+        let mut xs = [[[0.0; B]; L]; N_LEGS];
+        let mut ys = [[0.0; L]; N_LEGS];
+        for leg in Leg::ALL {
+            let (j, first) = (leg.index(), leg.first_coordinate());
+            let f = cholesky::<L>(&self.legs[j])?;
+            let a_lb = &self.coupling[j];
+            let x = &mut xs[j];
+            for col in 0..B {
+                let rhs: [f64; L] = std::array::from_fn(|r| a_lb[r][col]);
+                let sol = solve_factored(&f, rhs);
+                for r in 0..L {
+                    x[r][col] = sol[r];
+                }
+            }
+            let y = solve_factored(&f, std::array::from_fn(|r| b[first + r]));
+            ys[j] = y;
+            // S -= A_lb^T X (lower triangle), c -= A_lb^T y.
+            for r in 0..B {
+                for col in 0..=r {
+                    let mut s = 0.0;
+                    for k in 0..L {
+                        s += a_lb[k][r] * x[k][col];
+                    }
+                    schur[r][col] -= s;
+                }
+                let mut s = 0.0;
+                for k in 0..L {
+                    s += a_lb[k][r] * y[k];
+                }
+                c[r] -= s;
+            }
+        }
+        let xb = solve_factored(&cholesky::<B>(&schur)?, c);
+        let mut out = VectorQ::zeros();
+        for (i, x) in xb.iter().enumerate() {
+            out[i] = *x;
+        }
+        for leg in Leg::ALL {
+            let (j, first) = (leg.index(), leg.first_coordinate());
+            for r in 0..L {
+                let mut s = ys[j][r];
+                for col in 0..B {
+                    s -= xs[j][r][col] * xb[col];
+                }
+                out[first + r] = s;
+            }
+        }
+        Some(out)
+    }
+}
+
+/// A Cholesky factor L (lower triangle) with the reciprocals of its diagonal, so that the
+/// substitutions multiply instead of divide.
+struct Factor<const N: usize> {
+    l: [[f64; N]; N],
+    inv_diag: [f64; N],
+}
+
+/// The Cholesky factor of the symmetric matrix whose lower triangle is `a`, or `None` at a
+/// pivot that is not positive and finite.
+fn cholesky<const N: usize>(a: &[[f64; N]; N]) -> Option<Factor<N>> {
+    let mut l = [[0.0; N]; N];
+    let mut inv_diag = [0.0; N];
+    for i in 0..N {
+        for j in 0..=i {
+            let mut s = a[i][j];
+            for k in 0..j {
+                s -= l[i][k] * l[j][k];
+            }
+            if i == j {
+                // Also rejects NaN.
+                if !(s > 0.0 && s.is_finite()) {
+                    return None;
+                }
+                l[i][i] = s.sqrt();
+                inv_diag[i] = 1.0 / l[i][i];
+            } else {
+                l[i][j] = s * inv_diag[j];
+            }
+        }
+    }
+    Some(Factor { l, inv_diag })
+}
+
+/// x with L L^T x = b.
+fn solve_factored<const N: usize>(f: &Factor<N>, mut b: [f64; N]) -> [f64; N] {
+    let l = &f.l;
+    for i in 0..N {
+        for k in 0..i {
+            b[i] -= l[i][k] * b[k];
+        }
+        b[i] *= f.inv_diag[i];
+    }
+    for i in (0..N).rev() {
+        for k in i + 1..N {
+            b[i] -= l[k][i] * b[k];
+        }
+        b[i] *= f.inv_diag[i];
+    }
+    b
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    #[test]
-    fn agrees_with_the_dense_cholesky() {
-        // An SPD matrix with the arrowhead pattern: B B^T + 1 restricted to the pattern.
+    /// An SPD matrix with the arrowhead pattern: B B^T + 5 restricted to the pattern.
+    fn arrowhead_spd() -> MatrixV {
         let mut a = MatrixV::from_fn(|i, j| ((i * 7 + j * 3) as f64).sin() * 0.3);
         a = a * a.transpose();
         for i in 0..18usize {
@@ -69,14 +217,76 @@ mod tests {
             }
             a[(i, i)] += 5.0;
         }
+        a
+    }
+
+    #[test]
+    fn agrees_with_the_dense_cholesky() {
+        let a = arrowhead_spd();
         let b = VectorQ::from_fn(|i, _| (i as f64 * 1.3).cos());
         let dense = a.cholesky().unwrap().solve(&b);
-        let x = solve(&a, &b).unwrap();
+        let x = Arrowhead::from_dense(&a).solve(&b).unwrap();
         assert!(
             (x - dense).norm() < 1e-12 * dense.norm(),
             "{:e}",
             (x - dense).norm()
         );
         assert!((a * x - b).norm() < 1e-12);
+    }
+
+    #[test]
+    fn foot_terms_equal_the_dense_product() {
+        let a = arrowhead_spd();
+        // A foot Jacobian with the pattern of the real one: body columns and the leg's own.
+        let mut jac = FootJacobians::zeros();
+        for leg in Leg::ALL {
+            let j = leg.index();
+            for r in 0..3 {
+                for c in (0..N_BASE).chain(leg.first_coordinate()..leg.first_coordinate() + 3) {
+                    jac[(3 * j + r, c)] = ((r * 5 + c * 11 + j) as f64).cos();
+                }
+            }
+        }
+        let gains = [
+            [2.0, 3.0, 0.0],
+            [0.0, 0.0, 0.0],
+            [1.0, 1.0, 1.0],
+            [0.0, 0.5, 4.0],
+        ];
+        let mut blocks = Arrowhead::from_dense(&a);
+        let mut dense = a;
+        for leg in Leg::ALL {
+            let g = gains[leg.index()];
+            blocks.add_foot_term(leg, &jac, &g);
+            let rows = jac.fixed_rows::<3>(3 * leg.index());
+            let d = nalgebra::Matrix3::from_diagonal(&nalgebra::Vector3::from(g));
+            dense += rows.transpose() * d * rows;
+        }
+        let expected = Arrowhead::from_dense(&dense);
+        for (got, want) in blocks
+            .body
+            .iter()
+            .flatten()
+            .zip(expected.body.iter().flatten())
+        {
+            assert!((got - want).abs() < 1e-12, "body block: {got} vs {want}");
+        }
+        let b = VectorQ::from_fn(|i, _| (i as f64 * 0.7).sin());
+        let x = blocks.solve(&b).unwrap();
+        assert!(
+            (dense * x - b).norm() < 1e-12,
+            "{:e}",
+            (dense * x - b).norm()
+        );
+    }
+
+    #[test]
+    fn refuses_a_matrix_that_is_not_positive_definite() {
+        let mut a = arrowhead_spd();
+        a[(7, 7)] = -1.0;
+        assert!(Arrowhead::from_dense(&a).solve(&VectorQ::zeros()).is_none());
+        let mut a = arrowhead_spd();
+        a[(0, 0)] = f64::NAN;
+        assert!(Arrowhead::from_dense(&a).solve(&VectorQ::zeros()).is_none());
     }
 }

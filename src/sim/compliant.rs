@@ -15,13 +15,13 @@
 //! at any substep. The matrix keeps the tree's pattern (no coupling between legs), so it is
 //! factored by block elimination of the legs ([`arrowhead`](super::arrowhead)).
 
-use nalgebra::{SMatrix, Vector3};
+use nalgebra::Vector3;
 
-use super::arrowhead;
+use super::arrowhead::Arrowhead;
 use super::ground::{FootContact, GroundParams};
 use super::plant::{checked_substeps, FootReport, JointTorques, Plant, StepReport};
 use super::{Push, SimError};
-use crate::dynamics::{Dynamics, FootJacobians, FootPositions, FootVector, MatrixV, VectorQ};
+use crate::dynamics::{AllTerms, Dynamics, FootJacobians, FootPositions, VectorQ};
 use crate::{ContactSet, Leg, JOINTS_PER_LEG, N_BASE, N_LEGS};
 
 /// The default physics substep of the compliant plant (s): ten per tick of the 1 kHz
@@ -38,6 +38,8 @@ pub struct CompliantPlant<D: Dynamics> {
     v: VectorQ,
     time: f64,
     substep: f64,
+    /// Workspace: the dynamics terms of the current substep.
+    terms: AllTerms,
 }
 
 /// The per-foot outcome of one substep.
@@ -82,6 +84,7 @@ impl<D: Dynamics> CompliantPlant<D> {
             v,
             time: 0.0,
             substep: COMPLIANT_SUBSTEP,
+            terms: AllTerms::default(),
         })
     }
 
@@ -116,32 +119,21 @@ impl<D: Dynamics> CompliantPlant<D> {
 
     /// One substep of `h` seconds under the generalized applied force `applied`.
     fn substep_once(&mut self, applied: &VectorQ, h: f64) -> Result<SubstepFeet, SimError> {
-        let d = &self.dynamics;
-        let (q, v) = (self.q, self.v);
-        let mut m = MatrixV::zeros();
-        let mut bias = VectorQ::zeros();
-        let mut p = FootPositions::zeros();
-        let mut jac = FootJacobians::zeros();
-        d.mass_matrix(&q, &mut m);
-        d.nonlinear_effects(&q, &v, &mut bias);
-        d.foot_positions(&q, &mut p);
-        d.foot_jacobians(&q, &mut jac);
-        let pdot = jac * v;
+        let (q, v, time) = (self.q, self.v, self.time);
+        self.dynamics.all_terms(&q, &v, &mut self.terms);
+        let t = &self.terms;
+        let jac = &t.foot_jacobians;
 
         let mut out = SubstepFeet::default();
-        let mut f_pred = FootVector::zeros();
-        let mut gains = FootVector::zeros();
+        let mut f_pred = [Vector3::zeros(); N_LEGS];
+        let mut gains = [[0.0; 3]; N_LEGS];
         let mut feet = self.feet;
         for leg in Leg::ALL {
             let j = leg.index();
-            let c = feet[j].evaluate(
-                &self.ground,
-                &p.column(j).into_owned(),
-                &pdot.fixed_rows::<3>(3 * j).into_owned(),
-                h,
-            );
-            f_pred.fixed_rows_mut::<3>(3 * j).copy_from(&c.force);
-            gains.fixed_rows_mut::<3>(3 * j).copy_from(&c.gains);
+            let p = t.foot_positions.column(j).into_owned();
+            let c = feet[j].evaluate(&self.ground, &p, &foot_rows_times(jac, leg, &v), h);
+            f_pred[j] = c.force;
+            gains[j] = [c.gains.x * h, c.gains.y * h, c.gains.z * h];
             out.sliding[j] = c.sliding;
             out.released[j] = c.released;
         }
@@ -149,26 +141,33 @@ impl<D: Dynamics> CompliantPlant<D> {
         // A = M + h J^T diag(gains) J; rhs = h (applied - bias + J^T F_pred). A foot whose
         // corrected normal force would pull (the implicit correction can overshoot as it is
         // pulled up) is released and the step solved again: the ground never pulls.
-        let time = self.time;
-        let free = (applied - bias) * h;
+        let inertia = Arrowhead::from_dense(&t.mass_matrix);
+        let free = (applied - t.nonlinear_effects) * h;
         let mut dv;
-        let mut f;
         let mut passes = 0;
         loop {
-            let mut a = m;
-            add_contact_terms(&mut a, &jac, &gains, h);
-            let rhs = free + jac.transpose() * f_pred * h;
-            dv = arrowhead::solve(&a, &rhs).ok_or(SimError::Cholesky {
+            let mut a = inertia;
+            let mut rhs = free;
+            for leg in Leg::ALL {
+                let j = leg.index();
+                a.add_foot_term(leg, jac, &gains[j]);
+                add_foot_rows_transpose_times(jac, leg, &(f_pred[j] * h), &mut rhs);
+            }
+            dv = a.solve(&rhs).ok_or(SimError::Cholesky {
                 which: "full",
                 time,
             })?;
             // The forces that acted: F_pred corrected by the velocity change.
-            f = f_pred - gains.component_mul(&(jac * dv));
             let mut pulled = false;
-            for j in 0..N_LEGS {
-                if gains[3 * j + 2] > 0.0 && f[3 * j + 2] < 0.0 {
-                    f_pred.fixed_rows_mut::<3>(3 * j).fill(0.0);
-                    gains.fixed_rows_mut::<3>(3 * j).fill(0.0);
+            for leg in Leg::ALL {
+                let j = leg.index();
+                let dp = foot_rows_times(jac, leg, &dv);
+                let g = gains[j];
+                let f = f_pred[j] - Vector3::new(g[0] * dp.x, g[1] * dp.y, g[2] * dp.z) / h;
+                out.forces.set_column(j, &f);
+                if g[2] > 0.0 && f.z < 0.0 {
+                    f_pred[j] = Vector3::zeros();
+                    gains[j] = [0.0; 3];
                     out.sliding[j] = false;
                     out.released[j] = true;
                     pulled = true;
@@ -186,11 +185,6 @@ impl<D: Dynamics> CompliantPlant<D> {
                 what: "state",
                 time,
             });
-        }
-        for leg in Leg::ALL {
-            let j = leg.index();
-            out.forces
-                .set_column(j, &f.fixed_rows::<3>(3 * j).into_owned());
         }
         self.feet = feet;
         self.q = q_new;
@@ -287,35 +281,31 @@ impl<D: Dynamics> Plant for CompliantPlant<D> {
     }
 }
 
-/// a += h J^T diag(gains) J, foot by foot: foot j's Jacobian has nonzero columns only on the
-/// body and on leg j, so only those blocks change.
-fn add_contact_terms(a: &mut MatrixV, jac: &FootJacobians, gains: &FootVector, h: f64) {
-    for leg in Leg::ALL {
-        let j = leg.index();
-        let g = gains.fixed_rows::<3>(3 * j) * h;
-        if g == Vector3::zeros() {
-            continue;
-        }
-        let r = leg.first_coordinate();
-        let jb: SMatrix<f64, 3, N_BASE> = jac.fixed_view::<3, N_BASE>(3 * j, 0).into_owned();
-        let jl: SMatrix<f64, 3, JOINTS_PER_LEG> =
-            jac.fixed_view::<3, JOINTS_PER_LEG>(3 * j, r).into_owned();
-        let mut gjb = jb;
-        let mut gjl = jl;
-        for k in 0..3 {
-            gjb.row_mut(k).scale_mut(g[k]);
-            gjl.row_mut(k).scale_mut(g[k]);
-        }
-        let bb = jb.transpose() * gjb;
-        let lb = jl.transpose() * gjb;
-        let ll = jl.transpose() * gjl;
-        let mut v = a.fixed_view_mut::<N_BASE, N_BASE>(0, 0);
-        v += bb;
-        let mut v = a.fixed_view_mut::<JOINTS_PER_LEG, N_BASE>(r, 0);
-        v += lb;
-        let mut v = a.fixed_view_mut::<N_BASE, JOINTS_PER_LEG>(0, r);
-        v += lb.transpose();
-        let mut v = a.fixed_view_mut::<JOINTS_PER_LEG, JOINTS_PER_LEG>(r, r);
-        v += ll;
+/// J_j x for the rows of foot `leg` (non-zero on the body and on the leg's own joints only).
+fn foot_rows_times(jac: &FootJacobians, leg: Leg, x: &VectorQ) -> Vector3<f64> {
+    let (j, first) = (leg.index(), leg.first_coordinate());
+    let mut out = Vector3::zeros();
+    for c in 0..N_BASE {
+        out += jac.fixed_view::<3, 1>(3 * j, c) * x[c];
+    }
+    for c in first..first + JOINTS_PER_LEG {
+        out += jac.fixed_view::<3, 1>(3 * j, c) * x[c];
+    }
+    out
+}
+
+/// out += J_j^T f for the rows of foot `leg`.
+fn add_foot_rows_transpose_times(
+    jac: &FootJacobians,
+    leg: Leg,
+    f: &Vector3<f64>,
+    out: &mut VectorQ,
+) {
+    let (j, first) = (leg.index(), leg.first_coordinate());
+    if *f == Vector3::zeros() {
+        return;
+    }
+    for c in (0..N_BASE).chain(first..first + JOINTS_PER_LEG) {
+        out[c] += jac.fixed_view::<3, 1>(3 * j, c).dot(f);
     }
 }
