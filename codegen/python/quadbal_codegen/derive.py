@@ -526,12 +526,46 @@ class Choice:
     counts: dict
 
 
+@dataclass
+class Args:
+    """The symbolic inputs of one function and the kinematics built on them (each joint's sine
+    and cosine once): what every term builder reads. ``v`` is v, or v_ind of a contact set."""
+
+    q: ca.SX
+    kin: Kinematics
+    v: ca.SX | None = None
+    v_name: str | None = None
+
+    @property
+    def vl(self) -> list:
+        """The entries of ``v`` as scalars."""
+        return [self.v[i] for i in range(self.v.numel())]
+
+    @property
+    def inputs(self) -> list[tuple[str, ca.SX]]:
+        return [("q", self.q)] + ([] if self.v is None else [(self.v_name, self.v)])
+
+
+#: A term builder: ``Args -> [(output name, SX)]``.
+Term = Callable[[Args], list]
+
+
+@dataclass
+class Built:
+    """How a function was built: its second input ((name, length), or None for q alone), its
+    candidate term builders and the label of the one kept."""
+
+    velocity: tuple | None
+    candidates: dict[str, Term]
+    kept: str
+
+
 class Derivation:
     """Builds all functions of the IR for one model.
 
     Where several equivalent formulations exist (the frame a leg Jacobian is inverted in, AD
     versus a closed form, ...), each is built and the one with the fewest instructions kept;
-    ``choices`` records them.
+    ``choices`` records them, ``built`` the candidates and the kept label of every function.
     """
 
     def __init__(self, model: Model, use_cse: bool = True, with_chidot: bool = True):
@@ -541,6 +575,7 @@ class Derivation:
         self.with_chidot = with_chidot
         self.specs: list[FunctionSpec] = []
         self.choices: dict[str, Choice] = {}
+        self.built: dict[str, Built] = {}
         self.timings: dict[str, float] = {}
 
     # ---- helpers
@@ -552,15 +587,27 @@ class Derivation:
             outs = ca.cse(outs)
         return ca.Function(name, [x for _, x in inputs], outs, in_names, out_names)
 
-    def _add(self, name, module, doc, kind, candidates, contact_set=None) -> ca.Function:
-        """Build every candidate ``label -> () -> (inputs, outputs)``; keep the smallest."""
+    def _args(self, velocity) -> Args:
+        """Fresh inputs: q, and the second input ``velocity = (name, length)`` if given."""
+        q = ca.SX.sym("q", NQ)
+        kin = Kinematics(self.model, self.tree, q)
+        if velocity is None:
+            return Args(q, kin)
+        name, n = velocity
+        return Args(q, kin, ca.SX.sym(name, n), name)
+
+    def _add(self, name, module, doc, kind, candidates, velocity=None,
+             contact_set=None) -> ca.Function:
+        """Build every candidate ``label -> Term`` on fresh inputs; keep the smallest."""
         built = {}
-        for label, make in candidates.items():
-            inputs, outputs = make()
-            built[label] = (self._function(name, inputs, outputs), inputs, outputs)
+        for label, term in candidates.items():
+            args = self._args(velocity)
+            outputs = term(args)
+            built[label] = (self._function(name, args.inputs, outputs), args.inputs, outputs)
         kept = min(built, key=lambda k: built[k][0].n_instructions())
         if len(built) > 1:
             self.choices[name] = Choice(kept, {k: b[0].n_instructions() for k, b in built.items()})
+        self.built[name] = Built(velocity, candidates, kept)
         f, inputs, outputs = built[kept]
         self.specs.append(
             FunctionSpec(name, module, doc, kind, contact_set, f,
@@ -568,57 +615,40 @@ class Derivation:
         )
         return f
 
-    def _q(self):
-        q = ca.SX.sym("q", NQ)
-        return q, Kinematics(self.model, self.tree, q)
-
-    def _qv(self, n=NV, name="v"):
-        q, kin = self._q()
-        v = ca.SX.sym(name, n)
-        return q, kin, v, [v[i] for i in range(n)]
-
     # ---- dynamics
     def mass_matrix(self):
         def make(algorithm):
-            def build():
-                q, kin = self._q()
-                return [("q", q)], [("m", sparse(algorithm(kin), NV, NV))]
-
-            return build
+            return lambda a: [("m", sparse(algorithm(a.kin), NV, NV))]
 
         return self._add("mass_matrix", "dynamics",
                          "Joint-space inertia matrix M(q) (18 x 18, symmetric).",
                          "mass_matrix", {"crba": make(crba), "crba_floating": make(crba_floating)})
 
     def nonlinear_effects(self):
-        def make():
-            q, kin, v, vl = self._qv()
-            return [("q", q), ("v", v)], [("h", vector(rnea(kin, vl, self.model.gravity)))]
+        def make(a):
+            return [("h", vector(rnea(a.kin, a.vl, self.model.gravity)))]
 
         return self._add(
             "nonlinear_effects", "dynamics",
             "Nonlinear effects h(q, v) = V(q, v) + G(q) (18): Coriolis, centrifugal and gravity "
             "generalized forces, the inverse dynamics at zero acceleration.",
-            "nonlinear_effects", {"rnea": make})
+            "nonlinear_effects", {"rnea": make}, ("v", NV))
 
     def gravity(self):
-        def static():
-            q, kin = self._q()
-            return [("q", q)], [("g", vector(rnea_static(kin, self.model.gravity)))]
+        def static(a):
+            return [("g", vector(rnea_static(a.kin, self.model.gravity)))]
 
-        def full():
-            q, kin = self._q()
-            return [("q", q)], [("g", vector(rnea(kin, [0.0] * NV, self.model.gravity)))]
+        def full(a):
+            return [("g", vector(rnea(a.kin, [0.0] * NV, self.model.gravity)))]
 
         return self._add("gravity", "dynamics", "Generalized gravity forces G(q) (18).",
                          "gravity", {"rnea_static": static, "rnea": full})
 
     # ---- kinematics
     def foot_positions(self):
-        def make():
-            q, kin = self._q()
-            P = {(r, l): x for l in range(N_LEGS) for r, x in enumerate(kin.foot_position(l))}
-            return [("q", q)], [("p", sparse(P, 3, N_LEGS))]
+        def make(a):
+            P = {(r, l): x for l in range(N_LEGS) for r, x in enumerate(a.kin.foot_position(l))}
+            return [("p", sparse(P, 3, N_LEGS))]
 
         return self._add(
             "foot_positions", "kinematics",
@@ -634,9 +664,8 @@ class Derivation:
         return J
 
     def foot_jacobians(self):
-        def make():
-            q, kin = self._q()
-            return [("q", q)], [("j", sparse(self._jacobian_entries(kin), 3 * N_LEGS, NV))]
+        def make(a):
+            return [("j", sparse(self._jacobian_entries(a.kin), 3 * N_LEGS, NV))]
 
         return self._add(
             "foot_jacobians", "kinematics",
@@ -644,33 +673,31 @@ class Derivation:
             "foot_jacobians", {"fk": make})
 
     def foot_jdot_v(self):
-        def recursive():
-            q, kin, v, vl = self._qv()
-            out = [x for l in range(N_LEGS) for x in kin.foot_acceleration(l, vl, None)]
-            return [("q", q), ("v", v)], [("jdot_v", vector(out))]
+        def recursive(a):
+            vl = a.vl
+            out = [x for l in range(N_LEGS) for x in a.kin.foot_acceleration(l, vl, None)]
+            return [("jdot_v", vector(out))]
 
-        def jtimes():
-            q, kin, v, vl = self._qv()
-            J = sparse(self._jacobian_entries(kin), 3 * N_LEGS, NV)
-            return [("q", q), ("v", v)], [("jdot_v", ca.jtimes(ca.mtimes(J, v), q, v))]
+        def jtimes(a):
+            J = sparse(self._jacobian_entries(a.kin), 3 * N_LEGS, NV)
+            return [("jdot_v", ca.jtimes(ca.mtimes(J, a.v), a.q, a.v))]
 
         return self._add(
             "foot_jdot_v", "kinematics",
             "Jdot(q, v) v (12): the world-frame classical acceleration of each foot tip at zero "
             "joint acceleration (rows 3j..3j+3 = leg j).",
-            "foot_jdot_v", {"recursive": recursive, "jtimes": jtimes})
+            "foot_jdot_v", {"recursive": recursive, "jtimes": jtimes}, ("v", NV))
 
     def leg_jacobian_determinants(self):
         def make(frame):
-            def build():
-                q, kin = self._q()
+            def term(a):
                 dets = []
                 for l in range(N_LEGS):
-                    JL = kin.leg(l).jacobian(frame)
+                    JL = a.kin.leg(l).jacobian(frame)
                     dets.append(det_from_adjugate(JL, adjugate(JL)))
-                return [("q", q)], [("det", vector(dets))]
+                return [("det", vector(dets))]
 
-            return build
+            return term
 
         return self._add(
             "leg_jacobian_determinants", "kinematics",
@@ -710,22 +737,24 @@ class Derivation:
         ``layout = (f, g)``: J_L,world = R_f J_f with J_f the leg Jacobian in leg frame f, so
         J_L,world^-1 = adj(J_f) R_f^T / det J_f and F = k adj(J_f) G_f with G_f = R_f^T J_b.
         The adjugate and determinant are taken in leg frame g >= f, where J is sparser:
-        J_f = Q J_g with Q the rotation from g to f gives adj(J_f) = adj(J_g) Q^T.
+        J_f = Q J_g with Q the rotation from g to f gives adj(J_f) = adj(J_g) Q^T. Each leg's
+        block is built once per expression graph (cached on ``kin``).
         """
         f, g = layout
-        out = {}
-        for l in range(N_LEGS):
-            if bits >> l & 1:
-                leg = kin.leg(l)
-                G, _ = self._frame_jacobian(kin, l, f)
-                Jg = leg.jacobian(g)
-                adj_g = adjugate(Jg)
-                k = -1.0 / det_from_adjugate(Jg, adj_g)
-                adj = tuple(leg.to_frame(row, g, f) for row in adj_g)
-                F = [[sp.mul(k, sp.add(*(sp.mul(adj[r][m], G[m][c]) for m in range(3))))
-                      for c in range(N_BASE)] for r in range(3)]
-                out[l] = (adj, k, F)
-        return out
+
+        def block(l):
+            leg = kin.leg(l)
+            G, _ = self._frame_jacobian(kin, l, f)
+            Jg = leg.jacobian(g)
+            adj_g = adjugate(Jg)
+            k = -1.0 / det_from_adjugate(Jg, adj_g)
+            adj = tuple(leg.to_frame(row, g, f) for row in adj_g)
+            F = [[sp.mul(k, sp.add(*(sp.mul(adj[r][m], G[m][c]) for m in range(3))))
+                  for c in range(N_BASE)] for r in range(3)]
+            return adj, k, F
+
+        return {l: kin._cached(("stance", l, layout), lambda: block(l))
+                for l in range(N_LEGS) if bits >> l & 1}
 
     def _chi_entries(self, bits, blocks):
         ind = self.independent(bits)
@@ -757,12 +786,11 @@ class Derivation:
         n_ind = len(self.independent(bits))
 
         def make(layout):
-            def build():
-                q, kin = self._q()
-                C = self._chi_entries(bits, self._stance_blocks(kin, bits, layout))
-                return [("q", q)], [("chi", sparse(C, NV, n_ind))]
+            def term(a):
+                C = self._chi_entries(bits, self._stance_blocks(a.kin, bits, layout))
+                return [("chi", sparse(C, NV, n_ind))]
 
-            return build
+            return term
 
         return self._add(
             f"chi_{contact_set_name(bits)}", "contact",
@@ -774,64 +802,62 @@ class Derivation:
         n_ind = len(self.independent(bits))
 
         def make(layout):
-            def build():
-                q, kin, v, vl = self._qv(n_ind, "v_ind")
-                blocks = self._stance_blocks(kin, bits, layout)
-                qd = self._qd(bits, blocks, vl)
+            def term(a):
+                blocks = self._stance_blocks(a.kin, bits, layout)
+                qd = self._qd(bits, blocks, a.vl)
                 out = [0.0] * NV
                 for l, (adj, k, _) in blocks.items():
                     # Jdot qd of a foot that does not move, in frame f; chidot_v = -J_L^-1 Jdot qd
-                    a = kin.foot_acceleration(l, qd, layout[0], contact=True)
+                    acc = a.kin.foot_acceleration(l, qd, layout[0], contact=True)
                     for r, i in enumerate(leg_coordinates(l)):
-                        out[i] = sp.mul(k, sp.dot(adj[r], a))
-                return [("q", q), ("v_ind", v)], [("chidot_v", vector(out, NV))]
+                        out[i] = sp.mul(k, sp.dot(adj[r], acc))
+                return [("chidot_v", vector(out, NV))]
 
-            return build
+            return term
 
         return self._add(
             f"chidot_v_{contact_set_name(bits)}", "contact",
             f"chidot(q, chi v_ind) v_ind for {contact_set_label(bits)} (18): the velocity term "
             "of qdd = chi qdd_ind + chidot qd_ind (non-zero on the stance legs' rows only).",
-            "chidot_v", {self._layout_label(x): make(x) for x in layouts}, contact_set=bits)
+            "chidot_v", {self._layout_label(x): make(x) for x in layouts}, ("v_ind", n_ind),
+            contact_set=bits)
 
     def chidot(self, bits, layouts, methods=("ad", "closed")):
         n_ind = len(self.independent(bits))
 
         def ad(layout):
-            def build():
-                q, kin, v, vl = self._qv(n_ind, "v_ind")
-                blocks = self._stance_blocks(kin, bits, layout)
-                qd = ca.vertcat(*[_sx(x) for x in self._qd(bits, blocks, vl)])
+            def term(a):
+                blocks = self._stance_blocks(a.kin, bits, layout)
+                qd = ca.vertcat(*[_sx(x) for x in self._qd(bits, blocks, a.vl)])
                 C = {}
                 for l, (_, _, F) in blocks.items():
-                    Fd = ca.jtimes(_matrix(F), q, qd)
+                    Fd = ca.jtimes(_matrix(F), a.q, qd)
                     for r, i in enumerate(leg_coordinates(l)):
                         for c in range(N_BASE):
                             C[(i, c)] = Fd[r, c]
-                return [("q", q), ("v_ind", v)], [("chidot", sparse(C, NV, n_ind))]
+                return [("chidot", sparse(C, NV, n_ind))]
 
-            return build
+            return term
 
         def closed(layout):
             # In leg frame f: J_w = R_f [G_f | J_f] with G_f = R_f^T J_b, so
             # Jdot_w [1; F] = R_f (omega_f x (G_f + J_f F) + (d/dt [G_f | J_f]) [1; F]) and the
             # first term is zero (G_f + J_f F = 0): d/dt chi_j = k adj_f (Gdot_f + Jdot_f F).
-            def build():
-                q, kin, v, vl = self._qv(n_ind, "v_ind")
-                blocks = self._stance_blocks(kin, bits, layout)
-                qd = ca.vertcat(*[_sx(x) for x in self._qd(bits, blocks, vl)])
+            def term(a):
+                blocks = self._stance_blocks(a.kin, bits, layout)
+                qd = ca.vertcat(*[_sx(x) for x in self._qd(bits, blocks, a.vl)])
                 C = {}
                 for l, (adj, k, F) in blocks.items():
-                    G, JL = self._frame_jacobian(kin, l, layout[0])
-                    Jd = ca.jtimes(ca.horzcat(_matrix(G), _matrix(JL)), q, qd)
+                    G, JL = self._frame_jacobian(a.kin, l, layout[0])
+                    Jd = ca.jtimes(ca.horzcat(_matrix(G), _matrix(JL)), a.q, qd)
                     M = Jd[:, :N_BASE] + ca.mtimes(Jd[:, N_BASE:], _matrix(F))
                     Kd = ca.mtimes(_matrix(adj), M) * _sx(k)
                     for r, i in enumerate(leg_coordinates(l)):
                         for c in range(N_BASE):
                             C[(i, c)] = Kd[r, c]
-                return [("q", q), ("v_ind", v)], [("chidot", sparse(C, NV, n_ind))]
+                return [("chidot", sparse(C, NV, n_ind))]
 
-            return build
+            return term
 
         candidates = {}
         for method, make in (("ad", ad), ("closed", closed)):
@@ -844,7 +870,7 @@ class Derivation:
             f"chidot(q, chi v_ind) for {contact_set_label(bits)} (18 x {n_ind}): the time "
             "derivative of chi along qd = chi v_ind (non-zero on the stance legs' rows, body "
             "columns).",
-            "chidot", candidates, contact_set=bits)
+            "chidot", candidates, ("v_ind", n_ind), contact_set=bits)
 
     # ---- all
     def build(self) -> list[FunctionSpec]:
