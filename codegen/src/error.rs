@@ -25,6 +25,29 @@ pub enum EmitError {
     Duplicate(String),
     #[error("function `{function}`: shape mismatch: {detail}")]
     Shape { function: String, detail: String },
+    #[error("function `{function}`: kind {kind} belongs in module `{expected}`, not `{found}`")]
+    Module {
+        function: String,
+        kind: String,
+        found: String,
+        expected: &'static str,
+    },
+    #[error(
+        "function `{function}` names its ports {names}, but `{other}` of the same kind names \
+         them {expected}: one dispatch function serves both"
+    )]
+    PortNamesDiffer {
+        function: String,
+        names: String,
+        other: String,
+        expected: String,
+    },
+    #[error("function `{function}`: port name `{name}` {reason}")]
+    PortName {
+        function: String,
+        name: String,
+        reason: String,
+    },
     #[error("function `{function}`, instruction {index}: unknown op {op}")]
     UnknownOp {
         function: String,

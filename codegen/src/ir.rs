@@ -13,7 +13,7 @@ pub type Shapes = Vec<(usize, usize)>;
 /// The IR format this emitter reads.
 pub const FORMAT: &str = "quadbal-ir";
 /// The IR version this emitter reads.
-pub const VERSION: u32 = 1;
+pub const VERSION: u32 = 2;
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -56,6 +56,7 @@ pub struct Named {
 }
 
 /// What a function computes; fixes its module, its Rust signature and its expected shapes.
+/// The order is the order of the functions in a generated module.
 #[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq, PartialOrd, Ord)]
 #[serde(rename_all = "snake_case")]
 pub enum Kind {
@@ -66,9 +67,34 @@ pub enum Kind {
     FootJacobians,
     FootJdotV,
     LegJacobianDeterminants,
+    /// M, h, foot positions, foot Jacobians and det J_L in one function.
+    AllTerms,
     Chi,
     ChidotV,
     Chidot,
+    /// chi and chidot_v of one contact set in one function.
+    ContactTerms,
+}
+
+impl Kind {
+    /// The module a function of this kind belongs to.
+    pub fn module(self) -> &'static str {
+        match self {
+            Kind::MassMatrix | Kind::NonlinearEffects | Kind::Gravity | Kind::AllTerms => {
+                "dynamics"
+            }
+            Kind::FootPositions
+            | Kind::FootJacobians
+            | Kind::FootJdotV
+            | Kind::LegJacobianDeterminants => "kinematics",
+            Kind::Chi | Kind::ChidotV | Kind::Chidot | Kind::ContactTerms => "contact",
+        }
+    }
+
+    /// Whether there is one function of this kind per contact set.
+    pub fn per_contact_set(self) -> bool {
+        self.module() == "contact"
+    }
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -157,6 +183,28 @@ impl Ir {
             }
             self.check_function(f)?;
         }
+        // One dispatch function serves all contact sets of a kind, with one set of parameter
+        // names: the sets' functions must agree on them.
+        let mut names: BTreeMap<Kind, (&str, Vec<&str>)> = BTreeMap::new();
+        for f in self.functions.iter().filter(|f| f.kind.per_contact_set()) {
+            let ports: Vec<&str> = f
+                .inputs
+                .iter()
+                .chain(&f.outputs)
+                .map(|p| p.name.as_str())
+                .collect();
+            let (first, expected) = names
+                .entry(f.kind)
+                .or_insert((f.name.as_str(), ports.clone()));
+            if *expected != ports {
+                return Err(EmitError::PortNamesDiffer {
+                    function: f.name.clone(),
+                    names: ports.join(", "),
+                    other: (*first).to_owned(),
+                    expected: expected.join(", "),
+                });
+            }
+        }
         Ok(())
     }
 
@@ -181,12 +229,24 @@ impl Ir {
             Kind::Chi => (vec![(nq, 1)], vec![(nv, ni)]),
             Kind::ChidotV => (vec![(nq, 1), (ni, 1)], vec![(nv, 1)]),
             Kind::Chidot => (vec![(nq, 1), (ni, 1)], vec![(nv, ni)]),
+            Kind::AllTerms => (
+                vec![(nq, 1), (nv, 1)],
+                vec![(nv, nv), (nv, 1), (3, nl), (3 * nl, nv), (nl, 1)],
+            ),
+            Kind::ContactTerms => (vec![(nq, 1), (ni, 1)], vec![(nv, ni), (nv, 1)]),
         }
     }
 
     fn check_function(&self, f: &Function) -> Result<(), EmitError> {
-        let per_set = matches!(f.kind, Kind::Chi | Kind::ChidotV | Kind::Chidot);
-        match (per_set, f.contact_set) {
+        if f.module != f.kind.module() {
+            return Err(EmitError::Module {
+                function: f.name.clone(),
+                kind: format!("{:?}", f.kind),
+                found: f.module.clone(),
+                expected: f.kind.module(),
+            });
+        }
+        match (f.kind.per_contact_set(), f.contact_set) {
             (true, Some(bits)) if (bits as usize) < (1 << self.dims.n_legs) => {}
             (false, None) => {}
             _ => {
@@ -219,6 +279,7 @@ impl Ir {
                 }
             }
         }
+        check_port_names(f)?;
         if let Some(p) = f.inputs.iter().find(|p| !p.is_dense()) {
             return Err(EmitError::Shape {
                 function: f.name.clone(),
@@ -240,4 +301,50 @@ impl Ir {
         }
         Ok(())
     }
+}
+
+/// Rust's strict and reserved keywords: not usable as parameter names.
+const KEYWORDS: [&str; 51] = [
+    "as", "async", "await", "break", "const", "continue", "crate", "dyn", "else", "enum", "extern",
+    "false", "fn", "for", "if", "impl", "in", "let", "loop", "match", "mod", "move", "mut", "pub",
+    "ref", "return", "self", "static", "struct", "super", "trait", "true", "type", "unsafe", "use",
+    "where", "while", "abstract", "become", "box", "do", "final", "macro", "override", "priv",
+    "typeof", "unsized", "virtual", "yield", "try", "gen",
+];
+
+/// Port names become the Rust parameters of the function, and the lowering names its locals
+/// after them (`q0`, `sin_q0`) next to temporaries `t0`, `t1`, ... A name is accepted if it is
+/// lowercase snake case (`[a-z][a-z0-9_]*`), not a keyword, does not end in a digit, is not `t`
+/// and does not start with `sin_` or `cos_`: then no two ports, locals or temporaries can
+/// collide (every local ends in a digit, no parameter does). Ports of one function must differ.
+fn check_port_names(f: &Function) -> Result<(), EmitError> {
+    let mut seen = std::collections::BTreeSet::new();
+    for p in f.inputs.iter().chain(&f.outputs) {
+        let n = p.name.as_str();
+        let reason = if !n.starts_with(|c: char| c.is_ascii_lowercase())
+            || !n
+                .bytes()
+                .all(|b| b.is_ascii_lowercase() || b.is_ascii_digit() || b == b'_')
+        {
+            Some("is not a lowercase snake_case identifier".to_owned())
+        } else if KEYWORDS.contains(&n) {
+            Some("is a Rust keyword".to_owned())
+        } else if n.ends_with(|c: char| c.is_ascii_digit()) {
+            Some("ends in a digit, like the generated locals".to_owned())
+        } else if n == "t" || n.starts_with("sin_") || n.starts_with("cos_") {
+            Some("collides with the generated locals (`t0`, `sin_q0`, ...)".to_owned())
+        } else if !seen.insert(n) {
+            Some("names two ports of the function".to_owned())
+        } else {
+            None
+        };
+        if let Some(reason) = reason {
+            return Err(EmitError::PortName {
+                function: f.name.clone(),
+                name: n.to_owned(),
+                reason,
+            });
+        }
+    }
+    Ok(())
 }

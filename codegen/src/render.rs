@@ -27,9 +27,11 @@ pub struct FunctionReport {
 }
 
 struct FunctionView {
+    /// The Rust name (for the crate's re-exports; the signature spells it too).
+    name: &'static str,
     doc: Vec<String>,
-    name: String,
-    params: String,
+    /// `pub fn name(params) {`, on one line or several (see [`wrapped`]).
+    signature: Vec<String>,
     lines: Vec<String>,
 }
 
@@ -81,9 +83,9 @@ struct LibTemplate<'a> {
 
 struct DispatchView {
     doc: Vec<String>,
-    name: String,
-    params: String,
+    signature: Vec<String>,
     prologue: Vec<String>,
+    /// The lines of the match arms, relative to the arms' indentation.
     arms: Vec<String>,
 }
 
@@ -95,27 +97,54 @@ struct ContactTemplate<'a> {
     dispatch: Vec<DispatchView>,
 }
 
-/// Rust names of a function's ports, and the lengths of their arrays as constant expressions.
-fn signature(
-    kind: Kind,
-) -> (
-    &'static str,
-    Vec<(&'static str, &'static str)>,
-    (&'static str, &'static str),
-) {
-    let (q, v, vi) = (("q", "NQ"), ("v", "NV"), ("v_ind", "N_IND"));
-    match kind {
-        Kind::MassMatrix => ("mass_matrix", vec![q], ("m", "NV * NV")),
-        Kind::NonlinearEffects => ("nonlinear_effects", vec![q, v], ("h", "NV")),
-        Kind::Gravity => ("gravity", vec![q], ("g", "NV")),
-        Kind::FootPositions => ("foot_positions", vec![q], ("p", "3 * N_LEGS")),
-        Kind::FootJacobians => ("foot_jacobians", vec![q], ("j", "3 * N_LEGS * NV")),
-        Kind::FootJdotV => ("foot_jdot_v", vec![q, v], ("a", "3 * N_LEGS")),
-        Kind::LegJacobianDeterminants => ("leg_jacobian_determinants", vec![q], ("det", "N_LEGS")),
-        Kind::Chi => ("chi", vec![q], ("chi", "NV * N_IND")),
-        Kind::ChidotV => ("chidot_v", vec![q, vi], ("chidot_v", "NV")),
-        Kind::Chidot => ("chidot", vec![q, vi], ("chidot", "NV * N_IND")),
+/// The Rust signature of a function of this kind: its name, and the lengths of its input and
+/// output arrays as constant expressions, in port order (the shapes `Ir::expected_shapes`
+/// checks). The parameters are named after the IR's ports.
+struct Signature {
+    name: &'static str,
+    inputs: &'static [&'static str],
+    outputs: &'static [&'static str],
+}
+
+fn signature(kind: Kind) -> Signature {
+    let (name, inputs, outputs): (_, &[_], &[_]) = match kind {
+        Kind::MassMatrix => ("mass_matrix", &["NQ"], &["NV * NV"]),
+        Kind::NonlinearEffects => ("nonlinear_effects", &["NQ", "NV"], &["NV"]),
+        Kind::Gravity => ("gravity", &["NQ"], &["NV"]),
+        Kind::FootPositions => ("foot_positions", &["NQ"], &["3 * N_LEGS"]),
+        Kind::FootJacobians => ("foot_jacobians", &["NQ"], &["3 * N_LEGS * NV"]),
+        Kind::FootJdotV => ("foot_jdot_v", &["NQ", "NV"], &["3 * N_LEGS"]),
+        Kind::LegJacobianDeterminants => ("leg_jacobian_determinants", &["NQ"], &["N_LEGS"]),
+        Kind::AllTerms => (
+            "all_terms",
+            &["NQ", "NV"],
+            &["NV * NV", "NV", "3 * N_LEGS", "3 * N_LEGS * NV", "N_LEGS"],
+        ),
+        Kind::Chi => ("chi", &["NQ"], &["NV * N_IND"]),
+        Kind::ChidotV => ("chidot_v", &["NQ", "N_IND"], &["NV"]),
+        Kind::Chidot => ("chidot", &["NQ", "N_IND"], &["NV * N_IND"]),
+        Kind::ContactTerms => ("contact_terms", &["NQ", "N_IND"], &["NV * N_IND", "NV"]),
+    };
+    Signature {
+        name,
+        inputs,
+        outputs,
     }
+}
+
+/// What the dispatch over contact sets says it writes, per kind.
+fn dispatch_doc(kind: Kind) -> &'static str {
+    match kind {
+        Kind::Chi => "chi(q) (NV x n_ind) into the first NV * n_ind entries of `chi` and zeroes the rest",
+        Kind::Chidot => "chidot(q, chi v_ind) (NV x n_ind) into the first NV * n_ind entries and zeroes the rest",
+        Kind::ContactTerms => "chi(q) (NV x n_ind) into the first NV * n_ind entries of `chi`, zeroing the rest, and\nchidot(q, chi v_ind) v_ind into `chidot_v`, in one call that shares their common work",
+        _ => "chidot(q, chi v_ind) v_ind into `chidot_v`",
+    }
+}
+
+/// A dispatch function's array length for a per-set length: n_ind is at most NV.
+fn dispatch_len(len: &str) -> String {
+    len.replace("N_IND", "NV")
 }
 
 const CRATE_CONSTS: [&str; 4] = ["NQ", "NV", "N_LEGS", "N_BASE"];
@@ -177,51 +206,150 @@ fn function_view(
     report: &mut Vec<FunctionReport>,
     file: &str,
 ) -> Result<(FunctionView, Vec<&'static str>), EmitError> {
-    let (name, ins, (out_name, out_len)) = signature(f.kind);
-    let mut f = f.clone();
-    for (port, (rust_name, _)) in f.inputs.iter_mut().zip(&ins) {
-        port.name = (*rust_name).to_owned();
-    }
-    f.outputs[0].name = out_name.to_owned();
+    let sig = signature(f.kind);
+    let name = sig.name;
     let Body {
         lines,
         n_ops,
         inputs_used,
-    } = lower(ir, &f)?;
+    } = lower(ir, f)?;
     report.push(FunctionReport {
         path: format!("{file}::{name}"),
         n_instructions: f.n_instructions,
         n_ops,
         n_lines: lines.len(),
     });
-    let mut params: Vec<String> = ins
+    let mut params: Vec<String> = f
+        .inputs
         .iter()
+        .zip(sig.inputs)
         .zip(&inputs_used)
-        .map(|((n, len), used)| format!("{}{n}: &[f64; {len}]", if *used { "" } else { "_" }))
+        .map(|((p, len), used)| {
+            format!("{}{}: &[f64; {len}]", if *used { "" } else { "_" }, p.name)
+        })
         .collect();
-    params.push(format!("{out_name}: &mut [f64; {out_len}]"));
-    let out = &f.outputs[0];
+    params.extend(
+        f.outputs
+            .iter()
+            .zip(sig.outputs)
+            .map(|(p, len)| format!("{}: &mut [f64; {len}]", p.name)),
+    );
+    let shapes: Vec<String> = f
+        .outputs
+        .iter()
+        .map(|p| format!("`{}` is {} x {}", p.name, p.nrow, p.ncol))
+        .collect();
     let mut doc = doc_lines(&f.doc);
     doc.push("///".into());
     doc.push(format!(
-        "/// `{out_name}` is {} x {}, column-major; every element is written.",
-        out.nrow, out.ncol
+        "/// {}, column-major; every element is written.",
+        shapes.join(", ")
     ));
     doc.push(format!(
         "/// CasADi instructions: {}; arithmetic operations emitted: {n_ops}.",
         f.n_instructions
     ));
-    let mut lengths: Vec<&'static str> = ins.iter().map(|(_, l)| *l).collect();
-    lengths.push(out_len);
+    let lengths: Vec<&'static str> = sig.inputs.iter().chain(sig.outputs).copied().collect();
     Ok((
         FunctionView {
+            name,
             doc,
-            name: name.to_owned(),
-            params: params.join(", "),
+            signature: wrapped(0, &format!("pub fn {name}"), &params, " {", usize::MAX),
             lines,
         },
         lengths,
     ))
+}
+
+/// rustfmt's default maximum line width and its `fn_call_width` (the widest argument list it
+/// keeps on one line): the generated code is laid out as rustfmt would lay it out, which
+/// `make codegen-check` verifies.
+const MAX_WIDTH: usize = 100;
+const FN_CALL_WIDTH: usize = 60;
+/// Indentation of the dispatch functions' match arms.
+const ARM_INDENT: usize = 8;
+
+/// `head(items)tail` on one line if it fits in [`MAX_WIDTH`] at `indent` and the items in
+/// `items_width`; otherwise rustfmt's vertical layout, one item per line with a trailing comma,
+/// indented by four more spaces (lines relative to `indent`).
+fn wrapped(
+    indent: usize,
+    head: &str,
+    items: &[String],
+    tail: &str,
+    items_width: usize,
+) -> Vec<String> {
+    let joined = items.join(", ");
+    let line = format!("{head}({joined}){tail}");
+    if indent + line.len() <= MAX_WIDTH && joined.len() <= items_width {
+        return vec![line];
+    }
+    let mut out = vec![format!("{head}(")];
+    out.extend(items.iter().map(|i| format!("    {i},")));
+    out.push(format!("){tail}"));
+    out
+}
+
+/// The dispatch over all contact sets of one per-set kind: it takes n_ind-sized arrays at their
+/// largest (NV), passes the first n_ind entries of each on, and zeroes the rest of each output.
+fn dispatch_view(ir: &Ir, kind: Kind, f: &Function, n_sets: u16) -> DispatchView {
+    let sig = signature(kind);
+    let mut params = vec!["set: ContactSet".to_owned()];
+    let mut prologue = Vec::new();
+    let mut args = Vec::new();
+    for (p, len) in f.inputs.iter().zip(sig.inputs) {
+        let name = &p.name;
+        params.push(format!("{name}: &[f64; {}]", dispatch_len(len)));
+        args.push(if len.contains("N_IND") {
+            format!(
+                "as_array(&{name}[..{}])",
+                len.replace("N_IND", "set.n_ind()")
+            )
+        } else {
+            name.clone()
+        });
+    }
+    for (p, len) in f.outputs.iter().zip(sig.outputs) {
+        let name = &p.name;
+        params.push(format!("{name}: &mut [f64; {}]", dispatch_len(len)));
+        if len.contains("N_IND") {
+            prologue.push(format!(
+                "let ({name}, {name}_rest) = {name}.split_at_mut({});",
+                len.replace("N_IND", "set.n_ind()")
+            ));
+            prologue.push(format!("{name}_rest.fill(0.0);"));
+            args.push(format!("as_array_mut({name})"));
+        } else {
+            args.push(name.clone());
+        }
+    }
+    let reads = f
+        .inputs
+        .iter()
+        .zip(sig.inputs)
+        .filter(|(_, len)| len.contains("N_IND"))
+        .map(|(p, _)| format!(" Reads the first n_ind entries of `{}`.", p.name))
+        .collect::<String>();
+    DispatchView {
+        doc: doc_lines(&format!(
+            "Writes {},\nfor the contact set `set` (column-major).{reads}",
+            dispatch_doc(kind)
+        )),
+        signature: wrapped(
+            0,
+            &format!("pub fn {}", sig.name),
+            &params,
+            " {",
+            usize::MAX,
+        ),
+        prologue,
+        arms: (0..n_sets)
+            .flat_map(|bits| {
+                let callee = format!("{bits} => {}::{}", set_module(ir, bits as u8), sig.name);
+                wrapped(ARM_INDENT, &callee, &args, ",", FN_CALL_WIDTH)
+            })
+            .collect(),
+    }
 }
 
 fn banner(ir: &Ir, template: &str) -> String {
@@ -254,14 +382,17 @@ fn rendered(
 }
 
 const TOP_MODULES: [(&str, &str); 2] = [
-    ("dynamics", "Joint-space dynamics: M(q), h(q, v) = V + G, G(q)."),
+    (
+        "dynamics",
+        "Joint-space dynamics: M(q), h(q, v) = V + G, G(q); and `all_terms`, M and h with the foot kinematics in one call.",
+    ),
     (
         "kinematics",
         "Foot kinematics in the world frame: positions, Jacobians, Jdot v, leg Jacobian determinants.",
     ),
 ];
 
-const PER_SET: [Kind; 3] = [Kind::Chi, Kind::ChidotV, Kind::Chidot];
+const PER_SET: [Kind; 4] = [Kind::Chi, Kind::ChidotV, Kind::Chidot, Kind::ContactTerms];
 
 /// Renders the whole generated crate; also returns the per-function cost report.
 pub fn render(ir: &Ir) -> Result<(Vec<RenderedFile>, Vec<FunctionReport>), EmitError> {
@@ -283,7 +414,7 @@ pub fn render(ir: &Ir) -> Result<(Vec<RenderedFile>, Vec<FunctionReport>), EmitE
         reexports.push(ReexportView {
             module: module.to_owned(),
             names: {
-                let mut names: Vec<&str> = views.iter().map(|v| v.name.as_str()).collect();
+                let mut names: Vec<&str> = views.iter().map(|v| v.name).collect();
                 names.sort_unstable();
                 names.join(", ")
             },
@@ -305,9 +436,12 @@ pub fn render(ir: &Ir) -> Result<(Vec<RenderedFile>, Vec<FunctionReport>), EmitE
         Kind::FootJacobians,
         Kind::FootJdotV,
         Kind::LegJacobianDeterminants,
+        Kind::AllTerms,
     ] {
         if !ir.functions.iter().any(|f| f.kind == required) {
-            return Err(EmitError::MissingFunction(signature(required).0.to_owned()));
+            return Err(EmitError::MissingFunction(
+                signature(required).name.to_owned(),
+            ));
         }
     }
 
@@ -329,7 +463,7 @@ pub fn render(ir: &Ir) -> Result<(Vec<RenderedFile>, Vec<FunctionReport>), EmitE
                 .iter()
                 .find(|f| f.kind == *kind && f.contact_set == Some(bits))
                 .ok_or_else(|| EmitError::MissingContactFunction {
-                    kind: signature(*kind).0.to_owned(),
+                    kind: signature(*kind).name.to_owned(),
                     bits,
                 })?;
             let (v, l) = function_view(ir, f, &mut report, &format!("contact::{module}"))?;
@@ -364,46 +498,13 @@ pub fn render(ir: &Ir) -> Result<(Vec<RenderedFile>, Vec<FunctionReport>), EmitE
     }
     let mut dispatch = Vec::new();
     for kind in &kinds {
-        let (name, ins, (out_name, _)) = signature(*kind);
-        let (v_param, v_arg) = if ins.len() == 2 {
-            ("v_ind: &[f64; NV], ", "as_array(&v_ind[..set.n_ind()]), ")
-        } else {
-            ("", "")
-        };
-        let (params, prologue, call) = if *kind == Kind::ChidotV {
-            (
-                format!("set: ContactSet, q: &[f64; NQ], {v_param}{out_name}: &mut [f64; NV]"),
-                vec![],
-                format!("(q, {v_arg}{out_name})"),
-            )
-        } else {
-            (
-                format!("set: ContactSet, q: &[f64; NQ], {v_param}{out_name}: &mut [f64; NV * NV]"),
-                vec![
-                    format!("let (head, tail) = {out_name}.split_at_mut(NV * set.n_ind());"),
-                    "tail.fill(0.0);".to_owned(),
-                ],
-                format!("(q, {v_arg}as_array_mut(head))"),
-            )
-        };
-        let arms = (0..n_sets)
-            .map(|bits| format!("{bits} => {}::{name}{call},", set_module(ir, bits as u8)))
-            .collect();
-        let what = match kind {
-            Kind::Chi => "chi(q) (NV x n_ind) into the first NV * n_ind entries of `chi` and zeroes the rest",
-            Kind::Chidot => "chidot(q, chi v_ind) (NV x n_ind) into the first NV * n_ind entries and zeroes the rest",
-            _ => "chidot(q, chi v_ind) v_ind into `chidot_v`",
-        };
-        dispatch.push(DispatchView {
-            doc: vec![
-                format!("/// Writes {what},"),
-                "/// for the contact set `set` (column-major). Reads the first n_ind entries of `v_ind`.".to_owned(),
-            ],
-            name: name.to_owned(),
-            params,
-            prologue,
-            arms,
-        });
+        // Port names agree across the sets (checked by `Ir::parse`): take the first set's.
+        let f = ir
+            .functions
+            .iter()
+            .find(|f| f.kind == *kind)
+            .expect("kinds lists only kinds present");
+        dispatch.push(dispatch_view(ir, *kind, f, n_sets));
     }
     modules.sort();
     let b = banner(ir, "contact.rs");
@@ -532,4 +633,51 @@ pub fn write_atomically(out: &Path, files: &[RenderedFile]) -> Result<(), EmitEr
         std::fs::remove_dir_all(&old).map_err(werr(&old))?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn items(v: &[&str]) -> Vec<String> {
+        v.iter().map(|s| (*s).to_owned()).collect()
+    }
+
+    #[test]
+    fn short_lists_stay_on_one_line() {
+        let got = wrapped(
+            0,
+            "pub fn f",
+            &items(&["q: &[f64; NQ]", "m: &mut [f64; NV]"]),
+            " {",
+            usize::MAX,
+        );
+        assert_eq!(got, ["pub fn f(q: &[f64; NQ], m: &mut [f64; NV]) {"]);
+    }
+
+    #[test]
+    fn lists_past_the_line_width_go_vertical_as_rustfmt_does() {
+        let params = items(&["a: &[f64; 1000]"; 7]);
+        let got = wrapped(0, "pub fn f", &params, " {", usize::MAX);
+        assert_eq!(got.len(), 7 + 2);
+        assert_eq!(got[0], "pub fn f(");
+        assert!(got[1..8].iter().all(|l| l == "    a: &[f64; 1000],"));
+        assert_eq!(got[8], ") {");
+    }
+
+    #[test]
+    fn call_arguments_past_fn_call_width_go_vertical_even_if_the_line_fits() {
+        let args = items(&[
+            "q",
+            "as_array(&v_ind[..set.n_ind()])",
+            "as_array_mut(chi)",
+            "chidot_v",
+        ]);
+        assert!(args.join(", ").len() > FN_CALL_WIDTH);
+        let got = wrapped(ARM_INDENT, "0 => m::f", &args, ",", FN_CALL_WIDTH);
+        assert_eq!(got.first().map(String::as_str), Some("0 => m::f("));
+        assert_eq!(got.last().map(String::as_str), Some("),"));
+        let got = wrapped(ARM_INDENT, "0 => m::f", &args[..3], ",", FN_CALL_WIDTH);
+        assert_eq!(got.len(), 1);
+    }
 }

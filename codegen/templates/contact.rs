@@ -11,7 +11,9 @@ use crate::{ContactSet, NQ, NV};
 {%- for line in d.doc %}
 {{ line }}
 {%- endfor %}
-pub fn {{ d.name }}({{ d.params }}) {
+{%- for line in d.signature %}
+{{ line }}
+{%- endfor %}
 {%- for line in d.prologue %}
     {{ line }}
 {%- endfor %}

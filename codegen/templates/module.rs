@@ -15,7 +15,9 @@
 {%- for line in f.doc %}
 {{ line }}
 {%- endfor %}
-pub fn {{ f.name }}({{ f.params }}) {
+{%- for line in f.signature %}
+{{ line }}
+{%- endfor %}
 {%- for line in f.lines %}
     {{ line }}
 {%- endfor %}

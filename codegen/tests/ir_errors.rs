@@ -10,7 +10,7 @@ fn ir() -> Value {
     let dense = |n: usize| json!({"name": "x", "nrow": n, "ncol": 1, "colind": [0, n], "row": (0..n).collect::<Vec<_>>()});
     json!({
         "format": "quadbal-ir",
-        "version": 1,
+        "version": 2,
         "model": {"name": "toy", "path": "models/toy.toml", "sha256": "00"},
         "generator": {"casadi": "3.8.2"},
         "dims": {"nq": 18, "nv": 18, "n_base": 6, "n_legs": 4, "joints_per_leg": 3},
@@ -30,6 +30,34 @@ fn ir() -> Value {
     })
 }
 
+/// A fused function with two outputs: contact_terms of contact set `bits` (n_ind inputs), with
+/// chi[0] = t0 = sin(q0) * 2.5 and chidot_v[1] = v_ind0 * t0 (one temporary, two outputs).
+fn contact_terms(bits: u8, n_ind: usize) -> Value {
+    let dense = |name: &str, n: usize| json!({"name": name, "nrow": n, "ncol": 1, "colind": [0, n], "row": (0..n).collect::<Vec<_>>()});
+    let mut chi_colind = vec![1usize; n_ind + 1];
+    chi_colind[0] = 0;
+    json!({
+        "name": format!("contact_terms_{bits}"), "module": "contact", "doc": "toy",
+        "kind": "contact_terms", "contact_set": bits,
+        "inputs": [dense("q", 18), dense("v_ind", n_ind)],
+        "outputs": [
+            {"name": "chi", "nrow": 18, "ncol": n_ind, "colind": chi_colind, "row": [0]},
+            {"name": "chidot_v", "nrow": 18, "ncol": 1, "colind": [0, 1], "row": [1]}
+        ],
+        "n_instructions": 8,
+        "instruction_id": [1, 4, 3, 5, 2, 1, 5, 2],
+        "instruction_input": [[0, 0], [0], [], [0, 1], [1], [1, 0], [2, 1], [3]],
+        "instruction_output": [[0], [0], [1], [1], [0, 0], [2], [3], [1, 0]],
+        "instruction_constant": [0.0, 0.0, 2.5, 0.0, 0.0, 0.0, 0.0, 0.0]
+    })
+}
+
+fn with_functions(functions: Vec<Value>) -> Value {
+    let mut v = ir();
+    v["functions"] = Value::Array(functions);
+    v
+}
+
 fn parse(v: &Value) -> Result<Ir, EmitError> {
     Ir::parse(&v.to_string())
 }
@@ -47,6 +75,113 @@ fn a_valid_stream_lowers_to_ssa_with_structural_zeros() {
     assert_eq!(body.lines[3], "g[0] = t0;");
     assert_eq!(body.lines.len(), 4 + 17, "17 structural zeros written");
     assert!(body.lines[4..].iter().all(|l| l.ends_with("= 0.0;")));
+}
+
+#[test]
+fn several_outputs_lower_into_their_own_arrays_named_from_the_ir() {
+    let ir = parse(&with_functions(vec![contact_terms(15, 6)])).unwrap();
+    let body = lower(&ir, &ir.functions[0]).unwrap();
+    assert_eq!(body.inputs_used, [true, true]);
+    assert_eq!(
+        &body.lines[..6],
+        [
+            "let q0 = q[0];",
+            "let sin_q0 = q0.sin();",
+            "let t0 = sin_q0 * 2.5;",
+            "chi[0] = t0;",
+            "let v_ind0 = v_ind[0];",
+            "let t1 = v_ind0 * t0;",
+        ]
+    );
+    assert_eq!(body.lines[6], "chidot_v[1] = t1;");
+    let zeros = &body.lines[7..];
+    assert_eq!(
+        zeros.len(),
+        (18 * 6 - 1) + (18 - 1),
+        "every other element zeroed"
+    );
+    assert!(zeros[..18 * 6 - 1].iter().all(|l| l.starts_with("chi[")));
+    assert!(zeros[18 * 6 - 1..]
+        .iter()
+        .all(|l| l.starts_with("chidot_v[")));
+}
+
+#[test]
+fn fused_outputs_out_of_order_are_rejected() {
+    let mut f = contact_terms(15, 6);
+    let outs = f["outputs"].as_array().unwrap().clone();
+    f["outputs"] = json!([outs[1], outs[0]]);
+    let err = parse(&with_functions(vec![f])).unwrap_err();
+    assert!(
+        matches!(&err, EmitError::Shape { function, .. } if function == "contact_terms_15"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_function_in_the_wrong_module_is_rejected() {
+    let mut v = ir();
+    v["functions"][0]["module"] = json!("kinematics");
+    let err = parse(&v).unwrap_err();
+    assert!(
+        matches!(
+            &err,
+            EmitError::Module {
+                expected: "dynamics",
+                ..
+            }
+        ),
+        "{err}"
+    );
+    let mut f = contact_terms(15, 6);
+    f["module"] = json!("dynamics");
+    assert!(matches!(
+        parse(&with_functions(vec![f])),
+        Err(EmitError::Module {
+            expected: "contact",
+            ..
+        })
+    ));
+}
+
+#[test]
+fn port_names_that_are_no_safe_rust_parameter_are_rejected() {
+    for (port, bad) in [
+        ("outputs", "fn"),
+        ("outputs", "Chi"),
+        ("outputs", "chi-dot"),
+        ("outputs", "chi2"),
+        ("outputs", "q"),
+        ("outputs", "sin_q"),
+        ("inputs", "t"),
+        ("inputs", "cos_v"),
+        ("inputs", ""),
+    ] {
+        let mut f = contact_terms(15, 6);
+        f[port][1]["name"] = json!(bad);
+        let err = parse(&with_functions(vec![f])).unwrap_err();
+        assert!(
+            matches!(&err, EmitError::PortName { name, .. } if name == bad),
+            "{port} `{bad}`: {err}"
+        );
+    }
+}
+
+#[test]
+fn contact_sets_of_one_kind_must_name_their_ports_alike() {
+    let mut other = contact_terms(14, 9);
+    other["outputs"][1]["name"] = json!("chidot_v_ind");
+    let err = parse(&with_functions(vec![contact_terms(15, 6), other])).unwrap_err();
+    assert!(
+        matches!(&err, EmitError::PortNamesDiffer { function, other, .. }
+            if function == "contact_terms_14" && other == "contact_terms_15"),
+        "{err}"
+    );
+    assert!(parse(&with_functions(vec![
+        contact_terms(15, 6),
+        contact_terms(14, 9)
+    ]))
+    .is_ok());
 }
 
 #[test]
@@ -132,9 +267,11 @@ fn non_finite_constant_is_rejected() {
 
 #[test]
 fn other_ir_versions_are_rejected() {
-    let mut v = ir();
-    v["version"] = json!(2);
-    assert!(matches!(parse(&v), Err(EmitError::Version { .. })));
+    for version in [1, 3] {
+        let mut v = ir();
+        v["version"] = json!(version);
+        assert!(matches!(parse(&v), Err(EmitError::Version { .. })));
+    }
 }
 
 #[test]

@@ -884,9 +884,9 @@ pub fn foot_jacobians(q: &[f64; NQ], j: &mut [f64; 3 * N_LEGS * NV]) {
 }
 /// Jdot(q, v) v (12): the world-frame classical acceleration of each foot tip at zero joint acceleration (rows 3j..3j+3 = leg j).
 ///
-/// `a` is 12 x 1, column-major; every element is written.
+/// `jdot_v` is 12 x 1, column-major; every element is written.
 /// CasADi instructions: 812; arithmetic operations emitted: 761.
-pub fn foot_jdot_v(q: &[f64; NQ], v: &[f64; NV], a: &mut [f64; 3 * N_LEGS]) {
+pub fn foot_jdot_v(q: &[f64; NQ], v: &[f64; NV], jdot_v: &mut [f64; 3 * N_LEGS]) {
     let q3 = q[3];
     let cos_q3 = q3.cos();
     let q4 = q[4];
@@ -1136,7 +1136,7 @@ pub fn foot_jdot_v(q: &[f64; NQ], v: &[f64; NV], a: &mut [f64; 3 * N_LEGS]) {
     let t219 = t217 + t218;
     let t220 = t216 * t219;
     let t221 = t213 + t220;
-    a[0] = t221;
+    jdot_v[0] = t221;
     let t222 = sin_q3 * cos_q4;
     let t223 = t222 * t167;
     let t224 = cos_q3 * cos_q5;
@@ -1150,7 +1150,7 @@ pub fn foot_jdot_v(q: &[f64; NQ], v: &[f64; NV], a: &mut [f64; 3 * N_LEGS]) {
     let t232 = t230 - t231;
     let t233 = t232 * t219;
     let t234 = t229 + t233;
-    a[1] = t234;
+    jdot_v[1] = t234;
     let t235 = cos_q4 * sin_q5;
     let t236 = t235 * t211;
     let t237 = sin_q4 * t167;
@@ -1158,7 +1158,7 @@ pub fn foot_jdot_v(q: &[f64; NQ], v: &[f64; NV], a: &mut [f64; 3 * N_LEGS]) {
     let t239 = cos_q4 * cos_q5;
     let t240 = t239 * t219;
     let t241 = t238 + t240;
-    a[2] = t241;
+    jdot_v[2] = t241;
     let q10 = q[10];
     let cos_q10 = q10.cos();
     let q11 = q[11];
@@ -1326,19 +1326,19 @@ pub fn foot_jdot_v(q: &[f64; NQ], v: &[f64; NV], a: &mut [f64; 3 * N_LEGS]) {
     let t394 = t392 + t393;
     let t395 = t216 * t394;
     let t396 = t391 + t395;
-    a[3] = t396;
+    jdot_v[3] = t396;
     let t397 = t222 * t349;
     let t398 = t227 * t389;
     let t399 = t397 + t398;
     let t400 = t232 * t394;
     let t401 = t399 + t400;
-    a[4] = t401;
+    jdot_v[4] = t401;
     let t402 = t235 * t389;
     let t403 = sin_q4 * t349;
     let t404 = t402 - t403;
     let t405 = t239 * t394;
     let t406 = t404 + t405;
-    a[5] = t406;
+    jdot_v[5] = t406;
     let q13 = q[13];
     let cos_q13 = q13.cos();
     let q14 = q[14];
@@ -1506,19 +1506,19 @@ pub fn foot_jdot_v(q: &[f64; NQ], v: &[f64; NV], a: &mut [f64; 3 * N_LEGS]) {
     let t559 = t557 + t558;
     let t560 = t216 * t559;
     let t561 = t556 + t560;
-    a[6] = t561;
+    jdot_v[6] = t561;
     let t562 = t222 * t514;
     let t563 = t227 * t554;
     let t564 = t562 + t563;
     let t565 = t232 * t559;
     let t566 = t564 + t565;
-    a[7] = t566;
+    jdot_v[7] = t566;
     let t567 = t235 * t554;
     let t568 = sin_q4 * t514;
     let t569 = t567 - t568;
     let t570 = t239 * t559;
     let t571 = t569 + t570;
-    a[8] = t571;
+    jdot_v[8] = t571;
     let q16 = q[16];
     let cos_q16 = q16.cos();
     let q17 = q[17];
@@ -1680,19 +1680,19 @@ pub fn foot_jdot_v(q: &[f64; NQ], v: &[f64; NV], a: &mut [f64; 3 * N_LEGS]) {
     let t718 = t716 + t717;
     let t719 = t216 * t718;
     let t720 = t715 + t719;
-    a[9] = t720;
+    jdot_v[9] = t720;
     let t721 = t222 * t673;
     let t722 = t227 * t713;
     let t723 = t721 + t722;
     let t724 = t232 * t718;
     let t725 = t723 + t724;
-    a[10] = t725;
+    jdot_v[10] = t725;
     let t726 = t235 * t713;
     let t727 = sin_q4 * t673;
     let t728 = t726 - t727;
     let t729 = t239 * t718;
     let t730 = t728 + t729;
-    a[11] = t730;
+    jdot_v[11] = t730;
 }
 /// det J_L,j (4): the determinant of each leg's 3 x 3 foot Jacobian with respect to its own joints (frame invariant); zero with the knee straight, where chi does not exist.
 ///

@@ -13,6 +13,7 @@
 //! | `dynamics::mass_matrix` | 1126 | 886 |
 //! | `dynamics::nonlinear_effects` | 1444 | 1378 |
 //! | `dynamics::gravity` | 236 | 199 |
+//! | `dynamics::all_terms` | 3026 | 2646 |
 //! | `kinematics::foot_positions` | 208 | 172 |
 //! | `kinematics::foot_jacobians` | 534 | 432 |
 //! | `kinematics::foot_jdot_v` | 812 | 761 |
@@ -20,51 +21,67 @@
 //! | `contact::flight::chi` | 19 | 0 |
 //! | `contact::flight::chidot_v` | 0 | 0 |
 //! | `contact::flight::chidot` | 0 | 0 |
+//! | `contact::flight::contact_terms` | 19 | 0 |
 //! | `contact::stance_lf::chi` | 210 | 165 |
 //! | `contact::stance_lf::chidot_v` | 405 | 385 |
 //! | `contact::stance_lf::chidot` | 539 | 504 |
+//! | `contact::stance_lf::contact_terms` | 444 | 390 |
 //! | `contact::stance_rf::chi` | 210 | 165 |
 //! | `contact::stance_rf::chidot_v` | 405 | 385 |
 //! | `contact::stance_rf::chidot` | 539 | 504 |
+//! | `contact::stance_rf::contact_terms` | 444 | 390 |
 //! | `contact::stance_lf_rf::chi` | 368 | 304 |
 //! | `contact::stance_lf_rf::chidot_v` | 712 | 685 |
 //! | `contact::stance_lf_rf::chidot` | 986 | 929 |
+//! | `contact::stance_lf_rf::contact_terms` | 771 | 695 |
 //! | `contact::stance_lh::chi` | 210 | 165 |
 //! | `contact::stance_lh::chidot_v` | 405 | 385 |
 //! | `contact::stance_lh::chidot` | 539 | 504 |
+//! | `contact::stance_lh::contact_terms` | 444 | 390 |
 //! | `contact::stance_lf_lh::chi` | 368 | 304 |
 //! | `contact::stance_lf_lh::chidot_v` | 712 | 685 |
 //! | `contact::stance_lf_lh::chidot` | 986 | 929 |
+//! | `contact::stance_lf_lh::contact_terms` | 771 | 695 |
 //! | `contact::stance_rf_lh::chi` | 369 | 304 |
 //! | `contact::stance_rf_lh::chidot_v` | 719 | 691 |
 //! | `contact::stance_rf_lh::chidot` | 987 | 929 |
+//! | `contact::stance_rf_lh::contact_terms` | 778 | 701 |
 //! | `contact::stance_lf_rf_lh::chi` | 526 | 443 |
 //! | `contact::stance_lf_rf_lh::chidot_v` | 1019 | 985 |
 //! | `contact::stance_lf_rf_lh::chidot` | 1433 | 1354 |
+//! | `contact::stance_lf_rf_lh::contact_terms` | 1098 | 1000 |
 //! | `contact::stance_rh::chi` | 210 | 165 |
 //! | `contact::stance_rh::chidot_v` | 405 | 385 |
 //! | `contact::stance_rh::chidot` | 539 | 504 |
+//! | `contact::stance_rh::contact_terms` | 444 | 390 |
 //! | `contact::stance_lf_rh::chi` | 369 | 304 |
 //! | `contact::stance_lf_rh::chidot_v` | 719 | 691 |
 //! | `contact::stance_lf_rh::chidot` | 987 | 929 |
+//! | `contact::stance_lf_rh::contact_terms` | 778 | 701 |
 //! | `contact::stance_rf_rh::chi` | 368 | 304 |
 //! | `contact::stance_rf_rh::chidot_v` | 712 | 685 |
 //! | `contact::stance_rf_rh::chidot` | 986 | 929 |
+//! | `contact::stance_rf_rh::contact_terms` | 771 | 695 |
 //! | `contact::stance_lf_rf_rh::chi` | 526 | 443 |
 //! | `contact::stance_lf_rf_rh::chidot_v` | 1019 | 985 |
 //! | `contact::stance_lf_rf_rh::chidot` | 1433 | 1354 |
+//! | `contact::stance_lf_rf_rh::contact_terms` | 1098 | 1000 |
 //! | `contact::stance_lh_rh::chi` | 368 | 304 |
 //! | `contact::stance_lh_rh::chidot_v` | 712 | 685 |
 //! | `contact::stance_lh_rh::chidot` | 986 | 929 |
+//! | `contact::stance_lh_rh::contact_terms` | 771 | 695 |
 //! | `contact::stance_lf_lh_rh::chi` | 526 | 443 |
 //! | `contact::stance_lf_lh_rh::chidot_v` | 1019 | 985 |
 //! | `contact::stance_lf_lh_rh::chidot` | 1433 | 1354 |
+//! | `contact::stance_lf_lh_rh::contact_terms` | 1098 | 1000 |
 //! | `contact::stance_rf_lh_rh::chi` | 526 | 443 |
 //! | `contact::stance_rf_lh_rh::chidot_v` | 1019 | 985 |
 //! | `contact::stance_rf_lh_rh::chidot` | 1433 | 1354 |
+//! | `contact::stance_rf_lh_rh::contact_terms` | 1098 | 1000 |
 //! | `contact::stance_lf_rf_lh_rh::chi` | 683 | 582 |
 //! | `contact::stance_lf_rf_lh_rh::chidot_v` | 1319 | 1279 |
 //! | `contact::stance_lf_rf_lh_rh::chidot` | 1879 | 1779 |
+//! | `contact::stance_lf_rf_lh_rh::contact_terms` | 1418 | 1299 |
 #![forbid(unsafe_code)]
 #![allow(
     clippy::approx_constant,
@@ -80,7 +97,7 @@ pub mod dynamics;
 pub mod kinematics;
 mod types;
 
-pub use dynamics::{gravity, mass_matrix, nonlinear_effects};
+pub use dynamics::{all_terms, gravity, mass_matrix, nonlinear_effects};
 
 pub use kinematics::{foot_jacobians, foot_jdot_v, foot_positions, leg_jacobian_determinants};
 pub use types::{ContactSet, Joint, Leg, UnknownLeg};
@@ -92,7 +109,7 @@ pub const MODEL_PATH: &str = "models/starleth.toml";
 /// SHA-256 of the model file's bytes: the runtime refuses a model file that differs.
 pub const MODEL_SHA256: &str = "1779ad393fafb8001ee1a69eb881b393d1577d00847ad65351c3280608520c25";
 /// Version of the IR the emitter read.
-pub const IR_VERSION: u32 = 1;
+pub const IR_VERSION: u32 = 2;
 /// Tools of the symbolic derivation.
 pub const GENERATOR: &[&str] = &["casadi 3.8.2", "python 3.11.7"];
 /// Size of the configuration q.

@@ -13,14 +13,19 @@ def format_table(derivation) -> str:
     """One line per function: instruction count, and the alternatives tried if any."""
     lines = [f"{'function':<40} {'instructions':>12}  alternatives (kept first)"]
     total = 0
+    count = {s.name: s.function.n_instructions() for s in derivation.specs}
     for s in derivation.specs:
-        n = s.function.n_instructions()
+        n = count[s.name]
         total += n
         alt = ""
         choice = derivation.choices.get(s.name)
+        parts = derivation.fusions.get(s.name)
         if choice:
             others = ", ".join(f"{k} {v}" for k, v in choice.counts.items() if k != choice.kept)
             alt = f"{choice.kept}; {others}"
+        elif parts:
+            kept = ", ".join(derivation.built[p].kept for p in parts)
+            alt = f"fused ({kept}); separately {sum(count[p] for p in parts)}"
         lines.append(f"{s.name:<40} {n:>12}  {alt}")
     lines.append(f"{'total (' + str(len(derivation.specs)) + ' functions)':<40} {total:>12}")
     return "\n".join(lines)

@@ -24,7 +24,12 @@ differentiating a Lagrangian:
   frames, where it is sparse (J_L,world = R_f J_f, so J_L,world^-1 = adj(J_f) R_f^T / det);
   ``chidot_v`` = -J_L^-1 Jdot qd uses the foot acceleration in that frame (the foot does not
   move, so the omega x v_foot term is zero and left out); ``chidot`` = -J_L^-1 (d/dt [G_f|J_f])
-  [1; F] in that frame, or forward AD of chi, whichever is smaller.
+  [1; F] in that frame, or forward AD of chi, whichever is smaller;
+* fused functions, several of the above on one expression graph (one CasADi Function with
+  several outputs, ``casadi.cse`` over all of them) so that a caller pays for the shared work
+  once: ``all_terms`` (M, h, foot positions, foot Jacobians, det J_L) and, per contact set,
+  ``contact_terms`` (chi, chidot v_ind). Each part keeps the formulation its own function
+  chose (for this model also the smallest fused combination).
 
 Where formulations compete, ``Derivation`` builds each and keeps the one with the fewest
 instructions (``choices``). Each joint's sine and cosine are computed once per function; model
@@ -565,7 +570,8 @@ class Derivation:
 
     Where several equivalent formulations exist (the frame a leg Jacobian is inverted in, AD
     versus a closed form, ...), each is built and the one with the fewest instructions kept;
-    ``choices`` records them, ``built`` the candidates and the kept label of every function.
+    ``choices`` records them. Fused functions (``all_terms``, ``contact_terms_<set>``) reuse the
+    kept formulation of each function they fuse (``fusions``: fused name -> parts).
     """
 
     def __init__(self, model: Model, use_cse: bool = True, with_chidot: bool = True):
@@ -576,6 +582,7 @@ class Derivation:
         self.specs: list[FunctionSpec] = []
         self.choices: dict[str, Choice] = {}
         self.built: dict[str, Built] = {}
+        self.fusions: dict[str, list[str]] = {}
         self.timings: dict[str, float] = {}
 
     # ---- helpers
@@ -615,6 +622,28 @@ class Derivation:
         )
         return f
 
+    def _fuse(self, name, module, doc, kind, parts, contact_set=None) -> ca.Function:
+        """One function with the outputs of the already built functions ``parts``, in order,
+        each by the formulation its own function kept, on one expression graph: the joints'
+        sines and cosines, the rotations and whatever else the terms share (through the
+        ``Kinematics`` caches, then ``ca.cse`` over all outputs) are computed once."""
+        velocities = {self.built[p].velocity for p in parts} - {None}
+        if len(velocities) > 1:
+            raise ValueError(f"{name}: the fused functions disagree on their second input "
+                             f"{sorted(velocities)}")
+        terms = [self.built[p].candidates[self.built[p].kept] for p in parts]
+
+        def fused(args):
+            outputs = [out for term in terms for out in term(args)]
+            names = [n for n, _ in outputs]
+            if len(set(names)) != len(names):
+                raise ValueError(f"{name}: fused outputs share a name: {names}")
+            return outputs
+
+        self.fusions[name] = list(parts)
+        return self._add(name, module, doc, kind, {"fused": fused}, next(iter(velocities), None),
+                         contact_set)
+
     # ---- dynamics
     def mass_matrix(self):
         def make(algorithm):
@@ -643,6 +672,18 @@ class Derivation:
 
         return self._add("gravity", "dynamics", "Generalized gravity forces G(q) (18).",
                          "gravity", {"rnea_static": static, "rnea": full})
+
+    def all_terms(self):
+        parts = ["mass_matrix", "nonlinear_effects", "foot_positions", "foot_jacobians",
+                 "leg_jacobian_determinants"]
+        return self._fuse(
+            "all_terms", "dynamics",
+            "M(q) (18 x 18), h(q, v) (18), the world foot positions (3 x 4), the world-frame foot "
+            "Jacobians (12 x 18) and det J_L,j (4) in one function, each joint's sine and cosine "
+            "computed once for all of them: equal to `mass_matrix`, `nonlinear_effects`, "
+            "`foot_positions`, `foot_jacobians` and `leg_jacobian_determinants`, whose "
+            "formulations it reuses.",
+            "all_terms", parts)
 
     # ---- kinematics
     def foot_positions(self):
@@ -738,7 +779,8 @@ class Derivation:
         J_L,world^-1 = adj(J_f) R_f^T / det J_f and F = k adj(J_f) G_f with G_f = R_f^T J_b.
         The adjugate and determinant are taken in leg frame g >= f, where J is sparser:
         J_f = Q J_g with Q the rotation from g to f gives adj(J_f) = adj(J_g) Q^T. Each leg's
-        block is built once per expression graph (cached on ``kin``).
+        block is built once per expression graph (cached on ``kin``), so the terms of a fused
+        function share it.
         """
         f, g = layout
 
@@ -872,10 +914,23 @@ class Derivation:
             "columns).",
             "chidot", candidates, ("v_ind", n_ind), contact_set=bits)
 
+    def contact_terms(self, bits):
+        name = contact_set_name(bits)
+        n_ind = len(self.independent(bits))
+        return self._fuse(
+            f"contact_terms_{name}", "contact",
+            f"chi(q) (18 x {n_ind}) and chidot(q, chi v_ind) v_ind (18) for "
+            f"{contact_set_label(bits)} in one function"
+            + (", sharing the stance legs' Jacobian inverses and each joint's sine and cosine"
+               if bits else "")
+            + ": equal to `chi` and `chidot_v`, whose formulations (leg frames) it reuses.",
+            "contact_terms", [f"chi_{name}", f"chidot_v_{name}"], contact_set=bits)
+
     # ---- all
     def build(self) -> list[FunctionSpec]:
         """Derive everything. The contact functions' layouts (frames) are chosen on the full
-        stance set, whose cost is the sum of its legs', and reused for the other sets."""
+        stance set, whose cost is the sum of its legs', and reused for the other sets; the
+        fused functions come last, from the formulations their parts kept."""
         steps: list[tuple[str, Callable]] = [
             ("mass_matrix", self.mass_matrix),
             ("nonlinear_effects", self.nonlinear_effects),
@@ -884,6 +939,7 @@ class Derivation:
             ("foot_jacobians", self.foot_jacobians),
             ("foot_jdot_v", self.foot_jdot_v),
             ("leg_jacobian_determinants", self.leg_jacobian_determinants),
+            ("all_terms", self.all_terms),
         ]
         for label, step in steps:
             t0 = time.perf_counter()
@@ -905,7 +961,11 @@ class Derivation:
                 else:
                     make(bits, [layout])
             self.timings[kind] = time.perf_counter() - t0
-        kind_order = {"chi": 0, "chidot_v": 1, "chidot": 2}
+        t0 = time.perf_counter()
+        for bits in range(full + 1):
+            self.contact_terms(bits)
+        self.timings["contact_terms"] = time.perf_counter() - t0
+        kind_order = {"chi": 0, "chidot_v": 1, "chidot": 2, "contact_terms": 3}
         self.specs.sort(key=lambda s: (s.contact_set is not None, s.contact_set or 0,
                                        kind_order.get(s.kind, 0)))
         return self.specs

@@ -95,6 +95,42 @@ def test_chidot_v_is_the_derivative_of_chi_along_qd(bits, functions, states):
         assert not np.any(ours[[i for i in range(NQ) if i not in set(np.add(N_BASE, stance_rows(bits)))]])
 
 
+#: The fused functions evaluate the same expressions as the separate ones (each part by the
+#: formulation its own function kept); today they agree bit for bit. The tolerance, relative,
+#: only leaves room for a CasADi whose CSE regroups an equal-valued subexpression; a different
+#: formulation or a wrong output order would differ by far more.
+FUSED_TOL = 1e-12
+
+
+def close(a, b):
+    a, b = np.asarray(a), np.asarray(b)
+    return np.abs(a - b).max(initial=0.0) <= FUSED_TOL * max(1.0, np.abs(b).max(initial=0.0))
+
+
+@pytest.mark.parametrize("bits", SETS)
+def test_contact_terms_equal_chi_and_chidot_v(bits, functions, states):
+    name = contact_set_name(bits)
+    fused = functions[f"contact_terms_{name}"]
+    n_ind = functions[f"chi_{name}"].size_out(0)[1]
+    rng = np.random.default_rng(100 + bits)
+    for q, _ in states:
+        v_ind = rng.standard_normal(n_ind)
+        chi, chidot_v = fused(q, v_ind)
+        assert close(chi, functions[f"chi_{name}"](q))
+        assert close(chidot_v, functions[f"chidot_v_{name}"](q, v_ind))
+
+
+def test_all_terms_equal_the_separate_functions(functions, perturbed, states):
+    for fns in (functions, perturbed[1]):
+        for q, v in states:
+            M, h, P, J, det = fns["all_terms"](q, v)
+            assert close(M, fns["mass_matrix"](q))
+            assert close(h, fns["nonlinear_effects"](q, v))
+            assert close(P, fns["foot_positions"](q))
+            assert close(J, fns["foot_jacobians"](q))
+            assert close(det, fns["leg_jacobian_determinants"](q))
+
+
 def test_chi_matches_a_dense_solve(functions, states):
     """chi's stance rows against -J_L^-1 J_b from the foot Jacobians, by numpy."""
     for q, _ in states:

@@ -2,6 +2,7 @@
 
 import json
 import math
+import re
 
 import casadi as ca
 import numpy as np
@@ -11,8 +12,20 @@ from conftest import MODEL_PATH
 from quadbal_codegen.derive import N_LEGS, contact_set_name
 from quadbal_codegen.ir import build_ir, write_ir
 
-KINDS = {"mass_matrix", "nonlinear_effects", "gravity", "foot_positions", "foot_jacobians",
-         "foot_jdot_v", "leg_jacobian_determinants", "chi", "chidot_v", "chidot"}
+MODULES = {"mass_matrix": "dynamics", "nonlinear_effects": "dynamics", "gravity": "dynamics",
+           "all_terms": "dynamics", "foot_positions": "kinematics",
+           "foot_jacobians": "kinematics", "foot_jdot_v": "kinematics",
+           "leg_jacobian_determinants": "kinematics", "chi": "contact", "chidot_v": "contact",
+           "chidot": "contact", "contact_terms": "contact"}
+KINDS = set(MODULES)
+#: The fused kinds and the functions whose outputs they have, in order.
+FUSED = {"all_terms": ["mass_matrix", "nonlinear_effects", "foot_positions", "foot_jacobians",
+                       "leg_jacobian_determinants"],
+         "contact_terms": ["chi", "chidot_v"]}
+RUST_KEYWORDS = {"as", "break", "const", "continue", "crate", "else", "enum", "extern", "false",
+                 "fn", "for", "if", "impl", "in", "let", "loop", "match", "mod", "move", "mut",
+                 "pub", "ref", "return", "self", "static", "struct", "super", "trait", "true",
+                 "type", "unsafe", "use", "where", "while", "async", "await", "dyn", "gen"}
 
 
 @pytest.fixture(scope="module")
@@ -23,7 +36,7 @@ def ir(model, specs, tmp_path_factory):
 
 
 def test_header(ir, model):
-    assert ir["format"] == "quadbal-ir" and ir["version"] == 1
+    assert ir["format"] == "quadbal-ir" and ir["version"] == 2
     assert ir["model"] == {"name": "starleth", "path": "models/starleth.toml", "sha256": model.sha256}
     assert ir["generator"]["casadi"] == ca.__version__
     assert ir["dims"] == {"nq": 18, "nv": 18, "n_base": 6, "n_legs": 4, "joints_per_leg": 3}
@@ -35,19 +48,67 @@ def test_header(ir, model):
 
 def test_functions_and_order(ir):
     names = [f["name"] for f in ir["functions"]]
-    assert names[:7] == ["mass_matrix", "nonlinear_effects", "gravity", "foot_positions",
-                         "foot_jacobians", "foot_jdot_v", "leg_jacobian_determinants"]
-    sets = [f["contact_set"] for f in ir["functions"][7:]]
+    assert names[:8] == ["mass_matrix", "nonlinear_effects", "gravity", "foot_positions",
+                         "foot_jacobians", "foot_jdot_v", "leg_jacobian_determinants",
+                         "all_terms"]
+    sets = [f["contact_set"] for f in ir["functions"][8:]]
     assert sets == sorted(sets) and set(sets) == set(range(1 << N_LEGS))
+    for bits in range(1 << N_LEGS):
+        kinds = [f["kind"] for f in ir["functions"] if f["contact_set"] == bits]
+        assert kinds == ["chi", "chidot_v", "chidot", "contact_terms"]
     assert "chi_flight" in names and "chidot_v_stance_lf_rf_lh_rh" in names
+    assert "contact_terms_flight" in names and "contact_terms_stance_lf_rf_lh_rh" in names
     assert len(set(names)) == len(names)
     for f in ir["functions"]:
         assert f["kind"] in KINDS
-        assert f["module"] == {"chi": "contact", "chidot_v": "contact", "chidot": "contact"}.get(
-            f["kind"], "dynamics" if f["kind"] in ("mass_matrix", "nonlinear_effects", "gravity")
-            else "kinematics")
+        assert f["module"] == MODULES[f["kind"]]
         if f["contact_set"] is not None:
             assert f["name"] == f"{f['kind']}_{contact_set_name(f['contact_set'])}"
+
+
+def test_fused_functions_have_their_parts_ports_and_fewer_instructions(ir):
+    by_name = {f["name"]: f for f in ir["functions"]}
+    fused = [f for f in ir["functions"] if f["kind"] in FUSED]
+    assert len(fused) == 1 + (1 << N_LEGS)
+    for f in fused:
+        suffix = f["name"][len(f["kind"]):]  # "" or "_<set>"
+        parts = [by_name[p + suffix] for p in FUSED[f["kind"]]]
+        assert f["outputs"] == [o for p in parts for o in p["outputs"]]
+        widest = max(parts, key=lambda p: len(p["inputs"]))
+        assert f["inputs"] == widest["inputs"]
+        separate = sum(p["n_instructions"] for p in parts)
+        assert f["n_instructions"] <= separate
+        if f["kind"] == "all_terms" or f["contact_set"]:
+            assert f["n_instructions"] < 0.9 * separate, (f["name"], f["n_instructions"], separate)
+
+
+def test_port_names_are_safe_rust_parameters(ir):
+    """The emitter's rule (codegen/IR.md): names its locals cannot collide with."""
+    for f in ir["functions"]:
+        names = [p["name"] for p in f["inputs"] + f["outputs"]]
+        assert len(set(names)) == len(names), f["name"]
+        for n in names:
+            assert re.fullmatch(r"[a-z][a-z0-9_]*", n) and not n[-1].isdigit(), n
+            assert n not in RUST_KEYWORDS and n != "t" and not n.startswith(("sin_", "cos_")), n
+
+
+def test_each_sine_and_cosine_is_computed_once_per_function(ir):
+    """No function evaluates sin or cos of the same input element twice (the fused ones
+    included: that is what they are for)."""
+    names = {int(k): v for k, v in ir["op_names"].items()}
+    for f in ir["functions"]:
+        source = {}  # work slot -> input element it holds
+        seen = set()
+        for op, inp, out in zip(f["instruction_id"], f["instruction_input"],
+                                f["instruction_output"]):
+            name = names[op]
+            if name in ("OP_SIN", "OP_COS"):
+                key = (name, source.get(inp[0]))
+                assert key[1] is not None, f"{f['name']}: {name} of a non-input"
+                assert key not in seen, f"{f['name']}: {name} of input {key[1]} twice"
+                seen.add(key)
+            if name != "OP_OUTPUT":
+                source[out[0]] = tuple(inp) if name == "OP_INPUT" else None
 
 
 def test_ports_and_instructions_are_consistent(ir):

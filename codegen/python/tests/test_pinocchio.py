@@ -122,6 +122,17 @@ def compare(model, functions, pin_model, n_states):
             check("foot_jdot_v", jdv[3 * l:3 * l + 3], acc)
             JL = Jp[:, leg_coordinates(l)]
             check("leg_jacobian_determinants", dets[l], np.linalg.det(JL))
+
+        # the fused function, against Pinocchio too
+        Mf, hf, Pf, Jf, detf = (np.array(x) for x in functions["all_terms"](q, v))
+        check("all_terms: M", Mf, Mp)
+        check("all_terms: h", hf.ravel(), pin.rnea(pm, data, q, v, np.zeros(NQ)))
+        detf = detf.ravel()
+        for l, fid in enumerate(feet):
+            check("all_terms: foot positions", Pf[:, l], data.oMf[fid].translation)
+            Jp = pin.getFrameJacobian(pm, data, fid, pin.LOCAL_WORLD_ALIGNED)[:3]
+            check("all_terms: foot Jacobians", Jf[3 * l:3 * l + 3], Jp)
+            check("all_terms: det J_L", detf[l], np.linalg.det(Jp[:, leg_coordinates(l)]))
     print({k: f"{e:.1e}" for k, e in worst.items()})
 
 

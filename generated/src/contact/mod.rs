@@ -23,27 +23,27 @@ pub mod stance_rh;
 
 use crate::{ContactSet, NQ, NV};
 /// Writes chi(q) (NV x n_ind) into the first NV * n_ind entries of `chi` and zeroes the rest,
-/// for the contact set `set` (column-major). Reads the first n_ind entries of `v_ind`.
+/// for the contact set `set` (column-major).
 pub fn chi(set: ContactSet, q: &[f64; NQ], chi: &mut [f64; NV * NV]) {
-    let (head, tail) = chi.split_at_mut(NV * set.n_ind());
-    tail.fill(0.0);
+    let (chi, chi_rest) = chi.split_at_mut(NV * set.n_ind());
+    chi_rest.fill(0.0);
     match set.bits() {
-        0 => flight::chi(q, as_array_mut(head)),
-        1 => stance_lf::chi(q, as_array_mut(head)),
-        2 => stance_rf::chi(q, as_array_mut(head)),
-        3 => stance_lf_rf::chi(q, as_array_mut(head)),
-        4 => stance_lh::chi(q, as_array_mut(head)),
-        5 => stance_lf_lh::chi(q, as_array_mut(head)),
-        6 => stance_rf_lh::chi(q, as_array_mut(head)),
-        7 => stance_lf_rf_lh::chi(q, as_array_mut(head)),
-        8 => stance_rh::chi(q, as_array_mut(head)),
-        9 => stance_lf_rh::chi(q, as_array_mut(head)),
-        10 => stance_rf_rh::chi(q, as_array_mut(head)),
-        11 => stance_lf_rf_rh::chi(q, as_array_mut(head)),
-        12 => stance_lh_rh::chi(q, as_array_mut(head)),
-        13 => stance_lf_lh_rh::chi(q, as_array_mut(head)),
-        14 => stance_rf_lh_rh::chi(q, as_array_mut(head)),
-        15 => stance_lf_rf_lh_rh::chi(q, as_array_mut(head)),
+        0 => flight::chi(q, as_array_mut(chi)),
+        1 => stance_lf::chi(q, as_array_mut(chi)),
+        2 => stance_rf::chi(q, as_array_mut(chi)),
+        3 => stance_lf_rf::chi(q, as_array_mut(chi)),
+        4 => stance_lh::chi(q, as_array_mut(chi)),
+        5 => stance_lf_lh::chi(q, as_array_mut(chi)),
+        6 => stance_rf_lh::chi(q, as_array_mut(chi)),
+        7 => stance_lf_rf_lh::chi(q, as_array_mut(chi)),
+        8 => stance_rh::chi(q, as_array_mut(chi)),
+        9 => stance_lf_rh::chi(q, as_array_mut(chi)),
+        10 => stance_rf_rh::chi(q, as_array_mut(chi)),
+        11 => stance_lf_rf_rh::chi(q, as_array_mut(chi)),
+        12 => stance_lh_rh::chi(q, as_array_mut(chi)),
+        13 => stance_lf_lh_rh::chi(q, as_array_mut(chi)),
+        14 => stance_rf_lh_rh::chi(q, as_array_mut(chi)),
+        15 => stance_lf_rf_lh_rh::chi(q, as_array_mut(chi)),
         _ => unreachable!("a ContactSet never has bits above its legs"),
     }
 }
@@ -73,25 +73,137 @@ pub fn chidot_v(set: ContactSet, q: &[f64; NQ], v_ind: &[f64; NV], chidot_v: &mu
 /// Writes chidot(q, chi v_ind) (NV x n_ind) into the first NV * n_ind entries and zeroes the rest,
 /// for the contact set `set` (column-major). Reads the first n_ind entries of `v_ind`.
 pub fn chidot(set: ContactSet, q: &[f64; NQ], v_ind: &[f64; NV], chidot: &mut [f64; NV * NV]) {
-    let (head, tail) = chidot.split_at_mut(NV * set.n_ind());
-    tail.fill(0.0);
+    let (chidot, chidot_rest) = chidot.split_at_mut(NV * set.n_ind());
+    chidot_rest.fill(0.0);
     match set.bits() {
-        0 => flight::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(head)),
-        1 => stance_lf::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(head)),
-        2 => stance_rf::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(head)),
-        3 => stance_lf_rf::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(head)),
-        4 => stance_lh::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(head)),
-        5 => stance_lf_lh::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(head)),
-        6 => stance_rf_lh::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(head)),
-        7 => stance_lf_rf_lh::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(head)),
-        8 => stance_rh::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(head)),
-        9 => stance_lf_rh::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(head)),
-        10 => stance_rf_rh::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(head)),
-        11 => stance_lf_rf_rh::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(head)),
-        12 => stance_lh_rh::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(head)),
-        13 => stance_lf_lh_rh::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(head)),
-        14 => stance_rf_lh_rh::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(head)),
-        15 => stance_lf_rf_lh_rh::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(head)),
+        0 => flight::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(chidot)),
+        1 => stance_lf::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(chidot)),
+        2 => stance_rf::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(chidot)),
+        3 => stance_lf_rf::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(chidot)),
+        4 => stance_lh::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(chidot)),
+        5 => stance_lf_lh::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(chidot)),
+        6 => stance_rf_lh::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(chidot)),
+        7 => stance_lf_rf_lh::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(chidot)),
+        8 => stance_rh::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(chidot)),
+        9 => stance_lf_rh::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(chidot)),
+        10 => stance_rf_rh::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(chidot)),
+        11 => stance_lf_rf_rh::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(chidot)),
+        12 => stance_lh_rh::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(chidot)),
+        13 => stance_lf_lh_rh::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(chidot)),
+        14 => stance_rf_lh_rh::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(chidot)),
+        15 => stance_lf_rf_lh_rh::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(chidot)),
+        _ => unreachable!("a ContactSet never has bits above its legs"),
+    }
+}
+/// Writes chi(q) (NV x n_ind) into the first NV * n_ind entries of `chi`, zeroing the rest, and
+/// chidot(q, chi v_ind) v_ind into `chidot_v`, in one call that shares their common work,
+/// for the contact set `set` (column-major). Reads the first n_ind entries of `v_ind`.
+pub fn contact_terms(
+    set: ContactSet,
+    q: &[f64; NQ],
+    v_ind: &[f64; NV],
+    chi: &mut [f64; NV * NV],
+    chidot_v: &mut [f64; NV],
+) {
+    let (chi, chi_rest) = chi.split_at_mut(NV * set.n_ind());
+    chi_rest.fill(0.0);
+    match set.bits() {
+        0 => flight::contact_terms(
+            q,
+            as_array(&v_ind[..set.n_ind()]),
+            as_array_mut(chi),
+            chidot_v,
+        ),
+        1 => stance_lf::contact_terms(
+            q,
+            as_array(&v_ind[..set.n_ind()]),
+            as_array_mut(chi),
+            chidot_v,
+        ),
+        2 => stance_rf::contact_terms(
+            q,
+            as_array(&v_ind[..set.n_ind()]),
+            as_array_mut(chi),
+            chidot_v,
+        ),
+        3 => stance_lf_rf::contact_terms(
+            q,
+            as_array(&v_ind[..set.n_ind()]),
+            as_array_mut(chi),
+            chidot_v,
+        ),
+        4 => stance_lh::contact_terms(
+            q,
+            as_array(&v_ind[..set.n_ind()]),
+            as_array_mut(chi),
+            chidot_v,
+        ),
+        5 => stance_lf_lh::contact_terms(
+            q,
+            as_array(&v_ind[..set.n_ind()]),
+            as_array_mut(chi),
+            chidot_v,
+        ),
+        6 => stance_rf_lh::contact_terms(
+            q,
+            as_array(&v_ind[..set.n_ind()]),
+            as_array_mut(chi),
+            chidot_v,
+        ),
+        7 => stance_lf_rf_lh::contact_terms(
+            q,
+            as_array(&v_ind[..set.n_ind()]),
+            as_array_mut(chi),
+            chidot_v,
+        ),
+        8 => stance_rh::contact_terms(
+            q,
+            as_array(&v_ind[..set.n_ind()]),
+            as_array_mut(chi),
+            chidot_v,
+        ),
+        9 => stance_lf_rh::contact_terms(
+            q,
+            as_array(&v_ind[..set.n_ind()]),
+            as_array_mut(chi),
+            chidot_v,
+        ),
+        10 => stance_rf_rh::contact_terms(
+            q,
+            as_array(&v_ind[..set.n_ind()]),
+            as_array_mut(chi),
+            chidot_v,
+        ),
+        11 => stance_lf_rf_rh::contact_terms(
+            q,
+            as_array(&v_ind[..set.n_ind()]),
+            as_array_mut(chi),
+            chidot_v,
+        ),
+        12 => stance_lh_rh::contact_terms(
+            q,
+            as_array(&v_ind[..set.n_ind()]),
+            as_array_mut(chi),
+            chidot_v,
+        ),
+        13 => stance_lf_lh_rh::contact_terms(
+            q,
+            as_array(&v_ind[..set.n_ind()]),
+            as_array_mut(chi),
+            chidot_v,
+        ),
+        14 => stance_rf_lh_rh::contact_terms(
+            q,
+            as_array(&v_ind[..set.n_ind()]),
+            as_array_mut(chi),
+            chidot_v,
+        ),
+        15 => stance_lf_rf_lh_rh::contact_terms(
+            q,
+            as_array(&v_ind[..set.n_ind()]),
+            as_array_mut(chi),
+            chidot_v,
+        ),
         _ => unreachable!("a ContactSet never has bits above its legs"),
     }
 }
