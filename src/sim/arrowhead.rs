@@ -87,29 +87,23 @@ impl Arrowhead {
         }
     }
 
-    /// x with A x = b, or `None` if a pivot of the block Cholesky factorization is not
-    /// positive (A not positive definite) or not finite.
-    pub fn solve(&self, b: &VectorQ) -> Option<VectorQ> {
+    /// The block Cholesky factorization, or `None` if a pivot is not positive (A not
+    /// positive definite) or not finite.
+    pub fn factor(&self) -> Option<ArrowheadFactor> {
         let mut schur = self.body;
-        let mut c: [f64; B] = std::array::from_fn(|i| b[i]);
-        // Per leg: X = A_ll^-1 A_lb (3 x 6) and y = A_ll^-1 b_l.
+        let mut legs = [Factor::<L>::EMPTY; N_LEGS];
         let mut xs = [[[0.0; B]; L]; N_LEGS];
-        let mut ys = [[0.0; L]; N_LEGS];
-        for leg in Leg::ALL {
-            let (j, first) = (leg.index(), leg.first_coordinate());
+        for j in 0..N_LEGS {
             let f = cholesky::<L>(&self.legs[j])?;
             let a_lb = &self.coupling[j];
+            // X = A_ll^-1 A_lb (3 x 6); S -= A_lb^T X (lower triangle).
             let x = &mut xs[j];
             for col in 0..B {
-                let rhs: [f64; L] = std::array::from_fn(|r| a_lb[r][col]);
-                let sol = solve_factored(&f, rhs);
+                let sol = solve_factored(&f, std::array::from_fn(|r| a_lb[r][col]));
                 for r in 0..L {
                     x[r][col] = sol[r];
                 }
             }
-            let y = solve_factored(&f, std::array::from_fn(|r| b[first + r]));
-            ys[j] = y;
-            // S -= A_lb^T X (lower triangle), c -= A_lb^T y.
             for r in 0..B {
                 for col in 0..=r {
                     let mut s = 0.0;
@@ -118,14 +112,52 @@ impl Arrowhead {
                     }
                     schur[r][col] -= s;
                 }
+            }
+            legs[j] = f;
+        }
+        Some(ArrowheadFactor {
+            body: cholesky::<B>(&schur)?,
+            legs,
+            coupling: self.coupling,
+            xs,
+        })
+    }
+
+    /// x with A x = b, or `None` if A is not positive definite (see [`Arrowhead::factor`]).
+    pub fn solve(&self, b: &VectorQ) -> Option<VectorQ> {
+        Some(self.factor()?.solve(b))
+    }
+}
+
+/// The factorization of an [`Arrowhead`]: each leg block's Cholesky factor, X_j = A_ll^-1 A_lb,
+/// and the Cholesky factor of the body's Schur complement.
+#[derive(Debug, Clone, Copy)]
+pub struct ArrowheadFactor {
+    body: Factor<B>,
+    legs: [Factor<L>; N_LEGS],
+    coupling: [[[f64; B]; L]; N_LEGS],
+    xs: [[[f64; B]; L]; N_LEGS],
+}
+
+impl ArrowheadFactor {
+    /// x with A x = b.
+    pub fn solve(&self, b: &VectorQ) -> VectorQ {
+        let mut c: [f64; B] = std::array::from_fn(|i| b[i]);
+        let mut ys = [[0.0; L]; N_LEGS];
+        for leg in Leg::ALL {
+            let (j, first) = (leg.index(), leg.first_coordinate());
+            let y = solve_factored(&self.legs[j], std::array::from_fn(|r| b[first + r]));
+            let a_lb = &self.coupling[j];
+            for r in 0..B {
                 let mut s = 0.0;
                 for k in 0..L {
                     s += a_lb[k][r] * y[k];
                 }
                 c[r] -= s;
             }
+            ys[j] = y;
         }
-        let xb = solve_factored(&cholesky::<B>(&schur)?, c);
+        let xb = solve_factored(&self.body, c);
         let mut out = VectorQ::zeros();
         for (i, x) in xb.iter().enumerate() {
             out[i] = *x;
@@ -135,20 +167,28 @@ impl Arrowhead {
             for r in 0..L {
                 let mut s = ys[j][r];
                 for col in 0..B {
-                    s -= xs[j][r][col] * xb[col];
+                    s -= self.xs[j][r][col] * xb[col];
                 }
                 out[first + r] = s;
             }
         }
-        Some(out)
+        out
     }
 }
 
 /// A Cholesky factor L (lower triangle) with the reciprocals of its diagonal, so that the
 /// substitutions multiply instead of divide.
+#[derive(Debug, Clone, Copy)]
 struct Factor<const N: usize> {
     l: [[f64; N]; N],
     inv_diag: [f64; N],
+}
+
+impl<const N: usize> Factor<N> {
+    const EMPTY: Self = Factor {
+        l: [[0.0; N]; N],
+        inv_diag: [0.0; N],
+    };
 }
 
 /// The Cholesky factor of the symmetric matrix whose lower triangle is `a`, or `None` at a

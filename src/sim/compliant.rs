@@ -14,8 +14,16 @@
 //! keep the stiff ground stable on a light foot (whose effective mass is a tenth of a kilogram)
 //! at any substep. The matrix keeps the tree's pattern (no coupling between legs), so it is
 //! factored by block elimination of the legs ([`arrowhead`](super::arrowhead)).
+//!
+//! Friction is decided on the forces that act at the end of the implicit step: every foot on
+//! the ground is first held by its stiction spring; one that would have needed a force outside
+//! the cone slides, its friction force mu F_z against the direction of that force with F_z
+//! still implicit (a rank-one term per sliding foot, solved by Woodbury on the same
+//! factorization); one that would have been pulled is released; and the step is solved again.
+//! The friction force is then exactly on the cone, at any substep, and the feet's slip
+//! converges as the substep shrinks (`tests/sim_substep_convergence.rs`).
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix4, Vector2, Vector3, Vector4};
 
 use super::arrowhead::Arrowhead;
 use super::ground::{FootContact, GroundParams};
@@ -125,56 +133,132 @@ impl<D: Dynamics> CompliantPlant<D> {
         let jac = &t.foot_jacobians;
 
         let mut out = SubstepFeet::default();
-        let mut f_pred = [Vector3::zeros(); N_LEGS];
-        let mut gains = [[0.0; 3]; N_LEGS];
+        let mut trial = [Vector3::zeros(); N_LEGS];
+        let mut gains = [Vector3::zeros(); N_LEGS];
+        let mut pdot = [Vector3::zeros(); N_LEGS];
+        let mut mode = [Mode::Off; N_LEGS];
         let mut feet = self.feet;
         for leg in Leg::ALL {
             let j = leg.index();
+            pdot[j] = foot_rows_times(jac, leg, &v);
             let p = t.foot_positions.column(j).into_owned();
-            let c = feet[j].evaluate(&self.ground, &p, &foot_rows_times(jac, leg, &v), h);
-            f_pred[j] = c.force;
-            gains[j] = [c.gains.x * h, c.gains.y * h, c.gains.z * h];
-            out.sliding[j] = c.sliding;
+            let c = feet[j].stick(&self.ground, &p, &pdot[j], h);
+            (trial[j], gains[j]) = (c.force, c.gains);
             out.released[j] = c.released;
+            if c.gains.z > 0.0 {
+                mode[j] = Mode::Stick;
+            }
         }
 
-        // A = M + h J^T diag(gains) J; rhs = h (applied - bias + J^T F_pred). A foot whose
-        // corrected normal force would pull (the implicit correction can overshoot as it is
-        // pulled up) is released and the step solved again: the ground never pulls.
+        // Every foot on the ground first sticks. Solve (M + h J^T G J) dv = h (applied - bias
+        // + J^T F) with the springs and dampers G of the feet implicit, then look at the forces
+        // that acted: a foot that would have needed a force outside the friction cone slides
+        // instead, a foot that would have been pulled releases; and solve again. Each foot
+        // changes at most twice (stick, slide, off), so this ends.
+        //
+        // A sliding foot's friction force is mu F_z along a fixed direction d, with F_z the
+        // implicit normal force: F_t = mu d (F_z,pred - g_n J_z dv). That adds the rank-one,
+        // unsymmetric term u v^T, u = h mu g_n J_t^T d, v = J_z^T, to the matrix; it is solved
+        // with the symmetric part's factorization (Woodbury).
         let inertia = Arrowhead::from_dense(&t.mass_matrix);
         let free = (applied - t.nonlinear_effects) * h;
+        let mu = self.ground.friction_coefficient;
         let mut dv;
+        let mut forces = [Vector3::zeros(); N_LEGS];
         let mut passes = 0;
         loop {
             let mut a = inertia;
             let mut rhs = free;
+            let mut sliding = [(Leg::LF, VectorQ::zeros()); N_LEGS];
+            let mut n_sliding = 0;
             for leg in Leg::ALL {
                 let j = leg.index();
-                a.add_foot_term(leg, jac, &gains[j]);
-                add_foot_rows_transpose_times(jac, leg, &(f_pred[j] * h), &mut rhs);
+                let (f, g) = match mode[j] {
+                    Mode::Off => continue,
+                    Mode::Stick => (trial[j], gains[j]),
+                    Mode::Slide(d) => {
+                        let mut u = VectorQ::zeros();
+                        let dt = Vector3::new(d.x, d.y, 0.0) * (h * mu * gains[j].z);
+                        add_foot_rows_transpose_times(jac, leg, &dt, &mut u);
+                        sliding[n_sliding] = (leg, u);
+                        n_sliding += 1;
+                        let fz = trial[j].z;
+                        (
+                            Vector3::new(mu * d.x * fz, mu * d.y * fz, fz),
+                            Vector3::new(0.0, 0.0, gains[j].z),
+                        )
+                    }
+                };
+                a.add_foot_term(leg, jac, &[g.x * h, g.y * h, g.z * h]);
+                add_foot_rows_transpose_times(jac, leg, &(f * h), &mut rhs);
             }
-            dv = a.solve(&rhs).ok_or(SimError::Cholesky {
+            let factor = a.factor().ok_or(SimError::Cholesky {
                 which: "full",
                 time,
             })?;
-            // The forces that acted: F_pred corrected by the velocity change.
-            let mut pulled = false;
+            dv = factor.solve(&rhs);
+            if n_sliding > 0 {
+                // dv = y - Z (I + V^T Z)^-1 V^T y, Z = A_sym^-1 U.
+                let z: [VectorQ; N_LEGS] = std::array::from_fn(|i| {
+                    if i < n_sliding {
+                        factor.solve(&sliding[i].1)
+                    } else {
+                        VectorQ::zeros()
+                    }
+                });
+                let vz = |leg: Leg, x: &VectorQ| foot_rows_times(jac, leg, x).z;
+                let small = Matrix4::from_fn(|r, c| {
+                    let delta = if r == c { 1.0 } else { 0.0 };
+                    if r < n_sliding && c < n_sliding {
+                        delta + vz(sliding[r].0, &z[c])
+                    } else {
+                        delta
+                    }
+                });
+                let vy = Vector4::from_fn(|r, _| {
+                    if r < n_sliding {
+                        vz(sliding[r].0, &dv)
+                    } else {
+                        0.0
+                    }
+                });
+                let w = small.lu().solve(&vy).ok_or(SimError::Cholesky {
+                    which: "sliding feet",
+                    time,
+                })?;
+                for (i, zi) in z.iter().enumerate().take(n_sliding) {
+                    dv -= zi * w[i];
+                }
+            }
+            let mut changed = false;
             for leg in Leg::ALL {
                 let j = leg.index();
                 let dp = foot_rows_times(jac, leg, &dv);
-                let g = gains[j];
-                let f = f_pred[j] - Vector3::new(g[0] * dp.x, g[1] * dp.y, g[2] * dp.z) / h;
-                out.forces.set_column(j, &f);
-                if g[2] > 0.0 && f.z < 0.0 {
-                    f_pred[j] = Vector3::zeros();
-                    gains[j] = [0.0; 3];
-                    out.sliding[j] = false;
+                let f = match mode[j] {
+                    Mode::Off => Vector3::zeros(),
+                    Mode::Stick => trial[j] - gains[j].component_mul(&dp),
+                    Mode::Slide(d) => {
+                        let fz = trial[j].z - gains[j].z * dp.z;
+                        Vector3::new(mu * d.x * fz, mu * d.y * fz, fz)
+                    }
+                };
+                forces[j] = f;
+                if mode[j] == Mode::Off {
+                    continue;
+                }
+                if f.z < 0.0 {
+                    mode[j] = Mode::Off;
                     out.released[j] = true;
-                    pulled = true;
+                    changed = true;
+                } else if mode[j] == Mode::Stick {
+                    if let Some(ft) = FootContact::slide(&self.ground, &f) {
+                        mode[j] = Mode::Slide(ft.normalize());
+                        changed = true;
+                    }
                 }
             }
             passes += 1;
-            if !pulled || passes > N_LEGS {
+            if !changed || passes > 2 * N_LEGS {
                 break;
             }
         }
@@ -186,11 +270,34 @@ impl<D: Dynamics> CompliantPlant<D> {
                 time,
             });
         }
+        for leg in Leg::ALL {
+            let j = leg.index();
+            out.forces.set_column(j, &forces[j]);
+            if let Mode::Slide(_) = mode[j] {
+                // Where the implicit step put the foot (its linearized position).
+                let p_new =
+                    t.foot_positions.column(j) + (pdot[j] + foot_rows_times(jac, leg, &dv)) * h;
+                feet[j].slid_to(&self.ground, &p_new, &forces[j].xy());
+                out.sliding[j] = true;
+            }
+        }
         self.feet = feet;
         self.q = q_new;
         self.v = v_new;
         Ok(out)
     }
+}
+
+/// What a foot's contact does during a substep.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Mode {
+    /// Off the ground, or released: no force.
+    Off,
+    /// Held by its stiction spring (implicit).
+    Stick,
+    /// Sliding: the friction force is mu F_z along this unit direction (world x, y), the
+    /// normal force F_z implicit.
+    Slide(Vector2<f64>),
 }
 
 impl<D: Dynamics> Plant for CompliantPlant<D> {

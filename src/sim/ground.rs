@@ -5,6 +5,9 @@
 //! Forces are evaluated at the *predicted* foot position p + h pdot of a substep of length h,
 //! and reported with their sensitivity to the foot velocity (`gains`), so the plant can treat
 //! the stiff springs and dampers implicitly (see [`CompliantPlant`](super::CompliantPlant)).
+//! Whether a foot sticks or slides is decided on the force that acts at the end of the
+//! implicit step, not on the prediction: a stiff spring's predicted force overshoots by far
+//! more than the friction cone's width, and deciding on it makes feet slide that would stick.
 
 use nalgebra::{Vector2, Vector3};
 
@@ -132,17 +135,17 @@ pub struct FootContact {
     pub anchor: Vector2<f64>,
 }
 
-/// The force of the ground on a foot for one substep.
+/// The force of the ground on a foot for one substep if it sticks.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactForce {
-    /// The force (world, ground on robot) at the predicted foot position p + h pdot.
+    /// The force (world, ground on robot) at the predicted foot position p + h pdot, with the
+    /// stiction spring holding the foot to its anchor.
     pub force: Vector3<f64>,
-    /// Per world axis, -dF/d(pdot) of the implicit step (c + h k on an active spring-damper
-    /// axis, 0 on an inactive one): F(pdot + dv) = force - gains .* dv.
+    /// Per world axis, -dF/d(pdot) of the implicit step (c + h k on each axis of an active
+    /// spring-damper, 0 off the ground): F(pdot + dv) = force - gains .* dv.
     pub gains: Vector3<f64>,
-    /// The friction force is on the cone: the foot slides this substep.
-    pub sliding: bool,
-    /// The foot is in contact but the normal force vanished (it is being pulled off).
+    /// The foot is in contact but its predicted normal force vanished (it is being pulled
+    /// off): no force.
     pub released: bool,
 }
 
@@ -150,7 +153,6 @@ impl ContactForce {
     const NONE: ContactForce = ContactForce {
         force: Vector3::new(0.0, 0.0, 0.0),
         gains: Vector3::new(0.0, 0.0, 0.0),
-        sliding: false,
         released: false,
     };
 }
@@ -175,9 +177,10 @@ impl FootContact {
         }
     }
 
-    /// The ground force on the foot at `p` moving at `pdot` over a substep of `h` seconds,
-    /// updating the contact state (touch-down, lift-off, sliding anchor).
-    pub fn evaluate(
+    /// The ground force on the foot at `p` moving at `pdot` over a substep of `h` seconds if
+    /// it sticks, updating touch-down and lift-off. Whether it sticks is decided by the plant
+    /// on the force that acts once the step is solved (see [`FootContact::slide`]).
+    pub fn stick(
         &mut self,
         params: &GroundParams,
         p: &Vector3<f64>,
@@ -204,28 +207,28 @@ impl FootContact {
         }
         let (kt, ct) = (params.tangential_stiffness, params.tangential_damping);
         let predicted = p.xy() + pdot.xy() * h;
-        let trial = -(predicted - self.anchor) * kt - pdot.xy() * ct;
-        let limit = params.friction_coefficient * normal;
-        let gn = cn + h * kn;
-        let trial_norm = trial.norm();
-        if trial_norm <= limit {
-            let gt = ct + h * kt;
-            return ContactForce {
-                force: Vector3::new(trial.x, trial.y, normal),
-                gains: Vector3::new(gt, gt, gn),
-                sliding: false,
-                released: false,
-            };
-        }
-        // Sliding: the force is on the cone, opposite to the trial deflection; the anchor
-        // follows so that the spring alone carries the limit force at the predicted position.
-        let tangential = trial * (limit / trial_norm);
-        self.anchor = predicted + tangential / kt;
+        let tangential = -(predicted - self.anchor) * kt - pdot.xy() * ct;
+        let (gn, gt) = (cn + h * kn, ct + h * kt);
         ContactForce {
             force: Vector3::new(tangential.x, tangential.y, normal),
-            gains: Vector3::new(0.0, 0.0, gn),
-            sliding: true,
+            gains: Vector3::new(gt, gt, gn),
             released: false,
         }
+    }
+
+    /// The friction force of a foot that would need `force` to stick: `None` if `force` is
+    /// inside the friction cone (it sticks), else the force on the cone's edge in the same
+    /// direction (Coulomb: it slides, against its stiction spring's pull).
+    pub fn slide(params: &GroundParams, force: &Vector3<f64>) -> Option<Vector2<f64>> {
+        let tangential = force.xy();
+        let limit = params.friction_coefficient * force.z.max(0.0);
+        let norm = tangential.norm();
+        (norm > limit).then(|| tangential * (limit / norm))
+    }
+
+    /// After a substep in which the foot slid to `p` under the friction force `tangential`:
+    /// the anchor follows, so that the spring alone carries that force there.
+    pub fn slid_to(&mut self, params: &GroundParams, p: &Vector3<f64>, tangential: &Vector2<f64>) {
+        self.anchor = p.xy() + tangential / params.tangential_stiffness;
     }
 }
