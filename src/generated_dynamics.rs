@@ -2,7 +2,9 @@
 
 use quadbal_generated as gen;
 
-use crate::dynamics::{Dynamics, FootJacobians, FootPositions, FootVector, MatrixV, VectorQ};
+use crate::dynamics::{
+    AllTerms, Dynamics, FootJacobians, FootPositions, FootVector, MatrixV, VectorQ,
+};
 use crate::{ContactSet, Model, N_LEGS};
 
 /// The model file differs from the one the generated code was derived from.
@@ -90,5 +92,38 @@ impl Dynamics for GeneratedDynamics {
 
     fn chidot_v(&self, set: ContactSet, q: &VectorQ, v_ind: &VectorQ, out: &mut VectorQ) {
         gen::contact::chidot_v(set, &q.data.0[0], &v_ind.data.0[0], &mut out.data.0[0]);
+    }
+
+    /// One generated function (`all_terms`): the five terms share each joint's sine and
+    /// cosine and the link rotations.
+    fn all_terms(&self, q: &VectorQ, v: &VectorQ, out: &mut AllTerms) {
+        gen::all_terms(
+            &q.data.0[0],
+            &v.data.0[0],
+            flat_mut(&mut out.mass_matrix.data.0),
+            &mut out.nonlinear_effects.data.0[0],
+            flat_mut(&mut out.foot_positions.data.0),
+            flat_mut(&mut out.foot_jacobians.data.0),
+            &mut out.leg_jacobian_determinants,
+        );
+    }
+
+    /// One generated function per contact set (`contact_terms`): chi and chidot v_ind share
+    /// the stance legs' Jacobian inverses and each joint's sine and cosine.
+    fn contact_terms(
+        &self,
+        set: ContactSet,
+        q: &VectorQ,
+        v_ind: &VectorQ,
+        chi: &mut MatrixV,
+        chidot_v: &mut VectorQ,
+    ) {
+        gen::contact::contact_terms(
+            set,
+            &q.data.0[0],
+            &v_ind.data.0[0],
+            flat_mut(&mut chi.data.0),
+            &mut chidot_v.data.0[0],
+        );
     }
 }

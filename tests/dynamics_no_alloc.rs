@@ -1,12 +1,12 @@
 //! No method of `NumericDynamics` or `GeneratedDynamics` touches the heap: a counting global
 //! allocator, armed on this thread only, around calls of every method of the `Dynamics` trait
-//! and of the extra ones.
+//! (the fused `all_terms` and `contact_terms` included) and of the extra ones.
 
 #[path = "support/counting_alloc.rs"]
 mod counting_alloc;
 
 use counting_alloc::allocations;
-use quadbal::dynamics::{FootJacobians, FootPositions, FootVector, MatrixV, VectorQ};
+use quadbal::dynamics::{AllTerms, FootJacobians, FootPositions, FootVector, MatrixV, VectorQ};
 use quadbal::numeric::nominal_configuration;
 use quadbal::{ContactSet, Dynamics, Model, NumericDynamics};
 
@@ -19,6 +19,7 @@ fn trait_allocations(d: &dyn Dynamics, q: &VectorQ) -> usize {
         FootVector::zeros(),
         VectorQ::zeros(),
     );
+    let mut terms = AllTerms::default();
     let (allocated, ()) = allocations(|| {
         d.mass_matrix(q, &mut m);
         d.nonlinear_effects(q, &v, &mut h);
@@ -27,9 +28,11 @@ fn trait_allocations(d: &dyn Dynamics, q: &VectorQ) -> usize {
         d.foot_jacobians(q, &mut j);
         d.foot_jdot_v(q, &v, &mut a);
         std::hint::black_box(d.leg_jacobian_determinants(q));
+        d.all_terms(q, &v, &mut terms);
         for set in ContactSet::all() {
             d.chi(set, q, &mut m);
             d.chidot_v(set, q, &v, &mut out);
+            d.contact_terms(set, q, &v, &mut m, &mut out);
         }
     });
     allocated.count

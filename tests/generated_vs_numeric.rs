@@ -1,11 +1,14 @@
 //! The generated code against the hand-written numeric RNEA/CRBA, term by term, on 1,000 seeded
-//! random states, and chi/chidot for all 16 contact sets.
+//! random states, and chi/chidot for all 16 contact sets; the fused calls (`all_terms`,
+//! `contact_terms`: one generated function each, the numeric side the trait's default of
+//! separate calls) likewise.
 
 mod common;
 
 use common::{model, random_state, rel_err, rng};
 use quadbal::dynamics::{
-    independent_velocity, Dynamics, FootJacobians, FootPositions, FootVector, MatrixV, VectorQ,
+    independent_velocity, AllTerms, Dynamics, FootJacobians, FootPositions, FootVector, MatrixV,
+    VectorQ,
 };
 use quadbal::{ContactSet, GeneratedDynamics, NumericDynamics};
 
@@ -83,6 +86,52 @@ fn generated_chi_equals_numeric_for_every_contact_set() {
             let e = rel_err(&a, &b);
             assert!(e < TOL, "chidot v_ind of {set}: {e:e}");
         }
+    }
+}
+
+#[test]
+fn generated_fused_terms_equal_numeric() {
+    let model = model();
+    let gen = GeneratedDynamics::new(model.clone()).unwrap();
+    let num = NumericDynamics::new(model.clone());
+    let mut rng = rng(4);
+    let mut worst = [0.0f64; 5];
+    for i in 0..STATES {
+        let (q, v) = random_state(&mut rng, &model);
+        let (mut a, mut b) = (AllTerms::default(), AllTerms::default());
+        gen.all_terms(&q, &v, &mut a);
+        num.all_terms(&q, &v, &mut b);
+        let det = |t: &AllTerms| nalgebra::Vector4::from(t.leg_jacobian_determinants);
+        let errors = [
+            rel_err(&a.mass_matrix, &b.mass_matrix),
+            rel_err(&a.nonlinear_effects, &b.nonlinear_effects),
+            rel_err(&a.foot_positions, &b.foot_positions),
+            rel_err(&a.foot_jacobians, &b.foot_jacobians),
+            rel_err(&det(&a), &det(&b)),
+        ];
+        for (w, e) in worst.iter_mut().zip(errors) {
+            *w = w.max(e);
+        }
+        if i % 10 == 0 {
+            for set in ContactSet::all() {
+                let v_ind = independent_velocity(set, &v);
+                let (mut chi_a, mut chi_b) = (MatrixV::zeros(), MatrixV::zeros());
+                let (mut cv_a, mut cv_b) = (VectorQ::zeros(), VectorQ::zeros());
+                gen.contact_terms(set, &q, &v_ind, &mut chi_a, &mut cv_a);
+                num.contact_terms(set, &q, &v_ind, &mut chi_b, &mut cv_b);
+                let e = rel_err(&chi_a, &chi_b);
+                assert!(e < TOL, "contact_terms of {set}: chi {e:e}");
+                let e = rel_err(&cv_a, &cv_b);
+                assert!(e < TOL, "contact_terms of {set}: chidot v_ind {e:e}");
+            }
+        }
+    }
+    let names = ["M", "h", "foot positions", "J", "det J_L"];
+    for (name, w) in names.iter().zip(worst) {
+        assert!(
+            w < TOL,
+            "all_terms: {name}: generated and numeric differ by {w:e} (relative)"
+        );
     }
 }
 
