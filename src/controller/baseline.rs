@@ -120,8 +120,8 @@ impl<D: Dynamics> BalanceController for PseudoInverseController<D> {
         let qdd_ind = self.desired;
         let qdd = t.full_acceleration(&qdd_ind);
         let b: SVector<f64, N_BASE> =
-            t.m.fixed_rows::<N_BASE>(0) * qdd + t.h.fixed_rows::<N_BASE>(0);
-        let mut forces = min_norm_forces(contacts, &t.jac, &b);
+            t.all.mass_matrix.fixed_rows::<N_BASE>(0) * qdd + t.all.nonlinear_effects.fixed_rows::<N_BASE>(0);
+        let mut forces = min_norm_forces(contacts, &t.all.foot_jacobians, &b);
         for leg in Leg::ALL {
             if !contacts.contains(leg) {
                 forces.column_mut(leg.index()).fill(0.0);
@@ -132,7 +132,7 @@ impl<D: Dynamics> BalanceController for PseudoInverseController<D> {
             return Err(ControlError::NonFiniteDynamics("torques"));
         }
         let support =
-            SupportPolygon::new(contacts, &t.feet, self.settings.margin(contacts.n_stance()));
+            SupportPolygon::new(contacts, &t.all.foot_positions, self.settings.margin(contacts.n_stance()));
         Ok(Command {
             tau,
             contacts,
@@ -141,7 +141,7 @@ impl<D: Dynamics> BalanceController for PseudoInverseController<D> {
             qdd_ind,
             qdd,
             forces,
-            cop: centre_of_pressure(contacts, &t.feet, &forces, 0.0),
+            cop: centre_of_pressure(contacts, &t.all.foot_positions, &forces, 0.0),
             support,
             status: QpStatus::Unconstrained,
             polished: false,

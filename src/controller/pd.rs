@@ -49,8 +49,8 @@ pub fn desired_accelerations(
         let first = leg.first_coordinate();
         if let Some(target) = &reference.swing_feet[leg.index()] {
             let row = 3 * leg.index();
-            let jac = &terms.jac;
-            let p = terms.feet.column(leg.index()).into_owned();
+            let jac = &terms.all.foot_jacobians;
+            let p = terms.all.foot_positions.column(leg.index()).into_owned();
             let v_foot: Vector3<f64> = jac.fixed_view::<3, { crate::NV }>(row, 0) * state.v;
             let a_star = target.acceleration
                 + (target.velocity - v_foot) * settings.kv_foot

@@ -223,7 +223,7 @@ impl<D: Dynamics> QpController<D> {
         let s = contacts.n_swing();
 
         // Elimination: A a_b = J_ua^T F - M_1 chi_s a_s - (M_1 chidot v + h_1).
-        let m1 = t.m.fixed_rows::<N_BASE>(0);
+        let m1 = t.all.mass_matrix.fixed_rows::<N_BASE>(0);
         let m1chi: SMatrix<f64, N_BASE, { crate::NV }> = m1 * t.chi;
         let a: SMatrix<f64, N_BASE, N_BASE> = m1chi.fixed_columns::<N_BASE>(0).into_owned();
         let mut rhs = SMatrix::<f64, N_BASE, { NX + 1 }>::zeros();
@@ -232,11 +232,11 @@ impl<D: Dynamics> QpController<D> {
         }
         for (i, leg) in contacts.stance_legs().enumerate() {
             for c in 0..3 {
-                let row = t.jac.fixed_view::<1, N_BASE>(3 * leg.index() + c, 0);
+                let row = t.all.foot_jacobians.fixed_view::<1, N_BASE>(3 * leg.index() + c, 0);
                 rhs.set_column(3 * s + 3 * i + c, &row.transpose());
             }
         }
-        let b0 = m1 * t.chidot_v + t.h.fixed_rows::<N_BASE>(0);
+        let b0 = m1 * t.chidot_v + t.all.nonlinear_effects.fixed_rows::<N_BASE>(0);
         rhs.set_column(NX, &(-b0));
         let lu = a.lu();
         let u = lu.u();
@@ -287,8 +287,8 @@ impl<D: Dynamics> QpController<D> {
         hess /= norm;
         grad /= norm;
         let qdd_d = t.full_acceleration(&ws.desired);
-        let b_d = m1 * qdd_d + t.h.fixed_rows::<N_BASE>(0);
-        let f0 = min_norm_forces(contacts, &t.jac, &b_d);
+        let b_d = m1 * qdd_d + t.all.nonlinear_effects.fixed_rows::<N_BASE>(0);
+        let f0 = min_norm_forces(contacts, &t.all.foot_jacobians, &b_d);
         let eps = st.force_regularization;
         for (i, leg) in contacts.stance_legs().enumerate() {
             for c in 0..3 {
@@ -302,12 +302,12 @@ impl<D: Dynamics> QpController<D> {
         ws.data.gradient = grad;
 
         // COP rows, each scaled to a largest coefficient of 1.
-        let support = SupportPolygon::new(contacts, &t.feet, st.margin(contacts.n_stance()));
+        let support = SupportPolygon::new(contacts, &t.all.foot_positions, st.margin(contacts.n_stance()));
         ws.data.cop.fill(0.0);
         for (k, edge) in support.edges().iter().enumerate() {
             let mut big: f64 = 0.0;
             for (i, leg) in contacts.stance_legs().enumerate() {
-                let c = cop_coefficient(edge, &t.feet, leg);
+                let c = cop_coefficient(edge, &t.all.foot_positions, leg);
                 ws.data.cop[(k, i)] = c;
                 big = big.max(c.abs());
             }
@@ -322,7 +322,7 @@ impl<D: Dynamics> QpController<D> {
         // Torque rows: tau = M_2 chi qdd_ind + (M_2 chidot v + h_a) - J_a^T F, with qdd_ind
         // = [gx x + g0; a_s], scaled by 1/tau_max and x = D z.
         if st.torque_limits {
-            let m2 = t.m.fixed_rows::<N_JOINTS>(N_BASE);
+            let m2 = t.all.mass_matrix.fixed_rows::<N_JOINTS>(N_BASE);
             let m2chi: SMatrix<f64, N_JOINTS, { crate::NV }> = m2 * t.chi;
             let m2b = m2chi.fixed_columns::<N_BASE>(0);
             let mut tx: SMatrix<f64, N_JOINTS, NX> = m2b * ws.gx;
@@ -333,12 +333,12 @@ impl<D: Dynamics> QpController<D> {
             }
             for (i, leg) in contacts.stance_legs().enumerate() {
                 for c in 0..3 {
-                    let row = t.jac.fixed_view::<1, N_JOINTS>(3 * leg.index() + c, N_BASE);
+                    let row = t.all.foot_jacobians.fixed_view::<1, N_JOINTS>(3 * leg.index() + c, N_BASE);
                     let mut dst = tx.column_mut(3 * s + 3 * i + c);
                     dst -= row.transpose();
                 }
             }
-            let t0 = m2b * ws.g0 + m2 * t.chidot_v + t.h.fixed_rows::<N_JOINTS>(N_BASE);
+            let t0 = m2b * ws.g0 + m2 * t.chidot_v + t.all.nonlinear_effects.fixed_rows::<N_JOINTS>(N_BASE);
             for j in 0..N_JOINTS {
                 let lim = self.torque_limits[j];
                 for k in 0..NX {
@@ -543,7 +543,7 @@ impl<D: Dynamics> BalanceController for QpController<D> {
         // A total normal force below 1e-6 of the weight is the solver's zero.
         let cop = centre_of_pressure(
             contacts,
-            &t.feet,
+            &t.all.foot_positions,
             &forces,
             1e-6 * self.total_mass * self.gravity,
         );

@@ -3,16 +3,14 @@
 
 use crate::controller::error::ControlError;
 use crate::controller::reference::{Reference, State, Torques, N_JOINTS};
-use crate::dynamics::{Dynamics, FootJacobians, FootPositions, FootVector, MatrixV, VectorQ};
+use crate::dynamics::{AllTerms, Dynamics, FootPositions, FootVector, MatrixV, VectorQ};
 use crate::{ContactSet, Leg, JOINTS_PER_LEG, N_BASE, N_LEGS};
 
 /// The dynamics terms of one tick, preallocated.
 #[derive(Debug, Clone)]
 pub struct Terms {
-    pub m: MatrixV,
-    pub h: VectorQ,
-    pub jac: FootJacobians,
-    pub feet: FootPositions,
+    /// M, h, foot positions and Jacobians, det J_L of each leg.
+    pub all: AllTerms,
     /// Jdot v of all feet; only computed when a swing foot has a Cartesian target.
     pub jdot_v: FootVector,
     pub chi: MatrixV,
@@ -20,22 +18,16 @@ pub struct Terms {
     pub chidot_v: VectorQ,
     /// qd_ind: the body velocities and the swing-leg joint rates.
     pub v_ind: VectorQ,
-    /// det J_L of each leg.
-    pub det: [f64; N_LEGS],
 }
 
 impl Default for Terms {
     fn default() -> Self {
         Terms {
-            m: MatrixV::zeros(),
-            h: VectorQ::zeros(),
-            jac: FootJacobians::zeros(),
-            feet: FootPositions::zeros(),
+            all: AllTerms::default(),
             jdot_v: FootVector::zeros(),
             chi: MatrixV::zeros(),
             chidot_v: VectorQ::zeros(),
             v_ind: VectorQ::zeros(),
-            det: [0.0; N_LEGS],
         }
     }
 }
@@ -100,19 +92,14 @@ impl Terms {
         ratio: f64,
     ) -> Result<(), ControlError> {
         let q = &state.q;
-        self.det = dynamics.leg_jacobian_determinants(q);
+        dynamics.all_terms(q, &state.v, &mut self.all);
         for leg in contacts.stance_legs() {
-            let det = self.det[leg.index()];
+            let det = self.all.leg_jacobian_determinants[leg.index()];
             let r = (det / nominal_det[leg.index()]).abs();
             if r.is_nan() || r < ratio {
                 return Err(ControlError::SingularLeg { leg, det, ratio: r });
             }
         }
-        dynamics.mass_matrix(q, &mut self.m);
-        dynamics.nonlinear_effects(q, &state.v, &mut self.h);
-        dynamics.foot_positions(q, &mut self.feet);
-        dynamics.foot_jacobians(q, &mut self.jac);
-        dynamics.chi(contacts, q, &mut self.chi);
         self.v_ind.fill(0.0);
         for i in 0..N_BASE {
             self.v_ind[i] = state.v[i];
@@ -124,7 +111,7 @@ impl Terms {
                 }
             }
         }
-        dynamics.chidot_v(contacts, q, &self.v_ind, &mut self.chidot_v);
+        dynamics.contact_terms(contacts, q, &self.v_ind, &mut self.chi, &mut self.chidot_v);
         let swing_targets = contacts
             .swing_legs()
             .any(|leg| reference.swing_feet[leg.index()].is_some());
@@ -134,10 +121,10 @@ impl Terms {
             self.jdot_v.fill(0.0);
         }
         let checks: [(&'static str, &[f64]); 7] = [
-            ("M", self.m.as_slice()),
-            ("h", self.h.as_slice()),
-            ("foot positions", self.feet.as_slice()),
-            ("foot Jacobians", self.jac.as_slice()),
+            ("M", self.all.mass_matrix.as_slice()),
+            ("h", self.all.nonlinear_effects.as_slice()),
+            ("foot positions", self.all.foot_positions.as_slice()),
+            ("foot Jacobians", self.all.foot_jacobians.as_slice()),
             ("chi", self.chi.as_slice()),
             ("chidot v", self.chidot_v.as_slice()),
             ("Jdot v", self.jdot_v.as_slice()),
@@ -160,7 +147,7 @@ impl Terms {
     /// tau = M_2 qdd + h_a - J_a^T F_leg.
     pub fn torques(&self, qdd: &VectorQ, forces: &FootPositions) -> Torques {
         let f = FootVector::from_column_slice(forces.as_slice());
-        let gen = self.m * qdd + self.h - self.jac.transpose() * f;
+        let gen = self.all.mass_matrix * qdd + self.all.nonlinear_effects - self.all.foot_jacobians.transpose() * f;
         let mut tau = Torques::zeros();
         for i in 0..N_JOINTS {
             tau[i] = gen[N_BASE + i];
