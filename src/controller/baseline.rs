@@ -119,8 +119,8 @@ impl<D: Dynamics> BalanceController for PseudoInverseController<D> {
         let t = &self.terms;
         let qdd_ind = self.desired;
         let qdd = t.full_acceleration(&qdd_ind);
-        let b: SVector<f64, N_BASE> =
-            t.all.mass_matrix.fixed_rows::<N_BASE>(0) * qdd + t.all.nonlinear_effects.fixed_rows::<N_BASE>(0);
+        let b: SVector<f64, N_BASE> = t.all.mass_matrix.fixed_rows::<N_BASE>(0) * qdd
+            + t.all.nonlinear_effects.fixed_rows::<N_BASE>(0);
         let mut forces = min_norm_forces(contacts, &t.all.foot_jacobians, &b);
         for leg in Leg::ALL {
             if !contacts.contains(leg) {
@@ -131,8 +131,11 @@ impl<D: Dynamics> BalanceController for PseudoInverseController<D> {
         if !tau.iter().all(|v| v.is_finite()) {
             return Err(ControlError::NonFiniteDynamics("torques"));
         }
-        let support =
-            SupportPolygon::new(contacts, &t.all.foot_positions, self.settings.margin(contacts.n_stance()));
+        let support = SupportPolygon::new(
+            contacts,
+            &t.all.foot_positions,
+            self.settings.margin(contacts.n_stance()),
+        );
         Ok(Command {
             tau,
             contacts,

@@ -232,7 +232,10 @@ impl<D: Dynamics> QpController<D> {
         }
         for (i, leg) in contacts.stance_legs().enumerate() {
             for c in 0..3 {
-                let row = t.all.foot_jacobians.fixed_view::<1, N_BASE>(3 * leg.index() + c, 0);
+                let row = t
+                    .all
+                    .foot_jacobians
+                    .fixed_view::<1, N_BASE>(3 * leg.index() + c, 0);
                 rhs.set_column(3 * s + 3 * i + c, &row.transpose());
             }
         }
@@ -302,7 +305,11 @@ impl<D: Dynamics> QpController<D> {
         ws.data.gradient = grad;
 
         // COP rows, each scaled to a largest coefficient of 1.
-        let support = SupportPolygon::new(contacts, &t.all.foot_positions, st.margin(contacts.n_stance()));
+        let support = SupportPolygon::new(
+            contacts,
+            &t.all.foot_positions,
+            st.margin(contacts.n_stance()),
+        );
         ws.data.cop.fill(0.0);
         for (k, edge) in support.edges().iter().enumerate() {
             let mut big: f64 = 0.0;
@@ -333,12 +340,17 @@ impl<D: Dynamics> QpController<D> {
             }
             for (i, leg) in contacts.stance_legs().enumerate() {
                 for c in 0..3 {
-                    let row = t.all.foot_jacobians.fixed_view::<1, N_JOINTS>(3 * leg.index() + c, N_BASE);
+                    let row = t
+                        .all
+                        .foot_jacobians
+                        .fixed_view::<1, N_JOINTS>(3 * leg.index() + c, N_BASE);
                     let mut dst = tx.column_mut(3 * s + 3 * i + c);
                     dst -= row.transpose();
                 }
             }
-            let t0 = m2b * ws.g0 + m2 * t.chidot_v + t.all.nonlinear_effects.fixed_rows::<N_JOINTS>(N_BASE);
+            let t0 = m2b * ws.g0
+                + m2 * t.chidot_v
+                + t.all.nonlinear_effects.fixed_rows::<N_JOINTS>(N_BASE);
             for j in 0..N_JOINTS {
                 let lim = self.torque_limits[j];
                 for k in 0..NX {

@@ -147,7 +147,8 @@ impl Terms {
     /// tau = M_2 qdd + h_a - J_a^T F_leg.
     pub fn torques(&self, qdd: &VectorQ, forces: &FootPositions) -> Torques {
         let f = FootVector::from_column_slice(forces.as_slice());
-        let gen = self.all.mass_matrix * qdd + self.all.nonlinear_effects - self.all.foot_jacobians.transpose() * f;
+        let gen = self.all.mass_matrix * qdd + self.all.nonlinear_effects
+            - self.all.foot_jacobians.transpose() * f;
         let mut tau = Torques::zeros();
         for i in 0..N_JOINTS {
             tau[i] = gen[N_BASE + i];
