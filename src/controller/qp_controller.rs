@@ -224,7 +224,7 @@ impl<D: Dynamics> QpController<D> {
 
         // Elimination: A a_b = J_ua^T F - M_1 chi_s a_s - (M_1 chidot v + h_1).
         let m1 = t.all.mass_matrix.fixed_rows::<N_BASE>(0);
-        let m1chi: SMatrix<f64, N_BASE, { crate::NV }> = m1 * t.chi;
+        let m1chi: SMatrix<f64, N_BASE, { crate::NV }> = t.mass_rows_times_chi(contacts, 0);
         let a: SMatrix<f64, N_BASE, N_BASE> = m1chi.fixed_columns::<N_BASE>(0).into_owned();
         let mut rhs = SMatrix::<f64, N_BASE, { NX + 1 }>::zeros();
         for k in 0..3 * s {
@@ -330,7 +330,8 @@ impl<D: Dynamics> QpController<D> {
         // = [gx x + g0; a_s], scaled by 1/tau_max and x = D z.
         if st.torque_limits {
             let m2 = t.all.mass_matrix.fixed_rows::<N_JOINTS>(N_BASE);
-            let m2chi: SMatrix<f64, N_JOINTS, { crate::NV }> = m2 * t.chi;
+            let m2chi: SMatrix<f64, N_JOINTS, { crate::NV }> =
+                t.mass_rows_times_chi(contacts, N_BASE);
             let m2b = m2chi.fixed_columns::<N_BASE>(0);
             let mut tx: SMatrix<f64, N_JOINTS, NX> = m2b * ws.gx;
             for k in 0..3 * s {

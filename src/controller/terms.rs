@@ -1,10 +1,12 @@
 //! The rigid-body terms of one tick (M, h, foot positions and Jacobians, chi, chidot qd_ind),
 //! the input checks, and the inverse-dynamics torques shared by both controllers.
 
+use nalgebra::SMatrix;
+
 use crate::controller::error::ControlError;
 use crate::controller::reference::{Reference, State, Torques, N_JOINTS};
 use crate::dynamics::{AllTerms, Dynamics, FootPositions, FootVector, MatrixV, VectorQ};
-use crate::{ContactSet, Leg, JOINTS_PER_LEG, N_BASE, N_LEGS};
+use crate::{ContactSet, Leg, JOINTS_PER_LEG, NV, N_BASE, N_LEGS};
 
 /// The dynamics terms of one tick, preallocated.
 #[derive(Debug, Clone)]
@@ -34,6 +36,24 @@ impl Default for Terms {
 
 fn first_non_finite(v: &[f64]) -> Option<(usize, f64)> {
     v.iter().copied().enumerate().find(|(_, x)| !x.is_finite())
+}
+
+/// Whether every entry is finite, without branches: x * 0 is 0 for a finite x and NaN for an
+/// infinite or NaN one, and eight independent sums let the compiler vectorize (a check of
+/// the ~900 entries of a tick's terms with an early exit costs more than the QP's set-up).
+pub(crate) fn all_finite(v: &[f64]) -> bool {
+    let mut acc = [0.0f64; 8];
+    let chunks = v.chunks_exact(8);
+    let rest = chunks.remainder();
+    for chunk in chunks {
+        for (a, x) in acc.iter_mut().zip(chunk) {
+            *a += x * 0.0;
+        }
+    }
+    for (a, x) in acc.iter_mut().zip(rest) {
+        *a += x * 0.0;
+    }
+    acc.iter().sum::<f64>() == 0.0
 }
 
 /// A non-finite state or reference is an error (before any dynamics are evaluated).
@@ -130,7 +150,7 @@ impl Terms {
             ("Jdot v", self.jdot_v.as_slice()),
         ];
         for (name, v) in checks {
-            if first_non_finite(v).is_some() {
+            if !all_finite(v) {
                 return Err(ControlError::NonFiniteDynamics(name));
             }
         }
@@ -140,6 +160,50 @@ impl Terms {
     /// qdd = chi qdd_ind + chidot qd_ind.
     pub fn full_acceleration(&self, qdd_ind: &VectorQ) -> VectorQ {
         self.chi * qdd_ind + self.chidot_v
+    }
+
+    /// Rows `first..first + R` of M chi for `contacts`, from the patterns of both factors: chi
+    /// is the identity on the body and on the swing legs' joints and F_j (3 x 6, body columns
+    /// only) on each stance leg's, so the body columns of M chi are M_rb + sum_j M_rj F_j and a
+    /// swing column is a column of M. A third of the flops of the dense product or less.
+    pub fn mass_rows_times_chi<const R: usize>(
+        &self,
+        contacts: ContactSet,
+        first: usize,
+    ) -> SMatrix<f64, R, NV> {
+        let m = &self.all.mass_matrix;
+        let mut out = SMatrix::<f64, R, NV>::zeros();
+        for c in 0..N_BASE {
+            for r in 0..R {
+                out[(r, c)] = m[(first + r, c)];
+            }
+        }
+        for leg in contacts.stance_legs() {
+            let l0 = leg.first_coordinate();
+            for k in 0..JOINTS_PER_LEG {
+                let chi_row: [f64; N_BASE] = std::array::from_fn(|c| self.chi[(l0 + k, c)]);
+                for r in 0..R {
+                    let mk = m[(first + r, l0 + k)];
+                    if mk == 0.0 {
+                        continue;
+                    }
+                    for (c, x) in chi_row.iter().enumerate() {
+                        out[(r, c)] += mk * x;
+                    }
+                }
+            }
+        }
+        for leg in contacts.swing_legs() {
+            let Some(col) = contacts.independent_index(leg) else {
+                continue;
+            };
+            for k in 0..JOINTS_PER_LEG {
+                for r in 0..R {
+                    out[(r, col + k)] = m[(first + r, leg.first_coordinate() + k)];
+                }
+            }
+        }
+        out
     }
 
     /// The joint torques of the actuated rows of (4) for the full acceleration `qdd` and the
@@ -162,6 +226,62 @@ pub fn clear_swing_forces(contacts: ContactSet, forces: &mut FootPositions) {
     for leg in Leg::ALL {
         if !contacts.contains(leg) {
             forces.column_mut(leg.index()).fill(0.0);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::controller::reference::Reference;
+    use crate::{GeneratedDynamics, Model};
+
+    #[test]
+    fn all_finite_finds_any_non_finite_entry() {
+        for n in [0, 1, 7, 8, 9, 17, 324] {
+            let v: Vec<f64> = (0..n).map(|i| (i as f64 - 3.0) * 1e300).collect();
+            assert!(all_finite(&v), "n = {n}");
+            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                for i in 0..n {
+                    let mut w = v.clone();
+                    w[i] = bad;
+                    assert!(!all_finite(&w), "n = {n}, entry {i} = {bad}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn mass_rows_times_chi_equals_the_dense_product() {
+        let model =
+            Model::from_file(concat!(env!("CARGO_MANIFEST_DIR"), "/models/starleth.toml")).unwrap();
+        let q0 = crate::numeric::nominal_configuration(&model).unwrap();
+        let d = GeneratedDynamics::new(model).unwrap();
+        for bits in 0..16u8 {
+            let set = ContactSet::from_bits(bits).unwrap();
+            let mut q = q0;
+            for i in 3..NV {
+                q[i] += 0.1 * ((i * 7 + bits as usize) as f64).sin();
+            }
+            let state = State {
+                q,
+                v: VectorQ::from_fn(|i, _| (i as f64).cos()),
+            };
+            let mut t = Terms::default();
+            t.evaluate(&d, set, &state, &Reference::at_rest(q), &[1.0; N_LEGS], 0.0)
+                .unwrap();
+            let dense = t.all.mass_matrix * t.chi;
+            let body: SMatrix<f64, N_BASE, NV> = t.mass_rows_times_chi(set, 0);
+            let joints: SMatrix<f64, N_JOINTS, NV> = t.mass_rows_times_chi(set, N_BASE);
+            let scale = dense.amax();
+            assert!(
+                (body - dense.fixed_rows::<N_BASE>(0)).amax() < 1e-14 * scale,
+                "{set:?}"
+            );
+            assert!(
+                (joints - dense.fixed_rows::<N_JOINTS>(N_BASE)).amax() < 1e-14 * scale,
+                "{set:?}"
+            );
         }
     }
 }
