@@ -1,9 +1,14 @@
-//! Generated code vs the hand-written numeric RNEA/CRBA on the same states: each term, and the
-//! set one control tick needs (M, h, foot positions and Jacobians, det J_L, chi, chidot v_ind).
+//! Generated code vs the hand-written numeric RNEA/CRBA on the same states: each term, the fused
+//! calls (`all_terms`, `contact_terms`; for the numeric side the trait's default, the separate
+//! calls), and the set one control tick needs (M, h, foot positions and Jacobians, det J_L, chi,
+//! chidot v_ind) by separate calls (`tick_terms`) and by the two fused ones (`tick_terms_fused`).
+//! The `separate` members of `all_terms` and `contact_terms` are the generated separate calls
+//! the fused function replaces.
 
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
 use quadbal::dynamics::{
-    independent_velocity, Dynamics, FootJacobians, FootPositions, FootVector, MatrixV, VectorQ,
+    independent_velocity, AllTerms, Dynamics, FootJacobians, FootPositions, FootVector, MatrixV,
+    VectorQ,
 };
 use quadbal::{numeric, ContactSet, GeneratedDynamics, Leg, Model, NumericDynamics};
 
@@ -35,6 +40,29 @@ fn tick(d: &dyn Dynamics, set: ContactSet, q: &VectorQ, v: &VectorQ, out: &mut T
     d.chi(set, q, &mut out.chi);
     let v_ind = independent_velocity(set, v);
     d.chidot_v(set, q, &v_ind, &mut out.chidot_v);
+}
+
+/// The five calls `all_terms` fuses, one by one.
+fn separate_all_terms(d: &dyn Dynamics, q: &VectorQ, v: &VectorQ, out: &mut AllTerms) {
+    d.mass_matrix(q, &mut out.mass_matrix);
+    d.nonlinear_effects(q, v, &mut out.nonlinear_effects);
+    d.foot_positions(q, &mut out.foot_positions);
+    d.foot_jacobians(q, &mut out.foot_jacobians);
+    out.leg_jacobian_determinants = d.leg_jacobian_determinants(q);
+}
+
+/// The same terms as [`tick`], by the two fused calls.
+fn tick_fused(
+    d: &dyn Dynamics,
+    set: ContactSet,
+    q: &VectorQ,
+    v: &VectorQ,
+    terms: &mut AllTerms,
+    out: &mut Tick,
+) {
+    d.all_terms(q, v, terms);
+    let v_ind = independent_velocity(set, v);
+    d.contact_terms(set, q, &v_ind, &mut out.chi, &mut out.chidot_v);
 }
 
 fn bench(c: &mut Criterion) {
@@ -99,6 +127,39 @@ fn bench(c: &mut Criterion) {
         }
         g.finish();
     }
+    let mut g = c.benchmark_group("all_terms");
+    for (name, d) in impls {
+        let mut out = AllTerms::default();
+        g.bench_function(name, |b| {
+            b.iter(|| d.all_terms(black_box(&q), black_box(&v), &mut out))
+        });
+    }
+    let mut out = AllTerms::default();
+    g.bench_function("separate", |b| {
+        b.iter(|| separate_all_terms(&gen, black_box(&q), black_box(&v), &mut out))
+    });
+    g.finish();
+    for set in [four, three] {
+        let mut g = c.benchmark_group("contact_terms");
+        let v_ind = independent_velocity(set, &v);
+        let id = |name| BenchmarkId::new(name, format!("{}-feet", set.n_stance()));
+        for (name, d) in impls {
+            let (mut chi, mut out) = (MatrixV::zeros(), VectorQ::zeros());
+            g.bench_with_input(id(name), &set, |b, &set| {
+                b.iter(|| {
+                    d.contact_terms(set, black_box(&q), black_box(&v_ind), &mut chi, &mut out)
+                })
+            });
+        }
+        let (mut chi, mut out) = (MatrixV::zeros(), VectorQ::zeros());
+        g.bench_with_input(id("separate"), &set, |b, &set| {
+            b.iter(|| {
+                gen.chi(set, black_box(&q), &mut chi);
+                gen.chidot_v(set, black_box(&q), black_box(&v_ind), &mut out);
+            })
+        });
+        g.finish();
+    }
     for set in [four, three] {
         let mut g = c.benchmark_group("tick_terms");
         for (name, d) in impls {
@@ -107,6 +168,22 @@ fn bench(c: &mut Criterion) {
                 BenchmarkId::new(name, format!("{}-feet", set.n_stance())),
                 &set,
                 |b, &set| b.iter(|| tick(d, set, black_box(&q), black_box(&v), &mut out)),
+            );
+        }
+        g.finish();
+    }
+    for set in [four, three] {
+        let mut g = c.benchmark_group("tick_terms_fused");
+        for (name, d) in impls {
+            let (mut terms, mut out) = (AllTerms::default(), Tick::default());
+            g.bench_with_input(
+                BenchmarkId::new(name, format!("{}-feet", set.n_stance())),
+                &set,
+                |b, &set| {
+                    b.iter(|| {
+                        tick_fused(d, set, black_box(&q), black_box(&v), &mut terms, &mut out)
+                    })
+                },
             );
         }
         g.finish();

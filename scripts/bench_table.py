@@ -3,7 +3,10 @@
 
     make bench && python3 scripts/bench_table.py [target/criterion]
 
-For each benchmark group with `generated` and `numeric` members it shows the speed-up.
+For each benchmark group with `generated` and `numeric` members it shows the speed-up; for each
+group with a `separate` member too (the fused calls `all_terms` and `contact_terms`, whose
+`separate` member makes the generated calls they replace one by one), what the fused generated
+call saves over the separate ones.
 """
 
 import json
@@ -39,8 +42,15 @@ def main():
     print("| benchmark | generated | numeric | speed-up |")
     print("|---|---:|---:|---:|")
     others = []
+    fused = []
     for key, ns in medians.items():
-        if "generated" in key:
+        if "separate" in key:
+            gen = tuple("generated" if p == "separate" else p for p in key)
+            if gen in medians:
+                fused.append(("/".join(p for p in key if p != "separate"), medians[gen], ns))
+            else:
+                others.append((key, ns))
+        elif "generated" in key:
             other = tuple("numeric" if p == "generated" else p for p in key)
             name = "/".join(p for p in key if p != "generated")
             if other in medians:
@@ -49,6 +59,11 @@ def main():
                 others.append((key, ns))
         elif "numeric" not in key:
             others.append((key, ns))
+    if fused:
+        print("\n| fused call | fused (generated) | separate calls (generated) | saved |")
+        print("|---|---:|---:|---:|")
+        for name, f, sep in fused:
+            print(f"| {name} | {fmt(f)} | {fmt(sep)} | {100 * (1 - f / sep):.0f} % |")
     if others:
         print("\n| benchmark | median |")
         print("|---|---:|")
