@@ -5,6 +5,7 @@ pub mod cli;
 pub mod controller;
 pub mod dynamics;
 pub mod generated_dynamics;
+pub mod linalg;
 pub mod model;
 pub mod numeric;
 pub mod report;

@@ -24,6 +24,7 @@ use nalgebra::{SMatrix, SVector};
 use crate::controller::error::ControlError;
 use crate::controller::polygon::{cop_rows, MAX_EDGES};
 use crate::controller::settings::{FrictionModel, Settings};
+use crate::linalg::Cholesky;
 use crate::{ContactSet, N_LEGS};
 
 /// QP variables besides the slacks: 3 per leg.
@@ -540,11 +541,10 @@ impl QpInstance {
     ) -> bool {
         let l = &self.layout;
         let pyramid = l.friction == FrictionModel::Pyramid;
-        let Some(chol) = data.hessian.cholesky() else {
+        let Some(chol) = Cholesky::from_matrix(&data.hessian) else {
             return false;
         };
-        let z_u = -chol.solve(&SVector::<f64, NX>::from_column_slice(&self.buf.q[..NX]));
-        let l_factor = chol.l();
+        let z_u = -chol.solve_vector(&SVector::<f64, NX>::from_column_slice(&self.buf.q[..NX]));
         let a = &self.buf.a;
         let row_dot = |r: usize, x: &SVector<f64, NX>| -> f64 {
             (0..NX).map(|c| a.val[r + a.m * c] * x[c]).sum()
@@ -599,30 +599,35 @@ impl QpInstance {
             // z = z_u - P^-1 A_k^T y. Dependent rows (an apex foot's, or COP rows meeting
             // force rows) make S singular: it is factorised as S + d I and y refined against S.
             // With P = L L^T: V = L^-1 A_k^T, S = V^T V, P^-1 A_k^T y = L^-T (V y).
-            let Some(v) = l_factor.solve_lower_triangular(&ak.transpose()) else {
-                return false;
-            };
-            let mut schur = v.tr_mul(&v);
-            for i in k..NX {
-                schur[(i, i)] = 1.0;
+            // Column i of V is L^-1 (row i of A_k); rows past k are zero, and so are their
+            // columns of V.
+            let mut v = [[0.0; NX]; NX];
+            for i in 0..k {
+                v[i] = chol.solve_lower(std::array::from_fn(|c| ak[(i, c)]));
+            }
+            let mut schur = SMatrix::<f64, NX, NX>::identity();
+            for i in 0..k {
+                for j in 0..=i {
+                    let s: f64 = (0..NX).map(|r| v[i][r] * v[j][r]).sum();
+                    schur[(i, j)] = s;
+                    schur[(j, i)] = s;
+                }
             }
             let mut reg = schur;
             for i in 0..k {
                 reg[(i, i)] += POLISH_DELTA;
             }
-            let Some(reg_chol) = reg.cholesky() else {
+            let Some(reg_chol) = Cholesky::from_matrix(&reg) else {
                 return false;
             };
             let rhs = ak * z_u - bk;
-            let mut y = reg_chol.solve(&rhs);
+            let mut y = reg_chol.solve_vector(&rhs);
             for _ in 0..POLISH_REFINEMENTS {
                 let r = rhs - schur * y;
-                y += reg_chol.solve(&r);
+                y += reg_chol.solve_vector(&r);
             }
-            let Some(back) = l_factor.tr_solve_lower_triangular(&(v * y)) else {
-                return false;
-            };
-            let zp: SVector<f64, NX> = z_u - back;
+            let vy: [f64; NX] = std::array::from_fn(|r| (0..k).map(|i| v[i][r] * y[i]).sum());
+            let zp: SVector<f64, NX> = z_u - SVector::from(chol.solve_upper(vy));
             if !(zp.iter().all(|v| v.is_finite()) && y.iter().all(|v| v.is_finite())) {
                 return false;
             }

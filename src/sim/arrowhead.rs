@@ -12,6 +12,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use crate::dynamics::{FootJacobians, MatrixV, VectorQ};
+use crate::linalg::Cholesky;
 use crate::{Leg, JOINTS_PER_LEG, N_BASE, N_LEGS};
 
 const B: usize = N_BASE;
@@ -91,15 +92,15 @@ impl Arrowhead {
     /// positive definite) or not finite.
     pub fn factor(&self) -> Option<ArrowheadFactor> {
         let mut schur = self.body;
-        let mut legs = [Factor::<L>::EMPTY; N_LEGS];
+        let mut legs = [Cholesky::<L>::EMPTY; N_LEGS];
         let mut xs = [[[0.0; B]; L]; N_LEGS];
         for j in 0..N_LEGS {
-            let f = cholesky::<L>(&self.legs[j])?;
+            let f = Cholesky::<L>::new(&self.legs[j])?;
             let a_lb = &self.coupling[j];
             // X = A_ll^-1 A_lb (3 x 6); S -= A_lb^T X (lower triangle).
             let x = &mut xs[j];
             for col in 0..B {
-                let sol = solve_factored(&f, std::array::from_fn(|r| a_lb[r][col]));
+                let sol = f.solve(std::array::from_fn(|r| a_lb[r][col]));
                 for r in 0..L {
                     x[r][col] = sol[r];
                 }
@@ -116,7 +117,7 @@ impl Arrowhead {
             legs[j] = f;
         }
         Some(ArrowheadFactor {
-            body: cholesky::<B>(&schur)?,
+            body: Cholesky::<B>::new(&schur)?,
             legs,
             coupling: self.coupling,
             xs,
@@ -133,8 +134,8 @@ impl Arrowhead {
 /// and the Cholesky factor of the body's Schur complement.
 #[derive(Debug, Clone, Copy)]
 pub struct ArrowheadFactor {
-    body: Factor<B>,
-    legs: [Factor<L>; N_LEGS],
+    body: Cholesky<B>,
+    legs: [Cholesky<L>; N_LEGS],
     coupling: [[[f64; B]; L]; N_LEGS],
     xs: [[[f64; B]; L]; N_LEGS],
 }
@@ -146,7 +147,7 @@ impl ArrowheadFactor {
         let mut ys = [[0.0; L]; N_LEGS];
         for leg in Leg::ALL {
             let (j, first) = (leg.index(), leg.first_coordinate());
-            let y = solve_factored(&self.legs[j], std::array::from_fn(|r| b[first + r]));
+            let y = self.legs[j].solve(std::array::from_fn(|r| b[first + r]));
             let a_lb = &self.coupling[j];
             for r in 0..B {
                 let mut s = 0.0;
@@ -157,7 +158,7 @@ impl ArrowheadFactor {
             }
             ys[j] = y;
         }
-        let xb = solve_factored(&self.body, c);
+        let xb = self.body.solve(c);
         let mut out = VectorQ::zeros();
         for (i, x) in xb.iter().enumerate() {
             out[i] = *x;
@@ -174,65 +175,6 @@ impl ArrowheadFactor {
         }
         out
     }
-}
-
-/// A Cholesky factor L (lower triangle) with the reciprocals of its diagonal, so that the
-/// substitutions multiply instead of divide.
-#[derive(Debug, Clone, Copy)]
-struct Factor<const N: usize> {
-    l: [[f64; N]; N],
-    inv_diag: [f64; N],
-}
-
-impl<const N: usize> Factor<N> {
-    const EMPTY: Self = Factor {
-        l: [[0.0; N]; N],
-        inv_diag: [0.0; N],
-    };
-}
-
-/// The Cholesky factor of the symmetric matrix whose lower triangle is `a`, or `None` at a
-/// pivot that is not positive and finite.
-fn cholesky<const N: usize>(a: &[[f64; N]; N]) -> Option<Factor<N>> {
-    let mut l = [[0.0; N]; N];
-    let mut inv_diag = [0.0; N];
-    for i in 0..N {
-        for j in 0..=i {
-            let mut s = a[i][j];
-            for k in 0..j {
-                s -= l[i][k] * l[j][k];
-            }
-            if i == j {
-                // Also rejects NaN.
-                if !(s > 0.0 && s.is_finite()) {
-                    return None;
-                }
-                l[i][i] = s.sqrt();
-                inv_diag[i] = 1.0 / l[i][i];
-            } else {
-                l[i][j] = s * inv_diag[j];
-            }
-        }
-    }
-    Some(Factor { l, inv_diag })
-}
-
-/// x with L L^T x = b.
-fn solve_factored<const N: usize>(f: &Factor<N>, mut b: [f64; N]) -> [f64; N] {
-    let l = &f.l;
-    for i in 0..N {
-        for k in 0..i {
-            b[i] -= l[i][k] * b[k];
-        }
-        b[i] *= f.inv_diag[i];
-    }
-    for i in (0..N).rev() {
-        for k in i + 1..N {
-            b[i] -= l[k][i] * b[k];
-        }
-        b[i] *= f.inv_diag[i];
-    }
-    b
 }
 
 #[cfg(test)]
