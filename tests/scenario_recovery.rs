@@ -42,16 +42,15 @@ fn check(name: &str, plant: PlantKind) -> (Run, Summary) {
             assert!(!x.lift_off[j], "{tag}: {leg} lifts off at {}", x.t);
             assert!(x.force[(2, j)] > 0.0, "{tag}: {leg} F_z at {}", x.t);
             // Rigid plant: a ratio above mu is a would-be slip. On the compliant plant the
-            // ground bounds the force itself (up to the substep's linearization) and the slip
-            // it allows is measured instead.
-            if plant == PlantKind::Rigid {
-                assert!(
-                    x.friction_ratio[j] <= mu * (1.0 + 1e-6),
-                    "{tag}: {leg} friction ratio {} at {}",
-                    x.friction_ratio[j],
-                    x.t
-                );
-            } else {
+            // ground bounds the force itself (so the ratio never exceeds mu either) and the
+            // slip it allows is measured too.
+            assert!(
+                x.friction_ratio[j] <= mu * (1.0 + 1e-6),
+                "{tag}: {leg} friction ratio {} at {}",
+                x.friction_ratio[j],
+                x.t
+            );
+            if plant == PlantKind::Compliant {
                 assert!(
                     x.slip[j] <= 0.001,
                     "{tag}: {leg} slips {} m at {}",
