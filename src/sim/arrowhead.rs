@@ -93,25 +93,22 @@ impl Arrowhead {
     pub fn factor(&self) -> Option<ArrowheadFactor> {
         let mut schur = self.body;
         let mut legs = [Cholesky::<L>::EMPTY; N_LEGS];
-        let mut xs = [[[0.0; B]; L]; N_LEGS];
+        let mut ws = [[[0.0; B]; L]; N_LEGS];
         for j in 0..N_LEGS {
             let f = Cholesky::<L>::new(&self.legs[j])?;
             let a_lb = &self.coupling[j];
-            // X = A_ll^-1 A_lb (3 x 6); S -= A_lb^T X (lower triangle).
-            let x = &mut xs[j];
+            // W = L_l^-1 A_lb (3 x 6); S -= W^T W (lower triangle).
+            let w = &mut ws[j];
             for col in 0..B {
-                let sol = f.solve(std::array::from_fn(|r| a_lb[r][col]));
+                let sol = f.solve_lower(std::array::from_fn(|r| a_lb[r][col]));
                 for r in 0..L {
-                    x[r][col] = sol[r];
+                    w[r][col] = sol[r];
                 }
             }
             for r in 0..B {
                 for col in 0..=r {
-                    let mut s = 0.0;
-                    for k in 0..L {
-                        s += a_lb[k][r] * x[k][col];
-                    }
-                    schur[r][col] -= s;
+                    schur[r][col] -=
+                        w[0][r] * w[0][col] + w[1][r] * w[1][col] + w[2][r] * w[2][col];
                 }
             }
             legs[j] = f;
@@ -119,8 +116,7 @@ impl Arrowhead {
         Some(ArrowheadFactor {
             body: Cholesky::<B>::new(&schur)?,
             legs,
-            coupling: self.coupling,
-            xs,
+            ws,
         })
     }
 
@@ -130,31 +126,27 @@ impl Arrowhead {
     }
 }
 
-/// The factorization of an [`Arrowhead`]: each leg block's Cholesky factor, X_j = A_ll^-1 A_lb,
-/// and the Cholesky factor of the body's Schur complement.
+/// The factorization of an [`Arrowhead`]: each leg block's Cholesky factor L_l,
+/// W = L_l^-1 A_lb, and the Cholesky factor of the body's Schur complement A_bb - sum W^T W.
 #[derive(Debug, Clone, Copy)]
 pub struct ArrowheadFactor {
     body: Cholesky<B>,
     legs: [Cholesky<L>; N_LEGS],
-    coupling: [[[f64; B]; L]; N_LEGS],
-    xs: [[[f64; B]; L]; N_LEGS],
+    ws: [[[f64; B]; L]; N_LEGS],
 }
 
 impl ArrowheadFactor {
-    /// x with A x = b.
+    /// x with A x = b: y_l = L_l^-1 b_l, x_b = S^-1 (b_b - sum W^T y_l), then
+    /// x_l = L_l^-T (y_l - W x_b).
     pub fn solve(&self, b: &VectorQ) -> VectorQ {
         let mut c: [f64; B] = std::array::from_fn(|i| b[i]);
         let mut ys = [[0.0; L]; N_LEGS];
         for leg in Leg::ALL {
             let (j, first) = (leg.index(), leg.first_coordinate());
-            let y = self.legs[j].solve(std::array::from_fn(|r| b[first + r]));
-            let a_lb = &self.coupling[j];
+            let y = self.legs[j].solve_lower(std::array::from_fn(|r| b[first + r]));
+            let w = &self.ws[j];
             for r in 0..B {
-                let mut s = 0.0;
-                for k in 0..L {
-                    s += a_lb[k][r] * y[k];
-                }
-                c[r] -= s;
+                c[r] -= w[0][r] * y[0] + w[1][r] * y[1] + w[2][r] * y[2];
             }
             ys[j] = y;
         }
@@ -165,12 +157,17 @@ impl ArrowheadFactor {
         }
         for leg in Leg::ALL {
             let (j, first) = (leg.index(), leg.first_coordinate());
-            for r in 0..L {
+            let w = &self.ws[j];
+            let r: [f64; L] = std::array::from_fn(|r| {
                 let mut s = ys[j][r];
                 for col in 0..B {
-                    s -= self.xs[j][r][col] * xb[col];
+                    s -= w[r][col] * xb[col];
                 }
-                out[first + r] = s;
+                s
+            });
+            let x = self.legs[j].solve_upper(r);
+            for k in 0..L {
+                out[first + k] = x[k];
             }
         }
         out
