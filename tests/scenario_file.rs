@@ -112,7 +112,7 @@ fn a_minimal_file_takes_the_documented_defaults() {
     let s = parse(GOOD).unwrap();
     assert_eq!(s.name, "test");
     assert_eq!(s.physics.rigid_substep, 1e-3);
-    assert_eq!(s.physics.compliant_substep, 1e-4);
+    assert_eq!(s.physics.compliant_substep, 5e-4);
     assert_eq!(s.recovery.window, 2.0);
     assert_eq!(s.recovery.position_tolerance, 0.005);
     assert_eq!(s.recovery.angle_tolerance, 0.01);

@@ -10,7 +10,7 @@
 //!
 //! [physics]                           # optional
 //! rigid_substep = 0.001               # integration step of the rigid plant (s)
-//! compliant_substep = 0.0001          # integration step of the compliant plant (s)
+//! compliant_substep = 0.0005          # integration step of the compliant plant (s)
 //!
 //! [push]                              # optional: no push without it
 //! force = [200.0, 0.0, 0.0]           # N, world frame
@@ -141,7 +141,7 @@ impl std::str::FromStr for PlantKind {
 pub struct Physics {
     /// Substep of the rigid plant (s). Default 1 ms, one per control tick.
     pub rigid_substep: f64,
-    /// Substep of the compliant plant (s). Default 0.1 ms.
+    /// Substep of the compliant plant (s). Default 0.5 ms ([`COMPLIANT_SUBSTEP`]).
     pub compliant_substep: f64,
 }
 

@@ -19,8 +19,8 @@ const B: usize = N_BASE;
 const L: usize = JOINTS_PER_LEG;
 
 /// The blocks of a symmetric matrix with the arrowhead pattern: the body block, each leg's
-/// diagonal block and each leg's coupling to the body. Only lower triangles are read by
-/// [`Arrowhead::solve`], but all entries are kept up to date.
+/// diagonal block and each leg's coupling to the body. Only the lower triangles of the
+/// diagonal blocks are used (and updated by [`Arrowhead::add_foot_term`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Arrowhead {
     /// A[0..6, 0..6], `body[r][c]`.
@@ -60,7 +60,7 @@ impl Arrowhead {
     }
 
     /// Adds J_j^T diag(g) J_j, J_j the rows of foot `leg` in `jac` (non-zero on the body and
-    /// on the leg's own joints only).
+    /// on the leg's own joints only), to the lower triangles and the coupling.
     pub fn add_foot_term(&mut self, leg: Leg, jac: &FootJacobians, g: &[f64; 3]) {
         let (j, first) = (leg.index(), leg.first_coordinate());
         for (k, &gk) in g.iter().enumerate() {
@@ -72,13 +72,13 @@ impl Arrowhead {
             let jl: [f64; L] = std::array::from_fn(|c| jac[(row, first + c)]);
             for r in 0..B {
                 let s = gk * jb[r];
-                for c in 0..B {
+                for c in 0..=r {
                     self.body[r][c] += s * jb[c];
                 }
             }
             for r in 0..L {
                 let s = gk * jl[r];
-                for c in 0..L {
+                for c in 0..=r {
                     self.legs[j][r][c] += s * jl[c];
                 }
                 for c in 0..B {
@@ -242,13 +242,14 @@ mod tests {
             dense += rows.transpose() * d * rows;
         }
         let expected = Arrowhead::from_dense(&dense);
-        for (got, want) in blocks
-            .body
-            .iter()
-            .flatten()
-            .zip(expected.body.iter().flatten())
-        {
-            assert!((got - want).abs() < 1e-12, "body block: {got} vs {want}");
+        for r in 0..B {
+            for c in 0..=r {
+                let (got, want) = (blocks.body[r][c], expected.body[r][c]);
+                assert!(
+                    (got - want).abs() < 1e-12,
+                    "body ({r}, {c}): {got} vs {want}"
+                );
+            }
         }
         let b = VectorQ::from_fn(|i, _| (i as f64 * 0.7).sin());
         let x = blocks.solve(&b).unwrap();

@@ -32,9 +32,13 @@ use super::{Push, SimError};
 use crate::dynamics::{AllTerms, Dynamics, FootJacobians, FootPositions, VectorQ};
 use crate::{ContactSet, Leg, JOINTS_PER_LEG, N_BASE, N_LEGS};
 
-/// The default physics substep of the compliant plant (s): ten per tick of the 1 kHz
-/// controller.
-pub const COMPLIANT_SUBSTEP: f64 = 1e-4;
+/// The default physics substep of the compliant plant (s): two per tick of the 1 kHz
+/// controller. Chosen by accuracy against a converged reference
+/// (`tests/sim_substep_convergence.rs`, README "Simulation"): the contact is implicit, so the
+/// step is stable at any size; at 0.5 ms the body stays within 0.2 mm and 0.1 mrad of a
+/// 1/16 ms run of the oblique push, and the feet's slip within 0.15 mm. Smaller substeps
+/// (`physics.compliant_substep` in a scenario) converge at first order.
+pub const COMPLIANT_SUBSTEP: f64 = 5e-4;
 
 /// The compliant-contact plant.
 #[derive(Debug, Clone)]
@@ -160,14 +164,13 @@ impl<D: Dynamics> CompliantPlant<D> {
         // implicit normal force: F_t = mu d (F_z,pred - g_n J_z dv). That adds the rank-one,
         // unsymmetric term u v^T, u = h mu g_n J_t^T d, v = J_z^T, to the matrix; it is solved
         // with the symmetric part's factorization (Woodbury).
-        let inertia = Arrowhead::from_dense(&t.mass_matrix);
         let free = (applied - t.nonlinear_effects) * h;
         let mu = self.ground.friction_coefficient;
         let mut dv;
         let mut forces = [Vector3::zeros(); N_LEGS];
         let mut passes = 0;
         loop {
-            let mut a = inertia;
+            let mut a = Arrowhead::from_dense(&t.mass_matrix);
             let mut rhs = free;
             let mut sliding = [(Leg::LF, VectorQ::zeros()); N_LEGS];
             let mut n_sliding = 0;
