@@ -1,6 +1,9 @@
 //! Simulation speed: one 1 ms plant step (the compliant plant at several substeps, the rigid
-//! plant), and whole scenario runs, whose time gives the real-time factor (simulated seconds
-//! per wall second; `scripts/bench_table.py` divides it out).
+//! plant), and the simulation loops of the shipped scenarios on both plants with the QP
+//! controller, whose time gives the real-time factor (simulated seconds per wall second;
+//! `scripts/bench_table.py` divides it out).
+
+use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::{SMatrix, Vector6};
@@ -78,11 +81,17 @@ fn scenario_runs(c: &mut Criterion) {
         for plant in [PlantKind::Rigid, PlantKind::Compliant] {
             let mut scenario = Scenario::resolve(name).unwrap();
             scenario.plant = plant;
+            // The simulation loop's own wall time (what `summary.json`'s realtime_factor
+            // divides), without building the controller and the plant.
             g.bench_function(format!("{name}/{}", plant.name()), |b| {
-                b.iter(|| {
-                    let r = run(&scenario).unwrap();
-                    assert!(r.info.failure.is_none(), "{:?}", r.info.failure);
-                    r.samples.len()
+                b.iter_custom(|iters| {
+                    (0..iters)
+                        .map(|_| {
+                            let r = run(&scenario).unwrap();
+                            assert!(r.info.failure.is_none(), "{:?}", r.info.failure);
+                            Duration::from_secs_f64(r.info.wall_time)
+                        })
+                        .sum()
                 })
             });
         }

@@ -29,6 +29,13 @@ def cpu():
     return platform.processor() or "unknown CPU"
 
 
+def scenario_duration(name):
+    """The simulated time (s) of a shipped scenario, from its file."""
+    import tomllib
+    path = Path(__file__).resolve().parent.parent / "scenarios" / f"{name}.toml"
+    return tomllib.loads(path.read_text())["duration"]
+
+
 def main():
     base = Path(sys.argv[1] if len(sys.argv) > 1 else "target/criterion")
     medians = {}
@@ -64,6 +71,16 @@ def main():
         print("|---|---:|---:|---:|")
         for name, f, sep in fused:
             print(f"| {name} | {fmt(f)} | {fmt(sep)} | {100 * (1 - f / sep):.0f} % |")
+    # Criterion stores the id `<name>/<plant>` of group `scenario` as `<name>_<plant>`.
+    scenarios = [(k, ns) for k, ns in others if k[0] == "scenario" and len(k) == 2]
+    if scenarios:
+        print("\n| scenario | plant | simulation loop | real-time factor |")
+        print("|---|---|---:|---:|")
+        for (_, id_), ns in scenarios:
+            name, plant = id_.rsplit("_", 1)
+            duration = scenario_duration(name)
+            print(f"| {name} | {plant} | {ns / 1e6:.1f} ms | {duration / (ns * 1e-9):.0f}x |")
+        others = [x for x in others if x not in scenarios]
     if others:
         print("\n| benchmark | median |")
         print("|---|---:|")
