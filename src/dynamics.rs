@@ -7,7 +7,7 @@
 
 use nalgebra::{SMatrix, SVector};
 
-use crate::{ContactSet, Model, NV, N_LEGS};
+use crate::{ContactSet, Model, JOINTS_PER_LEG, NV, N_BASE, N_LEGS};
 
 pub type VectorQ = SVector<f64, NV>;
 pub type MatrixV = SMatrix<f64, NV, NV>;
@@ -132,4 +132,89 @@ pub fn independent_velocity(set: ContactSet, v: &VectorQ) -> VectorQ {
         }
     }
     v_ind
+}
+
+/// Rows `first..first + R` of M chi for `set`, from the patterns of both factors: chi is the
+/// identity on the body and on the swing legs' joints and F_j (3 x 6, body columns only) on
+/// each stance leg's, so the body columns of M chi are M_rb + sum_j M_rj F_j and a swing
+/// column is a column of M. A third of the flops of the dense product or less.
+pub fn mass_rows_times_chi<const R: usize>(
+    m: &MatrixV,
+    chi: &MatrixV,
+    set: ContactSet,
+    first: usize,
+) -> SMatrix<f64, R, NV> {
+    let mut out = SMatrix::<f64, R, NV>::zeros();
+    for c in 0..N_BASE {
+        for r in 0..R {
+            out[(r, c)] = m[(first + r, c)];
+        }
+    }
+    for leg in set.stance_legs() {
+        let l0 = leg.first_coordinate();
+        for k in 0..JOINTS_PER_LEG {
+            let chi_row: [f64; N_BASE] = std::array::from_fn(|c| chi[(l0 + k, c)]);
+            for r in 0..R {
+                let mk = m[(first + r, l0 + k)];
+                if mk == 0.0 {
+                    continue;
+                }
+                for (c, x) in chi_row.iter().enumerate() {
+                    out[(r, c)] += mk * x;
+                }
+            }
+        }
+    }
+    for leg in set.swing_legs() {
+        let Some(col) = set.independent_index(leg) else {
+            continue;
+        };
+        for k in 0..JOINTS_PER_LEG {
+            for r in 0..R {
+                out[(r, col + k)] = m[(first + r, leg.first_coordinate() + k)];
+            }
+        }
+    }
+    out
+}
+
+/// chi^T x for `set`, from chi's pattern (see [`mass_rows_times_chi`]): row i of the result is
+/// row i of x plus the stance legs' rows weighted by column i of F_j for a body column, the
+/// row of the swing joint for a swing column, zero past `set.n_ind()`.
+pub fn chi_transpose_times<const C: usize>(
+    chi: &MatrixV,
+    set: ContactSet,
+    x: &SMatrix<f64, NV, C>,
+) -> SMatrix<f64, NV, C> {
+    let mut out = SMatrix::<f64, NV, C>::zeros();
+    for i in 0..N_BASE {
+        for c in 0..C {
+            out[(i, c)] = x[(i, c)];
+        }
+    }
+    for leg in set.stance_legs() {
+        let l0 = leg.first_coordinate();
+        for k in 0..JOINTS_PER_LEG {
+            for i in 0..N_BASE {
+                let f = chi[(l0 + k, i)];
+                if f == 0.0 {
+                    continue;
+                }
+                for c in 0..C {
+                    out[(i, c)] += f * x[(l0 + k, c)];
+                }
+            }
+        }
+    }
+    for leg in set.swing_legs() {
+        let Some(col) = set.independent_index(leg) else {
+            continue;
+        };
+        for k in 0..JOINTS_PER_LEG {
+            for c in 0..C {
+                out[(col + k, c)] = x[(leg.first_coordinate() + k, c)];
+            }
+        }
+    }
+    out
 }

@@ -5,7 +5,9 @@ use nalgebra::SMatrix;
 
 use crate::controller::error::ControlError;
 use crate::controller::reference::{Reference, State, Torques, N_JOINTS};
-use crate::dynamics::{AllTerms, Dynamics, FootPositions, FootVector, MatrixV, VectorQ};
+use crate::dynamics::{
+    mass_rows_times_chi, AllTerms, Dynamics, FootPositions, FootVector, MatrixV, VectorQ,
+};
 use crate::{ContactSet, Leg, JOINTS_PER_LEG, NV, N_BASE, N_LEGS};
 
 /// The dynamics terms of one tick, preallocated.
@@ -162,48 +164,13 @@ impl Terms {
         self.chi * qdd_ind + self.chidot_v
     }
 
-    /// Rows `first..first + R` of M chi for `contacts`, from the patterns of both factors: chi
-    /// is the identity on the body and on the swing legs' joints and F_j (3 x 6, body columns
-    /// only) on each stance leg's, so the body columns of M chi are M_rb + sum_j M_rj F_j and a
-    /// swing column is a column of M. A third of the flops of the dense product or less.
+    /// Rows `first..first + R` of M chi for `contacts` (see [`mass_rows_times_chi`]).
     pub fn mass_rows_times_chi<const R: usize>(
         &self,
         contacts: ContactSet,
         first: usize,
     ) -> SMatrix<f64, R, NV> {
-        let m = &self.all.mass_matrix;
-        let mut out = SMatrix::<f64, R, NV>::zeros();
-        for c in 0..N_BASE {
-            for r in 0..R {
-                out[(r, c)] = m[(first + r, c)];
-            }
-        }
-        for leg in contacts.stance_legs() {
-            let l0 = leg.first_coordinate();
-            for k in 0..JOINTS_PER_LEG {
-                let chi_row: [f64; N_BASE] = std::array::from_fn(|c| self.chi[(l0 + k, c)]);
-                for r in 0..R {
-                    let mk = m[(first + r, l0 + k)];
-                    if mk == 0.0 {
-                        continue;
-                    }
-                    for (c, x) in chi_row.iter().enumerate() {
-                        out[(r, c)] += mk * x;
-                    }
-                }
-            }
-        }
-        for leg in contacts.swing_legs() {
-            let Some(col) = contacts.independent_index(leg) else {
-                continue;
-            };
-            for k in 0..JOINTS_PER_LEG {
-                for r in 0..R {
-                    out[(r, col + k)] = m[(first + r, leg.first_coordinate() + k)];
-                }
-            }
-        }
-        out
+        mass_rows_times_chi(&self.all.mass_matrix, &self.chi, contacts, first)
     }
 
     /// The joint torques of the actuated rows of (4) for the full acceleration `qdd` and the
@@ -234,6 +201,7 @@ pub fn clear_swing_forces(contacts: ContactSet, forces: &mut FootPositions) {
 mod tests {
     use super::*;
     use crate::controller::reference::Reference;
+    use crate::dynamics::chi_transpose_times;
     use crate::{GeneratedDynamics, Model};
 
     #[test]
@@ -252,7 +220,7 @@ mod tests {
     }
 
     #[test]
-    fn mass_rows_times_chi_equals_the_dense_product() {
+    fn products_with_chi_equal_the_dense_ones() {
         let model =
             Model::from_file(concat!(env!("CARGO_MANIFEST_DIR"), "/models/starleth.toml")).unwrap();
         let q0 = crate::numeric::nominal_configuration(&model).unwrap();
@@ -274,6 +242,12 @@ mod tests {
             let body: SMatrix<f64, N_BASE, NV> = t.mass_rows_times_chi(set, 0);
             let joints: SMatrix<f64, N_JOINTS, NV> = t.mass_rows_times_chi(set, N_BASE);
             let scale = dense.amax();
+            let reduced = chi_transpose_times(&t.chi, set, &dense);
+            let dense_reduced = t.chi.transpose() * dense;
+            assert!(
+                (reduced - dense_reduced).amax() < 1e-14 * dense_reduced.amax(),
+                "chi^T M chi, {set:?}"
+            );
             assert!(
                 (body - dense.fixed_rows::<N_BASE>(0)).amax() < 1e-14 * scale,
                 "{set:?}"

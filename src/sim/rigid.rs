@@ -21,9 +21,10 @@ use nalgebra::{Matrix3, Vector3};
 use super::plant::{checked_substeps, FootReport, JointTorques, Plant, StepReport};
 use super::{Push, SimError};
 use crate::dynamics::{
-    independent_velocity, singular_stance_leg, Dynamics, FootJacobians, FootPositions, MatrixV,
-    VectorQ, SINGULAR_DET,
+    chi_transpose_times, independent_velocity, mass_rows_times_chi, singular_stance_leg, AllTerms,
+    Dynamics, FootJacobians, FootPositions, MatrixV, VectorQ, SINGULAR_DET,
 };
+use crate::linalg::Cholesky;
 use crate::{ContactSet, Leg, JOINTS_PER_LEG, NV, N_BASE, N_LEGS};
 
 /// The default substep of the rigid plant (s): one per tick of the 1 kHz controller.
@@ -43,6 +44,8 @@ pub struct RigidPlant<D: Dynamics> {
     anchors: FootPositions,
     substep: f64,
     mu: f64,
+    /// Workspace: the dynamics terms of the current substep.
+    terms: AllTerms,
 }
 
 impl<D: Dynamics> RigidPlant<D> {
@@ -72,6 +75,7 @@ impl<D: Dynamics> RigidPlant<D> {
             anchors: FootPositions::zeros(),
             substep: RIGID_SUBSTEP,
             mu,
+            terms: AllTerms::default(),
         };
         plant.check_regular(&q)?;
         plant.dynamics.foot_positions(&q, &mut plant.anchors);
@@ -123,40 +127,40 @@ impl<D: Dynamics> RigidPlant<D> {
     fn substep_once(&mut self, applied: &VectorQ, h: f64) -> Result<FootPositions, SimError> {
         let set = self.stance;
         let n_ind = set.n_ind();
-        let d = &self.dynamics;
         let q = self.q;
-        self.check_regular(&q)?;
-
-        let mut m = MatrixV::zeros();
-        let mut bias = VectorQ::zeros();
+        let time = self.time;
+        self.dynamics.all_terms(&q, &self.v, &mut self.terms);
+        let t = &self.terms;
+        if let Some((leg, det)) =
+            singular_stance_leg(set, &t.leg_jacobian_determinants, SINGULAR_DET)
+        {
+            return Err(SimError::SingularLeg { leg, det, time });
+        }
+        let (m, bias, jac) = (&t.mass_matrix, &t.nonlinear_effects, &t.foot_jacobians);
         let mut chi = MatrixV::zeros();
         let mut chidot_v = VectorQ::zeros();
-        d.mass_matrix(&q, &mut m);
-        d.nonlinear_effects(&q, &self.v, &mut bias);
-        d.chi(set, &q, &mut chi);
         let v_ind = independent_velocity(set, &self.v);
-        d.chidot_v(set, &q, &v_ind, &mut chidot_v);
+        self.dynamics
+            .contact_terms(set, &q, &v_ind, &mut chi, &mut chidot_v);
 
+        // M_ind = chi^T M chi and its right-hand side, by the patterns of chi and M.
         let rhs_full = applied - bias - m * chidot_v;
-        let mut m_ind = chi.transpose() * (m * chi);
-        let rhs = chi.transpose() * rhs_full;
+        let mut m_ind = chi_transpose_times(&chi, set, &mass_rows_times_chi::<NV>(m, &chi, set, 0));
+        let rhs = chi_transpose_times(&chi, set, &rhs_full);
         // The unused trailing block of M_ind is zero; the identity there keeps the fixed-size
         // factorization regular without touching the leading n_ind x n_ind block.
         for i in n_ind..NV {
             m_ind[(i, i)] = 1.0;
         }
-        let time = self.time;
-        let chol = m_ind.cholesky().ok_or(SimError::Cholesky {
+        let chol = Cholesky::from_matrix(&m_ind).ok_or(SimError::Cholesky {
             which: "reduced",
             time,
         })?;
-        let a_ind = chol.solve(&rhs);
+        let a_ind = chol.solve_vector(&rhs);
 
         // Contact forces from the stance legs' actuated rows.
         let qdd = chi * a_ind + chidot_v;
         let jt_f = m * qdd + bias - applied;
-        let mut jac = FootJacobians::zeros();
-        d.foot_jacobians(&q, &mut jac);
         let mut forces = FootPositions::zeros();
         for leg in set.stance_legs() {
             let first = leg.first_coordinate();
