@@ -9,7 +9,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use quadbal::controller::{
     BalanceController, PseudoInverseController, QpController, Reference, Settings, State,
 };
-use quadbal::dynamics::{Dynamics, FootJacobians, FootPositions, MatrixV, VectorQ};
+use quadbal::dynamics::{AllTerms, Dynamics, MatrixV, VectorQ};
 use quadbal::{ContactSet, GeneratedDynamics, Leg, Model, NumericDynamics};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -128,27 +128,21 @@ fn benches(c: &mut Criterion) {
     bench_terms(c, "terms_numeric", &numeric, &states);
 }
 
+/// The dynamics calls of one tick, as `Terms::evaluate` makes them: `all_terms`, then
+/// `contact_terms`.
 fn bench_terms<D: Dynamics>(c: &mut Criterion, name: &str, dynamics: &D, states: &[State]) {
     for (label, set) in sets() {
         let mut i = 0;
-        let mut m = MatrixV::zeros();
-        let mut h = VectorQ::zeros();
-        let mut j = FootJacobians::zeros();
-        let mut p = FootPositions::zeros();
+        let mut all = AllTerms::default();
         let mut chi = MatrixV::zeros();
         let mut cv = VectorQ::zeros();
         c.bench_function(&format!("{name}/{label}"), |b| {
             b.iter(|| {
                 i = (i + 1) % states.len();
                 let s = &states[i];
-                let det = dynamics.leg_jacobian_determinants(&s.q);
-                dynamics.mass_matrix(&s.q, &mut m);
-                dynamics.nonlinear_effects(&s.q, &s.v, &mut h);
-                dynamics.foot_positions(&s.q, &mut p);
-                dynamics.foot_jacobians(&s.q, &mut j);
-                dynamics.chi(set, &s.q, &mut chi);
-                dynamics.chidot_v(set, &s.q, &s.v, &mut cv);
-                (det, m[(0, 0)], cv[0])
+                dynamics.all_terms(&s.q, &s.v, &mut all);
+                dynamics.contact_terms(set, &s.q, &s.v, &mut chi, &mut cv);
+                (all.mass_matrix[(0, 0)], cv[0])
             })
         });
     }

@@ -88,3 +88,37 @@ fn compliant_feet_slide() {
     assert!((0.1..0.2).contains(&t), "slip at {t}");
     assert!(max_slip > 1e-3, "feet slid only {max_slip} m");
 }
+
+/// On ice (mu = 0) every loaded foot slides from the first substep with no friction at all:
+/// the plant stays finite, the ground's force on each foot is purely normal, and the push moves
+/// the robot as a whole, so its horizontal momentum grows by the push's impulse (20 N s).
+#[test]
+fn frictionless_feet_slide_without_friction() {
+    let d = dynamics();
+    let q0 = nominal();
+    let pd = JointPd::standing(&d, STIFFNESS, DAMPING);
+    let (_, f) = gravity_compensation(&d, &q0);
+    let ground = GroundParams {
+        friction_coefficient: 0.0,
+        ..GroundParams::for_model(d.model())
+    };
+    let mut start = q0;
+    start[2] -= ground.static_sink(f[2]);
+    let mut plant = CompliantPlant::new(d, start, VectorQ::zeros(), ground).unwrap();
+    for _ in 0..300 {
+        let tau = pd.torque(plant.q(), plant.v());
+        let r = plant.step(&tau, &push(), DT).unwrap();
+        assert!(plant
+            .q()
+            .iter()
+            .chain(plant.v().iter())
+            .all(|x| x.is_finite()));
+        for foot in &r.feet {
+            assert_eq!((foot.force.x, foot.force.y), (0.0, 0.0), "at {}", r.time);
+        }
+    }
+    let [px, py] = horizontal_momentum(plant.dynamics(), plant.q(), plant.v());
+    eprintln!("on ice: horizontal momentum after the push ({px:.3}, {py:.3}) N s");
+    assert!((px - 20.0).abs() < 1e-6 * 20.0, "p_x = {px}");
+    assert!(py.abs() < 1e-9, "p_y = {py}");
+}

@@ -225,10 +225,10 @@ impl<D: Dynamics> CompliantPlant<D> {
                         0.0
                     }
                 });
-                let w = small.lu().solve(&vy).ok_or(SimError::Cholesky {
-                    which: "sliding feet",
-                    time,
-                })?;
+                let w = small
+                    .lu()
+                    .solve(&vy)
+                    .ok_or(SimError::FrictionCoupling { time })?;
                 for (i, zi) in z.iter().enumerate().take(n_sliding) {
                     dv -= zi * w[i];
                 }
@@ -254,8 +254,8 @@ impl<D: Dynamics> CompliantPlant<D> {
                     out.released[j] = true;
                     changed = true;
                 } else if mode[j] == Mode::Stick {
-                    if let Some(ft) = FootContact::slide(&self.ground, &f) {
-                        mode[j] = Mode::Slide(ft.normalize());
+                    if let Some(d) = FootContact::slide_direction(&self.ground, &f) {
+                        mode[j] = Mode::Slide(d);
                         changed = true;
                     }
                 }

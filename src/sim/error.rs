@@ -14,6 +14,10 @@ pub enum SimError {
     /// The (reduced) mass matrix is not positive definite: its Cholesky factorization failed.
     #[error("Cholesky factorization of the {which} mass matrix failed at t = {time} s")]
     Cholesky { which: &'static str, time: f64 },
+    /// The coupling of the sliding feet's friction to their normal forces made the step's
+    /// linear system singular (the Woodbury capacitance matrix could not be inverted).
+    #[error("the friction of the sliding feet made the step singular at t = {time} s")]
+    FrictionCoupling { time: f64 },
     /// A stance leg's Jacobian J_L is singular (straight knee, foot on the HAA axis): its
     /// contact force and the constraint elimination are undefined.
     #[error("stance leg {leg} is singular at t = {time} s (|det J_L| = {det:e} m^3)")]

@@ -216,14 +216,15 @@ impl FootContact {
         }
     }
 
-    /// The friction force of a foot that would need `force` to stick: `None` if `force` is
-    /// inside the friction cone (it sticks), else the force on the cone's edge in the same
-    /// direction (Coulomb: it slides, against its stiction spring's pull).
-    pub fn slide(params: &GroundParams, force: &Vector3<f64>) -> Option<Vector2<f64>> {
+    /// Whether a foot that would need `force` to stick slides instead (Coulomb: the tangential
+    /// force would leave the friction cone), and if so the unit direction of that tangential
+    /// force, along which its friction then acts.
+    pub fn slide_direction(params: &GroundParams, force: &Vector3<f64>) -> Option<Vector2<f64>> {
         let tangential = force.xy();
         let limit = params.friction_coefficient * force.z.max(0.0);
         let norm = tangential.norm();
-        (norm > limit).then(|| tangential * (limit / norm))
+        // norm > limit >= 0, so the direction exists.
+        (norm > limit).then(|| tangential / norm)
     }
 
     /// After a substep in which the foot slid to `p` under the friction force `tangential`:
