@@ -21,7 +21,14 @@ fn plants_step_without_allocating() {
     let mut q = nominal();
     let mut rigid = RigidPlant::new(d.clone(), q, VectorQ::zeros(), ContactSet::ALL).unwrap();
     q[2] -= 1e-3;
-    let mut compliant = CompliantPlant::new(d, q, VectorQ::zeros(), ground).unwrap();
+    let mut compliant = CompliantPlant::new(d.clone(), q, VectorQ::zeros(), ground).unwrap();
+    // On ice every loaded foot slides: the sliding feet's path (Woodbury) runs every substep.
+    let ice = GroundParams {
+        friction_coefficient: 0.0,
+        ..ground
+    };
+    let mut on_ice = CompliantPlant::new(d, q, VectorQ::zeros(), ice).unwrap();
+    let mut slid = false;
     let (allocated, ()) = allocations(|| {
         for k in 0..50 {
             if k == 10 {
@@ -34,10 +41,13 @@ fn plants_step_without_allocating() {
             rigid.step(&tau, &push, 1e-3).unwrap();
             let tau = pd.torque(compliant.q(), compliant.v());
             compliant.step(&tau, &push, 1e-3).unwrap();
+            let tau = pd.torque(on_ice.q(), on_ice.v());
+            slid |= on_ice.step(&tau, &push, 1e-3).unwrap().any_slip();
         }
         // Failing steps do not allocate either.
         let _ = rigid.step(&(pd.tau0 * f64::NAN), &push, 1e-3);
         let _ = compliant.step(&pd.tau0, &push, -1.0);
     });
     assert_eq!(allocated.count, 0, "{allocated:?}");
+    assert!(slid, "no foot slid on ice");
 }
