@@ -6,39 +6,24 @@
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use nalgebra::{SMatrix, Vector6};
 
-use quadbal::dynamics::{FootJacobians, VectorQ};
-use quadbal::numeric::nominal_configuration;
+#[path = "../tests/sim_support/mod.rs"]
+mod sim_support;
+
+use quadbal::dynamics::VectorQ;
 use quadbal::scenario::{run, PlantKind, Scenario};
-use quadbal::sim::{CompliantPlant, GroundParams, JointTorques, Plant, Push, RigidPlant};
-use quadbal::{ContactSet, Dynamics, GeneratedDynamics, Model, N_BASE};
+use quadbal::sim::{CompliantPlant, GroundParams, Plant, Push, RigidPlant};
+use quadbal::ContactSet;
 
 const TICK: f64 = 1e-3;
 
-fn model() -> Model {
-    Model::from_file(concat!(env!("CARGO_MANIFEST_DIR"), "/models/starleth.toml")).unwrap()
-}
-
-/// The joint torques that hold the robot still on its four feet at `q` (least-norm forces on
-/// the six body rows), so that a plant stepped repeatedly stays where it is.
-fn holding_torques(d: &impl Dynamics, q: &VectorQ) -> JointTorques {
-    let mut g = VectorQ::zeros();
-    let mut jac = FootJacobians::zeros();
-    d.gravity(q, &mut g);
-    d.foot_jacobians(q, &mut jac);
-    let j_ua: SMatrix<f64, 12, 6> = jac.fixed_columns::<N_BASE>(0).into_owned();
-    let g_ua: Vector6<f64> = g.fixed_rows::<N_BASE>(0).into_owned();
-    let f = j_ua * (j_ua.transpose() * j_ua).cholesky().unwrap().solve(&g_ua);
-    let j_a: SMatrix<f64, 12, 12> = jac.fixed_columns::<12>(N_BASE).into_owned();
-    g.fixed_rows::<12>(N_BASE).into_owned() - j_a.transpose() * f
-}
-
 fn plant_steps(c: &mut Criterion) {
-    let model = model();
-    let d = GeneratedDynamics::new(model.clone()).unwrap();
-    let mut q = nominal_configuration(&model).unwrap();
-    let tau = holding_torques(&d, &q);
+    let model = sim_support::model();
+    let d = sim_support::dynamics();
+    let mut q = sim_support::nominal();
+    // The torques that hold the robot still on its four feet, so that a plant stepped
+    // repeatedly stays where it is.
+    let (tau, _) = sim_support::gravity_compensation(&d, &q);
     let none = Push::NONE;
 
     let mut g = c.benchmark_group("plant_step");
