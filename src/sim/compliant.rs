@@ -25,7 +25,7 @@
 
 use nalgebra::{Matrix4, Vector2, Vector3, Vector4};
 
-use super::arrowhead::Arrowhead;
+use super::arrowhead::{Arrowhead, ArrowheadFactor};
 use super::ground::{FootContact, GroundParams};
 use super::plant::{checked_substeps, FootReport, JointTorques, Plant, StepReport};
 use super::{Push, SimError};
@@ -199,40 +199,8 @@ impl<D: Dynamics> CompliantPlant<D> {
                 which: "full",
                 time,
             })?;
-            dv = factor.solve(&rhs);
-            if n_sliding > 0 {
-                // dv = y - Z (I + V^T Z)^-1 V^T y, Z = A_sym^-1 U.
-                let z: [VectorQ; N_LEGS] = std::array::from_fn(|i| {
-                    if i < n_sliding {
-                        factor.solve(&sliding[i].1)
-                    } else {
-                        VectorQ::zeros()
-                    }
-                });
-                let vz = |leg: Leg, x: &VectorQ| foot_rows_times(jac, leg, x).z;
-                let small = Matrix4::from_fn(|r, c| {
-                    let delta = if r == c { 1.0 } else { 0.0 };
-                    if r < n_sliding && c < n_sliding {
-                        delta + vz(sliding[r].0, &z[c])
-                    } else {
-                        delta
-                    }
-                });
-                let vy = Vector4::from_fn(|r, _| {
-                    if r < n_sliding {
-                        vz(sliding[r].0, &dv)
-                    } else {
-                        0.0
-                    }
-                });
-                let w = small
-                    .lu()
-                    .solve(&vy)
-                    .ok_or(SimError::FrictionCoupling { time })?;
-                for (i, zi) in z.iter().enumerate().take(n_sliding) {
-                    dv -= zi * w[i];
-                }
-            }
+            dv = solve_with_sliding_feet(&factor, &rhs, &sliding[..n_sliding], jac)
+                .ok_or(SimError::FrictionCoupling { time })?;
             let mut changed = false;
             for leg in Leg::ALL {
                 let j = leg.index();
@@ -389,6 +357,43 @@ impl<D: Dynamics> Plant for CompliantPlant<D> {
         }
         Ok(report)
     }
+}
+
+/// x with (A + sum_i u_i v_i^T) x = b, A the factored symmetric part and, for each sliding
+/// foot i, v_i = J_z,i^T (its normal row of J) and u_i given: by Woodbury,
+/// x = y - Z (I + V^T Z)^-1 V^T y with y = A^-1 b, Z = A^-1 U. `None` if I + V^T Z is singular.
+fn solve_with_sliding_feet(
+    factor: &ArrowheadFactor,
+    b: &VectorQ,
+    sliding: &[(Leg, VectorQ)],
+    jac: &FootJacobians,
+) -> Option<VectorQ> {
+    let mut x = factor.solve(b);
+    if sliding.is_empty() {
+        return Some(x);
+    }
+    let n = sliding.len();
+    let z: [VectorQ; N_LEGS] = std::array::from_fn(|i| {
+        sliding
+            .get(i)
+            .map_or(VectorQ::zeros(), |(_, u)| factor.solve(u))
+    });
+    let vt = |i: usize, w: &VectorQ| foot_rows_times(jac, sliding[i].0, w).z;
+    // Padded to 4 x 4 with the identity, so that one fixed-size LU serves any count.
+    let capacitance = Matrix4::from_fn(|r, c| {
+        let delta = if r == c { 1.0 } else { 0.0 };
+        if r < n && c < n {
+            delta + vt(r, &z[c])
+        } else {
+            delta
+        }
+    });
+    let vy = Vector4::from_fn(|r, _| if r < n { vt(r, &x) } else { 0.0 });
+    let w = capacitance.lu().solve(&vy)?;
+    for (i, zi) in z.iter().enumerate().take(n) {
+        x -= zi * w[i];
+    }
+    Some(x)
 }
 
 /// J_j x for the rows of foot `leg` (non-zero on the body and on the leg's own joints only).
