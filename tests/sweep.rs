@@ -52,4 +52,10 @@ fn bad_sweep_settings_are_refused() {
     let mut config = SweepConfig::new().unwrap();
     config.resolution = -1.0;
     assert!(config.validate().unwrap_err().starts_with("resolution"));
+    for bad in [0.0, -1e-4, f64::NAN] {
+        let mut config = SweepConfig::new().unwrap();
+        config.cases[0].scenario.physics.compliant_substep = bad;
+        let e = config.validate().unwrap_err();
+        assert!(e.contains("compliant_substep"), "{e}");
+    }
 }

@@ -24,6 +24,10 @@ pub struct SweepArgs {
     /// Worker threads (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Substep of the compliant plant (s), instead of the scenarios' (0.0005): to see how the
+    /// map depends on it.
+    #[arg(long)]
+    pub substep: Option<f64>,
     /// Output directory (created if missing): capability.csv, capability.png.
     #[arg(long)]
     pub out: PathBuf,
@@ -39,6 +43,11 @@ pub fn run(args: &SweepArgs) -> Result<String, String> {
     }
     if let Some(t) = args.threads {
         config.threads = t;
+    }
+    if let Some(h) = args.substep {
+        for case in &mut config.cases {
+            case.scenario.physics.compliant_substep = h;
+        }
     }
     config.validate().map_err(|e| format!("sweep: {e}"))?;
     std::fs::create_dir_all(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?;

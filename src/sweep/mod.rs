@@ -84,6 +84,15 @@ impl SweepConfig {
         if self.controllers.is_empty() || self.cases.is_empty() {
             return Err("controllers, cases: need at least one of each".into());
         }
+        if let Some(c) = self.cases.iter().find(|c| {
+            let h = c.scenario.physics.compliant_substep;
+            !(h.is_finite() && h > 0.0)
+        }) {
+            return Err(format!(
+                "cases: scenario `{}` has compliant_substep {} (must be positive)",
+                c.scenario.name, c.scenario.physics.compliant_substep
+            ));
+        }
         if let Some(c) = self.cases.iter().find(|c| c.scenario.push.is_none()) {
             return Err(format!(
                 "cases: scenario `{}` has no push to vary",
