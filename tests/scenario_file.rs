@@ -318,6 +318,16 @@ fn invalid_controller_setting() {
 }
 
 #[test]
+fn non_positive_controller_friction_coefficient() {
+    let text = edited(
+        "plant = \"rigid\"",
+        "plant = \"rigid\"\n[controller_settings]\nfriction_coefficient = 0.0",
+    );
+    let (field, _) = error(&text);
+    assert_eq!(field, "controller_settings.friction_coefficient");
+}
+
+#[test]
 fn unknown_controller_setting() {
     let text = edited(
         "plant = \"rigid\"",

@@ -23,7 +23,7 @@
 //! ```
 //!
 //! Optional tables `[recovery]` (the criteria of `recovered`), `[controller_settings]` (gains,
-//! margins) and `[ground]` (the compliant ground) override the documented defaults. Unknown
+//! margins, the friction coefficient the controller assumes) and `[ground]` (the compliant ground) override the documented defaults. Unknown
 //! keys, values of the wrong type, and values out of range are errors naming the field.
 
 use std::path::{Path, PathBuf};
@@ -238,6 +238,9 @@ pub struct SettingsOverrides {
     pub margin_three_feet: Option<f64>,
     pub min_normal_force: Option<f64>,
     pub friction_model: Option<FrictionModel>,
+    /// The friction coefficient the controller assumes (default: the model's mu). Below the
+    /// ground's, it leaves the feet a safety margin inside the real cone.
+    pub friction_coefficient: Option<f64>,
 }
 
 impl SettingsOverrides {
@@ -256,7 +259,8 @@ impl SettingsOverrides {
             margin_four_feet,
             margin_three_feet,
             min_normal_force,
-            friction_model
+            friction_model,
+            friction_coefficient
         );
         base
     }
@@ -548,18 +552,24 @@ impl Validator<'_> {
         let gait = self.gait(raw.gait, duration)?;
         let recovery = self.recovery(raw.recovery)?;
         let controller_settings = raw.controller_settings.unwrap_or_default();
-        let mut probe = controller_settings.apply(Settings::default());
-        probe.friction_coefficient = 0.25;
-        probe.validate().map_err(|e| match e {
-            crate::controller::ControlError::InvalidSettings { field, reason } => self.fail(
-                format!(
-                    "controller_settings.{}",
-                    field.split('[').next().unwrap_or(field)
+        // Checked on the defaults of no particular model (any positive mu).
+        let base = Settings {
+            friction_coefficient: 0.25,
+            ..Settings::default()
+        };
+        controller_settings
+            .apply(base)
+            .validate()
+            .map_err(|e| match e {
+                crate::controller::ControlError::InvalidSettings { field, reason } => self.fail(
+                    format!(
+                        "controller_settings.{}",
+                        field.split('[').next().unwrap_or(field)
+                    ),
+                    format!("`{field}` {reason}"),
                 ),
-                format!("`{field}` {reason}"),
-            ),
-            other => self.fail("controller_settings", other.to_string()),
-        })?;
+                other => self.fail("controller_settings", other.to_string()),
+            })?;
         let ground = raw.ground.unwrap_or_default();
         for (field, value) in [
             ("ground.normal_stiffness", ground.normal_stiffness),
