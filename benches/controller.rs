@@ -19,7 +19,7 @@ fn model() -> Model {
 }
 
 fn states(n: usize) -> Vec<State> {
-    let nominal = quadbal::numeric::ik::nominal_configuration(&model()).unwrap();
+    let nominal = model().nominal_configuration();
     let mut rng = ChaCha8Rng::seed_from_u64(5);
     (0..n)
         .map(|_| {
@@ -48,7 +48,7 @@ fn bench_tick<D: Dynamics, C: BalanceController>(
     dynamics: &D,
 ) {
     let states = states(64);
-    let nominal = quadbal::numeric::ik::nominal_configuration(dynamics.model()).unwrap();
+    let nominal = dynamics.model().nominal_configuration();
     let reference = Reference::at_rest(nominal);
     for (label, set) in sets() {
         let mut i = 0;

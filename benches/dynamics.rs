@@ -10,11 +10,11 @@ use quadbal::dynamics::{
     independent_velocity, AllTerms, Dynamics, FootJacobians, FootPositions, FootVector, MatrixV,
     VectorQ,
 };
-use quadbal::{numeric, ContactSet, GeneratedDynamics, Leg, Model, NumericDynamics};
+use quadbal::{ContactSet, GeneratedDynamics, Leg, Model, NumericDynamics};
 
 /// The nominal stance with a small offset, moving: a state the controller actually sees.
 fn state(model: &Model) -> (VectorQ, VectorQ) {
-    let mut q = numeric::nominal_configuration(model).expect("nominal stance exists");
+    let mut q = model.nominal_configuration();
     q[0] += 0.01;
     q[4] += 0.05;
     let v = VectorQ::from_fn(|i, _| 0.1 * ((i as f64) * 0.7).sin());

@@ -6,13 +6,11 @@ pub mod controller;
 pub mod dynamics;
 pub mod generated_dynamics;
 pub mod linalg;
-pub mod model;
 pub mod numeric;
 pub mod report;
 pub mod scenario;
 pub mod sim;
 pub mod sweep;
-mod toml_file;
 
 pub use dynamics::Dynamics;
 pub use generated_dynamics::{GeneratedDynamics, ModelMismatch};
@@ -21,3 +19,4 @@ pub use numeric::NumericDynamics;
 pub use quadbal_generated::{
     ContactSet, Joint, Leg, UnknownLeg, JOINTS_PER_LEG, NQ, NV, N_BASE, N_LEGS,
 };
+pub use quadbal_model as model;

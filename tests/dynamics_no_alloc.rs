@@ -7,7 +7,6 @@ mod counting_alloc;
 
 use counting_alloc::allocations;
 use quadbal::dynamics::{AllTerms, FootJacobians, FootPositions, FootVector, MatrixV, VectorQ};
-use quadbal::numeric::nominal_configuration;
 use quadbal::{ContactSet, Dynamics, Model, NumericDynamics};
 
 /// Heap allocations made by calling every `Dynamics` method at `q` (all 16 contact sets).
@@ -41,7 +40,7 @@ fn trait_allocations(d: &dyn Dynamics, q: &VectorQ) -> usize {
 fn model_and_state() -> (Model, VectorQ) {
     let model =
         Model::from_file(concat!(env!("CARGO_MANIFEST_DIR"), "/models/starleth.toml")).unwrap();
-    let mut q = nominal_configuration(&model).unwrap();
+    let mut q = model.nominal_configuration();
     q[4] = 0.1;
     q[7] += 0.2;
     (model, q)

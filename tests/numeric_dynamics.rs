@@ -9,7 +9,7 @@ use rand_chacha::ChaCha8Rng;
 use quadbal::dynamics::{FootJacobians, FootPositions, FootVector, MatrixV, VectorQ};
 use quadbal::numeric::kinematics::link_poses;
 use quadbal::numeric::tree::JointKind;
-use quadbal::numeric::{nominal_configuration, NumericDynamics, SingularLeg};
+use quadbal::numeric::{NumericDynamics, SingularLeg};
 use quadbal::{ContactSet, Dynamics, Joint, Leg, Model, NV, N_BASE};
 
 const STATES: usize = 200;
@@ -60,7 +60,7 @@ fn random_q(model: &Model, rng: &mut ChaCha8Rng) -> VectorQ {
     }
     for leg in Leg::ALL {
         for joint in Joint::ALL {
-            let [lo, hi] = model.position_limits(leg, joint);
+            let [lo, hi] = model.legs[leg.index()].position_limits[joint.index()];
             q[leg.first_coordinate() + joint.index()] = rng.gen_range(lo..hi);
         }
     }
@@ -161,7 +161,7 @@ fn direct_foot_positions(model: &Model, q: &VectorQ) -> FootPositions {
     let body = Vector3::new(q[0], q[1], q[2]);
     let mut p = FootPositions::zeros();
     for leg in Leg::ALL {
-        let lm = model.leg(leg);
+        let lm = &model.legs[leg.index()];
         let rot = |k: usize| {
             Rotation3::from_axis_angle(
                 &Unit::new_normalize(lm.axes[k]),
@@ -189,7 +189,7 @@ fn foot_positions_match_direct_composition() {
     q[2] = 0.5;
     d.foot_positions(&q, &mut p);
     for leg in Leg::ALL {
-        let lm = model.leg(leg);
+        let lm = &model.legs[leg.index()];
         let expected =
             Vector3::new(0.0, 0.0, 0.5) + lm.origins[0] + lm.origins[1] + lm.origins[2] + lm.foot;
         assert!((p.column(leg.index()) - expected).norm() < 1e-15, "{leg}");
@@ -464,7 +464,7 @@ fn a_straight_knee_is_reported_not_divided_by() {
 fn nominal_configuration_stands_on_the_ground_below_the_hips() {
     let model = model();
     let d = dynamics();
-    let q = nominal_configuration(&model).unwrap();
+    let q = model.nominal_configuration();
     let h = model.nominal.base_height;
     assert_eq!(
         q.fixed_rows::<N_BASE>(0).into_owned(),
@@ -473,7 +473,7 @@ fn nominal_configuration_stands_on_the_ground_below_the_hips() {
     let mut p = FootPositions::zeros();
     d.foot_positions(&q, &mut p);
     for leg in Leg::ALL {
-        let hip = model.leg(leg).origins[0];
+        let hip = model.legs[leg.index()].origins[0];
         let foot = p.column(leg.index());
         assert!(
             (foot - Vector3::new(hip.x, hip.y, 0.0)).norm() <= 1e-10,
@@ -482,15 +482,15 @@ fn nominal_configuration_stands_on_the_ground_below_the_hips() {
         let kfe = q[leg.first_coordinate() + Joint::KFE.index()];
         assert_eq!(kfe.signum(), model.nominal.kfe_sign, "{leg} knee {kfe}");
         for joint in Joint::ALL {
-            let [lo, hi] = model.position_limits(leg, joint);
+            let [lo, hi] = model.legs[leg.index()].position_limits[joint.index()];
             let a = q[leg.first_coordinate() + joint.index()];
             assert!((lo..=hi).contains(&a), "{leg} {joint} = {a}");
         }
     }
     // the analytic knee angle of a planar two-link leg (thigh l1, shank l2) reaching down by h
     let (l1, l2) = (
-        model.leg(Leg::RH).origins[2].norm(),
-        model.leg(Leg::RH).foot.norm(),
+        model.legs[Leg::RH.index()].origins[2].norm(),
+        model.legs[Leg::RH.index()].foot.norm(),
     );
     let c: f64 = (h * h - l1 * l1 - l2 * l2) / (2.0 * l1 * l2);
     let kfe = q[Leg::RH.first_coordinate() + Joint::KFE.index()];
@@ -513,7 +513,7 @@ fn inertials(model: &Model) -> Vec<(usize, quadbal::model::Inertial)> {
         for joint in Joint::ALL {
             links.push((
                 leg.first_coordinate() + joint.index(),
-                model.leg(leg).links[joint.index()].clone(),
+                model.legs[leg.index()].links[joint.index()].clone(),
             ));
         }
     }

@@ -11,7 +11,6 @@ use crate::controller::{
     Reference, Settings, State,
 };
 use crate::dynamics::VectorQ;
-use crate::numeric::{nominal_configuration, IkError};
 use crate::scenario::ControllerKind;
 use crate::{ContactSet, GeneratedDynamics, Model};
 
@@ -50,8 +49,6 @@ pub enum SolveCliError {
     Arg(#[from] ArgError),
     #[error("--stance: {0}")]
     Stance(#[from] crate::UnknownLeg),
-    #[error("nominal stance: {0}")]
-    Nominal(#[from] IkError),
     #[error(transparent)]
     Control(#[from] ControlError),
 }
@@ -100,7 +97,7 @@ fn report(name: &'static str, c: &Command) -> SolveReport {
 
 pub fn run(args: &SolveArgs) -> Result<String, SolveCliError> {
     let model = Model::from_file(&args.model)?;
-    let nominal = nominal_configuration(&model)?;
+    let nominal = model.nominal_configuration();
     let parse = |flag, text: &Option<String>, default: VectorQ| match text {
         Some(t) => vector_q(flag, t),
         None => Ok(default),

@@ -33,9 +33,8 @@ pub struct PseudoInverseController<D: Dynamics> {
 impl<D: Dynamics> PseudoInverseController<D> {
     pub fn new(dynamics: D, settings: Settings) -> Result<Self, ControlError> {
         settings.validate()?;
-        let nominal = crate::numeric::ik::nominal_configuration(dynamics.model())
-            .map_err(|e| ControlError::Nominal(e.to_string()))?;
-        let nominal_det = dynamics.leg_jacobian_determinants(&nominal);
+        let nominal_det =
+            dynamics.leg_jacobian_determinants(&dynamics.model().nominal_configuration());
         Ok(PseudoInverseController {
             dynamics,
             settings,

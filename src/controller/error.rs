@@ -32,9 +32,15 @@ pub enum ControlError {
         field: &'static str,
         reason: &'static str,
     },
-    /// The nominal stance (for the singular-leg reference) could not be computed.
-    #[error("nominal stance: {0}")]
-    Nominal(String),
+    /// A leg is singular in the model's nominal stance, so it cannot be the reference of the
+    /// singular-leg test.
+    #[error("leg {leg} is singular in the nominal stance (det J_L = {det:e})")]
+    SingularNominalStance {
+        /// The singular leg.
+        leg: Leg,
+        /// Its Jacobian determinant in the nominal stance.
+        det: f64,
+    },
     /// Building a Clarabel solver failed (at construction only).
     #[error("building the QP solver for stance {contacts}: {message}")]
     SolverSetup {

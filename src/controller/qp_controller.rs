@@ -72,20 +72,17 @@ impl<D: Dynamics> QpController<D> {
     pub fn new(dynamics: D, settings: Settings) -> Result<Self, ControlError> {
         settings.validate()?;
         let model = dynamics.model();
-        let nominal = crate::numeric::ik::nominal_configuration(model)
-            .map_err(|e| ControlError::Nominal(e.to_string()))?;
+        let nominal = model.nominal_configuration();
         let nominal_det = dynamics.leg_jacobian_determinants(&nominal);
         for (leg, det) in Leg::ALL.into_iter().zip(nominal_det) {
             if !(det.abs() > 0.0 && det.is_finite()) {
-                return Err(ControlError::Nominal(format!(
-                    "leg {leg} is singular in the nominal stance (det J_L = {det:e})"
-                )));
+                return Err(ControlError::SingularNominalStance { leg, det });
             }
         }
         let mut torque_limits = [0.0; N_JOINTS];
         for leg in Leg::ALL {
             for k in 0..JOINTS_PER_LEG {
-                torque_limits[3 * leg.index() + k] = model.leg(leg).torque_limits[k];
+                torque_limits[3 * leg.index() + k] = model.legs[leg.index()].torque_limits[k];
             }
         }
         if settings.torque_limits && torque_limits.iter().any(|&t| !(t > 0.0 && t.is_finite())) {

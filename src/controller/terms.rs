@@ -223,7 +223,7 @@ mod tests {
     fn products_with_chi_equal_the_dense_ones() {
         let model =
             Model::from_file(concat!(env!("CARGO_MANIFEST_DIR"), "/models/starleth.toml")).unwrap();
-        let q0 = crate::numeric::nominal_configuration(&model).unwrap();
+        let q0 = model.nominal_configuration();
         let d = GeneratedDynamics::new(model).unwrap();
         for bits in 0..16u8 {
             let set = ContactSet::from_bits(bits).unwrap();

@@ -7,14 +7,12 @@
 
 pub mod contact;
 pub mod crba;
-pub mod ik;
 pub mod kinematics;
 pub mod rnea;
 pub mod spatial;
 pub mod tree;
 
 pub use contact::{SingularLeg, SINGULAR_LEG_TOLERANCE};
-pub use ik::{nominal_configuration, IkError};
 pub use tree::Tree;
 
 use crate::dynamics::{Dynamics, FootJacobians, FootPositions, FootVector, MatrixV, VectorQ};

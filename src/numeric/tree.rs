@@ -84,7 +84,7 @@ impl Tree {
         inertia[BODY] = SpatialInertia::from_com(b.mass, &b.com, &b.inertia);
 
         for leg in Leg::ALL {
-            let lm = model.leg(leg);
+            let lm = &model.legs[leg.index()];
             let first = leg.first_coordinate();
             for k in 0..JOINTS_PER_LEG {
                 let i = first + k;

@@ -465,7 +465,7 @@ struct RawRecovery {
 
 fn parse(text: &str, path: &Path) -> Result<Scenario, ScenarioError> {
     let raw: RawScenario =
-        crate::toml_file::deserialize(text).map_err(|e| ScenarioError::Syntax {
+        crate::model::toml_file::deserialize(text).map_err(|e| ScenarioError::Syntax {
             path: path.to_owned(),
             field: e.field,
             message: e.message,
@@ -487,11 +487,11 @@ impl Validator<'_> {
     }
 
     fn finite(&self, field: &str, values: &[f64]) -> Result<(), ScenarioError> {
-        crate::toml_file::finite(values).map_err(|m| self.fail(field, m))
+        crate::model::toml_file::finite(values).map_err(|m| self.fail(field, m))
     }
 
     fn positive(&self, field: &str, x: f64) -> Result<f64, ScenarioError> {
-        crate::toml_file::positive(x).map_err(|m| self.fail(field, m))
+        crate::model::toml_file::positive(x).map_err(|m| self.fail(field, m))
     }
 
     fn nonnegative(&self, field: &str, x: f64) -> Result<f64, ScenarioError> {

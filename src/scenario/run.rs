@@ -77,8 +77,7 @@ pub fn run(scenario: &Scenario) -> Result<Run, RunError> {
     let dynamics = dynamics()?;
     let model = dynamics.model().clone();
     let settings = settings(scenario, &model);
-    let mut q0 = crate::numeric::ik::nominal_configuration(&model)
-        .map_err(|e| RunError::Model(e.to_string()))?;
+    let mut q0 = model.nominal_configuration();
     let ground = ground(scenario, &model);
     if scenario.plant == PlantKind::Compliant {
         q0[2] -= ground.static_sink(model.total_mass() * model.gravity / N_LEGS as f64);

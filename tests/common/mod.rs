@@ -27,7 +27,7 @@ pub fn random_state(rng: &mut impl Rng, model: &Model) -> (VectorQ, VectorQ) {
     }
     for leg in Leg::ALL {
         for joint in Joint::ALL {
-            let [lo, hi] = model.position_limits(leg, joint);
+            let [lo, hi] = model.legs[leg.index()].position_limits[joint.index()];
             q[leg.first_coordinate() + joint.index()] = rng.gen_range(lo..hi);
         }
     }

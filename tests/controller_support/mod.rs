@@ -19,7 +19,7 @@ pub fn dynamics() -> NumericDynamics {
 }
 
 pub fn nominal() -> VectorQ {
-    quadbal::numeric::ik::nominal_configuration(&model()).expect("nominal stance")
+    model().nominal_configuration()
 }
 
 pub fn settings() -> Settings {

@@ -6,7 +6,7 @@ use nalgebra::{SMatrix, Vector6};
 
 use quadbal::dynamics::{FootJacobians, VectorQ};
 use quadbal::numeric::kinematics::link_poses;
-use quadbal::numeric::{nominal_configuration, NumericDynamics, Tree};
+use quadbal::numeric::{NumericDynamics, Tree};
 use quadbal::sim::JointTorques;
 use quadbal::{Dynamics, GeneratedDynamics, Model, NV, N_BASE};
 
@@ -27,7 +27,7 @@ pub fn numeric_dynamics() -> NumericDynamics {
 }
 
 pub fn nominal() -> VectorQ {
-    nominal_configuration(&model()).unwrap()
+    model().nominal_configuration()
 }
 
 /// Potential energy V(q) = g sum_i m_i z_com,i (J), from the link poses of the numeric tree.

@@ -5,13 +5,15 @@
 use serde::de::DeserializeOwned;
 
 /// A field that could not be read: its dotted path (empty for the whole file) and why.
-pub(crate) struct FieldError {
+pub struct FieldError {
+    /// Dotted path of the field, e.g. `legs.LF.thigh.mass`; empty for the whole file.
     pub field: String,
+    /// One line: the reason, with the line number where TOML gives one.
     pub message: String,
 }
 
 /// Deserializes `text`, rejecting what `T` rejects (unknown keys with `deny_unknown_fields`).
-pub(crate) fn deserialize<T: DeserializeOwned>(text: &str) -> Result<T, FieldError> {
+pub fn deserialize<T: DeserializeOwned>(text: &str) -> Result<T, FieldError> {
     serde_path_to_error::deserialize(toml::Deserializer::new(text)).map_err(|e| {
         let field = e.path().to_string();
         // toml's message starts with a location banner; keep its last line, the reason.
@@ -32,7 +34,7 @@ pub(crate) fn deserialize<T: DeserializeOwned>(text: &str) -> Result<T, FieldErr
 }
 
 /// Every value finite.
-pub(crate) fn finite(values: &[f64]) -> Result<(), String> {
+pub fn finite(values: &[f64]) -> Result<(), String> {
     match values.iter().find(|x| !x.is_finite()) {
         Some(x) => Err(format!("{x} is not a finite number")),
         None => Ok(()),
@@ -40,7 +42,7 @@ pub(crate) fn finite(values: &[f64]) -> Result<(), String> {
 }
 
 /// A finite, strictly positive value.
-pub(crate) fn positive(x: f64) -> Result<f64, String> {
+pub fn positive(x: f64) -> Result<f64, String> {
     finite(&[x])?;
     if x > 0.0 {
         Ok(x)

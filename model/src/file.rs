@@ -10,8 +10,8 @@ use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Deserializer};
 use sha2::{Digest, Sha256};
 
-use super::{BodyModel, Inertial, LegModel, Model, ModelSource, Nominal};
-use crate::{Leg, JOINTS_PER_LEG};
+use crate::{BodyModel, Inertial, LegModel, Model, ModelSource, Nominal, NominalError};
+use crate::{JOINTS_PER_LEG, LEG_NAMES};
 
 /// The only file format this runtime reads.
 pub const FORMAT_VERSION: u32 = 1;
@@ -19,24 +19,33 @@ pub const FORMAT_VERSION: u32 = 1;
 /// Why a model file was rejected.
 #[derive(Debug, thiserror::Error)]
 pub enum ModelError {
+    /// The file could not be read.
     #[error("{path}: cannot read model file: {source}")]
     Io {
+        /// The file.
         path: PathBuf,
+        /// Why.
         #[source]
         source: std::io::Error,
     },
     /// Not TOML, a missing or unknown key, or a value of the wrong type.
     #[error("{path}: field `{field}`: {message}")]
     Syntax {
+        /// The file.
         path: PathBuf,
+        /// Dotted path of the field.
         field: String,
+        /// Why, with the line where TOML gives one.
         message: String,
     },
     /// Well-formed TOML whose values are not a valid robot.
     #[error("{path}: field `{field}`: {message}")]
     Invalid {
+        /// The file.
         path: PathBuf,
+        /// Dotted path of the field.
         field: String,
+        /// Why.
         message: String,
     },
 }
@@ -319,7 +328,7 @@ impl Validator<'_> {
             size: Vector3::from(raw.body.size),
         };
 
-        let expected: Vec<&str> = Leg::ALL.iter().map(|l| l.name()).collect();
+        let expected = LEG_NAMES;
         if let Some(unknown) = raw.legs.keys().find(|k| !expected.contains(&k.as_str())) {
             return Err(self.fail(
                 format!("legs.{unknown}"),
@@ -330,9 +339,8 @@ impl Validator<'_> {
             ));
         }
         let mut raw_legs = raw.legs;
-        let mut legs = Vec::with_capacity(Leg::ALL.len());
-        for leg in Leg::ALL {
-            let name = leg.name();
+        let mut legs = Vec::with_capacity(LEG_NAMES.len());
+        for name in LEG_NAMES {
             let table = raw_legs.remove(name).ok_or_else(|| {
                 self.fail(
                     format!("legs.{name}"),
@@ -357,6 +365,15 @@ impl Validator<'_> {
             legs.push(self.leg(name, raw_leg)?);
         }
         let legs: [LegModel; 4] = legs.try_into().unwrap_or_else(|_| unreachable!());
+        let joint_angles = crate::nominal::solve(&legs, base_height, raw.nominal.kfe_sign)
+            .map_err(|e| {
+                let field = match &e {
+                    NominalError::Unreachable { .. } => "nominal.base_height".to_owned(),
+                    NominalError::KneeSign { .. } => "nominal.kfe_sign".to_owned(),
+                    NominalError::OutOfLimits { leg, .. } => format!("legs.{leg}.position_limits"),
+                };
+                self.fail(field, format!("nominal stance: {e}"))
+            })?;
 
         Ok(Model {
             name: raw.name,
@@ -367,6 +384,7 @@ impl Validator<'_> {
             nominal: Nominal {
                 base_height,
                 kfe_sign: raw.nominal.kfe_sign,
+                joint_angles,
             },
             source: ModelSource {
                 path: self.path.to_owned(),

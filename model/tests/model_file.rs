@@ -1,8 +1,8 @@
 //! A malformed model file is rejected with an error that names the file and the field.
 
-use quadbal::{Model, ModelError};
+use quadbal_model::{Model, ModelError};
 
-const GOOD: &str = include_str!("../models/starleth.toml");
+const GOOD: &str = include_str!("../../models/starleth.toml");
 
 fn load(text: &str) -> Result<Model, ModelError> {
     Model::from_toml_str(text, "models/broken.toml")
@@ -33,7 +33,11 @@ fn expect(text: &str, field: &str, message_part: &str) {
 
 #[test]
 fn the_shipped_model_loads() {
-    let m = Model::from_file("models/starleth.toml").unwrap();
+    let m = Model::from_file(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../models/starleth.toml"
+    ))
+    .unwrap();
     assert_eq!(m.name, "starleth");
     assert!((m.total_mass() - 50.0).abs() < 1e-12);
     assert_eq!(m.source.sha256.len(), 64);
@@ -211,4 +215,35 @@ fn too_many_elements() {
         "foot = [0.0, 0.0, -0.22, 0.0]",
     );
     expect(&text, "legs.RF.foot", "");
+}
+
+#[test]
+fn an_unreachable_nominal_height_names_the_field() {
+    // thigh 0.2 m + shank 0.22 m: a foot cannot reach 0.43 m below the hip
+    expect(
+        &edit("[nominal]", "base_height = 0.35", "base_height = 0.43"),
+        "nominal.base_height",
+        "nominal stance: leg LF: the foot cannot reach the ground",
+    );
+}
+
+#[test]
+fn a_nominal_stance_outside_the_joint_limits_names_the_leg_and_field() {
+    // the knee needs about -1.6 rad at 0.35 m; a limit of -1 rad forbids it
+    expect(
+        &edit("[legs.LH]", "[-2.6, -0.15]]", "[-1.0, -0.15]]"),
+        "legs.LH.position_limits",
+        "nominal KFE angle",
+    );
+}
+
+#[test]
+fn the_nominal_stance_is_solved_at_validation() {
+    let m = load(GOOD).unwrap();
+    let q = m.nominal_configuration();
+    assert_eq!(q[2], 0.35);
+    for (leg, angles) in m.nominal.joint_angles.iter().enumerate() {
+        assert_eq!(angles[2].signum(), -1.0, "leg {leg}");
+        assert_eq!(&q.as_slice()[6 + 3 * leg..9 + 3 * leg], angles.as_slice());
+    }
 }

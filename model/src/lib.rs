@@ -1,18 +1,42 @@
-//! The robot model: an immutable description of the quadruped, read from the same TOML file the
-//! code generator derives the symbolic dynamics from (`models/*.toml`).
+//! The quadbal robot model: an immutable description of the quadruped, read from the TOML file
+//! (`models/*.toml`) that both the code generator and the runtime use.
 //!
-//! The topology is fixed (a floating body and four 3-joint legs in the order of
-//! [`Leg`](crate::Leg) and [`Joint`](crate::Joint)); everything else (offsets, axes, masses,
-//! inertias, limits) comes from the file.
+//! This crate is the one place where a model file is read and validated. The runtime
+//! (`quadbal`) re-exports it; the code generator gets the validated model from it as JSON
+//! ([`json`]), so every rule and every error message exists once.
+//!
+//! The topology is fixed (a floating body and four 3-joint legs in the order [`LEG_NAMES`],
+//! joints [`JOINT_NAMES`]); everything else (offsets, axes, masses, inertias, limits) comes from
+//! the file.
+
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
 
 mod file;
+pub mod json;
+mod nominal;
+pub mod toml_file;
 
 use nalgebra::{Matrix3, Vector3};
 use std::path::{Path, PathBuf};
 
-pub use file::ModelError;
+pub use file::{ModelError, FORMAT_VERSION};
+pub use nominal::{NominalError, IK_TOLERANCE};
 
-use crate::{Joint, Leg, JOINTS_PER_LEG, N_LEGS};
+/// Number of legs.
+pub const N_LEGS: usize = 4;
+/// Joints per leg (HAA, HFE, KFE).
+pub const JOINTS_PER_LEG: usize = 3;
+/// Leg names in coordinate order: left front, right front, left hind, right hind.
+pub const LEG_NAMES: [&str; N_LEGS] = ["LF", "RF", "LH", "RH"];
+/// Joint names of a leg, from the body outwards.
+pub const JOINT_NAMES: [&str; JOINTS_PER_LEG] = ["HAA", "HFE", "KFE"];
+/// Names of the links the joints HAA, HFE, KFE move, as in the model file.
+pub const LINK_NAMES: [&str; JOINTS_PER_LEG] = ["hip", "thigh", "shank"];
+/// Coordinates of the floating body: x, y, z, yaw, pitch, roll.
+pub const N_BASE: usize = 6;
+/// Configuration size: the body's 6 coordinates and the 12 joint angles.
+pub const NQ: usize = N_BASE + N_LEGS * JOINTS_PER_LEG;
 
 /// Mass properties of one rigid body, in its own frame.
 #[derive(Debug, Clone, PartialEq)]
@@ -28,6 +52,7 @@ pub struct Inertial {
 /// The main body (the floating base).
 #[derive(Debug, Clone, PartialEq)]
 pub struct BodyModel {
+    /// Mass properties, in the body frame.
     pub inertial: Inertial,
     /// Length, width, height of the body box (m); used for plots.
     pub size: Vector3<f64>,
@@ -50,35 +75,45 @@ pub struct LegModel {
     pub torque_limits: [f64; JOINTS_PER_LEG],
 }
 
-/// The nominal standing pose the model file asks for.
+/// The nominal standing pose the model file asks for, and its solution.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Nominal {
     /// Height of the body centre above the ground (m), body level, feet below the hips.
     pub base_height: f64,
     /// Sign of the knee angle (KFE) in the nominal stance, +1 or -1, the same for all legs.
     pub kfe_sign: f64,
+    /// The joint angles (rad) that put each foot on the ground below its hip, legs in the order
+    /// of [`LEG_NAMES`], joints HAA, HFE, KFE; solved when the file was validated, foot error
+    /// at most [`IK_TOLERANCE`].
+    pub joint_angles: [[f64; JOINTS_PER_LEG]; N_LEGS],
 }
 
 /// Where a model came from: its path and the SHA-256 of the file's bytes, which the generated
 /// code records so that a model and the code derived from it cannot be mixed up silently.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct ModelSource {
+    /// The path the model was read from (or named after, for text).
     pub path: PathBuf,
+    /// SHA-256 of the file's bytes, lowercase hex.
     pub sha256: String,
 }
 
 /// An immutable quadruped model.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Model {
+    /// The robot's name.
     pub name: String,
     /// Gravitational acceleration (m/s^2), acting along -z of the world.
     pub gravity: f64,
     /// Coulomb friction coefficient between feet and ground.
     pub friction_coefficient: f64,
+    /// The floating base.
     pub body: BodyModel,
-    /// Legs in the order of [`Leg`].
+    /// Legs in the order of [`LEG_NAMES`].
     pub legs: [LegModel; N_LEGS],
+    /// The nominal standing pose.
     pub nominal: Nominal,
+    /// The file the model came from.
     pub source: ModelSource,
 }
 
@@ -93,9 +128,17 @@ impl Model {
         file::parse(text, path.as_ref())
     }
 
-    /// The model of one leg.
-    pub fn leg(&self, leg: Leg) -> &LegModel {
-        &self.legs[leg.index()]
+    /// The nominal standing configuration q: body at (0, 0, base_height), level, the legs at
+    /// [`Nominal::joint_angles`].
+    pub fn nominal_configuration(&self) -> nalgebra::SVector<f64, NQ> {
+        let mut q = nalgebra::SVector::<f64, NQ>::zeros();
+        q[2] = self.nominal.base_height;
+        for (i, angles) in self.nominal.joint_angles.iter().enumerate() {
+            for (j, a) in angles.iter().enumerate() {
+                q[N_BASE + JOINTS_PER_LEG * i + j] = *a;
+            }
+        }
+        q
     }
 
     /// Total mass of the robot (kg).
@@ -107,10 +150,5 @@ impl Model {
                 .flat_map(|l| l.links.iter())
                 .map(|l| l.mass)
                 .sum::<f64>()
-    }
-
-    /// Position limits of one joint.
-    pub fn position_limits(&self, leg: Leg, joint: Joint) -> [f64; 2] {
-        self.leg(leg).position_limits[joint.index()]
     }
 }
