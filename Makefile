@@ -54,7 +54,7 @@ lint:
 test: codegen-check lint test-rust test-python
 
 bench:
-	cargo bench --bench dynamics --bench controller --bench simulation
+	cargo bench -p quadbal --bench dynamics --bench controller --bench simulation
 	python3 scripts/bench_table.py target/criterion
 
 clean-venv:

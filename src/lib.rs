@@ -1,7 +1,7 @@
 //! quadbal: whole-body balance control of a quadruped by optimal regulation of contact forces
 //! and body accelerations (Moosavian & Khorram 2015), on generated rigid-body dynamics.
 
-pub mod cli;
+pub mod builtin;
 pub mod controller;
 pub mod dynamics;
 pub mod generated_dynamics;

@@ -1,8 +1,7 @@
 //! The outputs of a simulation: the per-tick record ([`record`]), `timeseries.csv`
-//! ([`timeseries`]), `summary.json` ([`summary`]) and the PNG plots ([`plots`]), each written
+//! ([`timeseries`]) and `summary.json` ([`summary`]), each written
 //! atomically (a temporary file in the same directory, then a rename).
 
-pub mod plots;
 pub mod record;
 pub mod summary;
 pub mod timeseries;

@@ -19,20 +19,13 @@ use crate::controller::{
 use crate::dynamics::{Dynamics, FootJacobians, FootPositions, FootVector, VectorQ};
 use crate::report::record::{RunInfo, Sample};
 use crate::sim::{CompliantPlant, GroundParams, Plant, RigidPlant};
-use crate::{GeneratedDynamics, Leg, Model, NV, N_BASE, N_LEGS};
-
-/// The robot model the generated dynamics were derived from (compiled in).
-pub const MODEL_TEXT: &str = include_str!("../../models/starleth.toml");
-/// The path the generated code records for it.
-pub const MODEL_PATH: &str = "models/starleth.toml";
+use crate::{Leg, Model, NV, N_BASE, N_LEGS};
 
 /// Why a run could not start.
 #[derive(Debug, thiserror::Error)]
 pub enum RunError {
     #[error(transparent)]
     Scenario(#[from] ScenarioError),
-    #[error("model: {0}")]
-    Model(String),
     #[error("controller: {0}")]
     Controller(#[from] crate::controller::ControlError),
     #[error("plant: {0}")]
@@ -52,13 +45,6 @@ pub struct Run {
     pub samples: Vec<Sample>,
 }
 
-/// The built-in model and its generated dynamics.
-pub fn dynamics() -> Result<GeneratedDynamics, RunError> {
-    let model =
-        Model::from_toml_str(MODEL_TEXT, MODEL_PATH).map_err(|e| RunError::Model(e.to_string()))?;
-    GeneratedDynamics::new(model).map_err(|e| RunError::Model(e.to_string()))
-}
-
 /// The controller settings of `scenario` for `model`.
 pub fn settings(scenario: &Scenario, model: &Model) -> Settings {
     scenario
@@ -74,7 +60,7 @@ pub fn ground(scenario: &Scenario, model: &Model) -> GroundParams {
 /// Runs `scenario` to its end (or to the first controller or plant failure, which is recorded
 /// in [`RunInfo::failure`]).
 pub fn run(scenario: &Scenario) -> Result<Run, RunError> {
-    let dynamics = dynamics()?;
+    let dynamics = crate::builtin::dynamics();
     let model = dynamics.model().clone();
     let settings = settings(scenario, &model);
     let mut q0 = model.nominal_configuration();

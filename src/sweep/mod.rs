@@ -6,15 +6,10 @@
 //! (pose back within tolerance, no slip over the limit, no lift-off), so the map answers "which
 //! pushes does this controller survive" with the same yardstick as `quadbal simulate`.
 
-mod polar;
-
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
-use std::time::Instant;
 
 use nalgebra::Vector3;
-
-pub use polar::write_polar_plot;
 
 use crate::report::Summary;
 use crate::scenario::{self, ControllerKind, PlantKind, RunError, Scenario};
@@ -215,21 +210,4 @@ pub fn to_csv(points: &[SweepPoint]) -> String {
         ));
     }
     out
-}
-
-/// A one-line progress bar on stderr.
-pub fn progress_bar(started: Instant) -> impl Fn(usize, usize) + Sync {
-    move |done, total| {
-        let width = 30;
-        let filled = done * width / total.max(1);
-        eprint!(
-            "\rsweep [{}{}] {done}/{total} points, {:.0} s",
-            "#".repeat(filled),
-            ".".repeat(width - filled),
-            started.elapsed().as_secs_f64()
-        );
-        if done == total {
-            eprintln!();
-        }
-    }
 }

@@ -2,8 +2,8 @@
 
 use std::path::PathBuf;
 
-use crate::report::{self, Summary};
-use crate::scenario::{self, ControllerKind, PlantKind, Scenario};
+use quadbal::report::{self, Summary};
+use quadbal::scenario::{self, ControllerKind, PlantKind, Scenario};
 
 #[derive(Debug, clap::Args)]
 pub struct SimulateArgs {
@@ -70,7 +70,7 @@ pub fn simulate_to(
     let csv = out.join("timeseries.csv");
     report::timeseries::write(&csv, &run.samples).map_err(io(csv.clone()))?;
     if plots {
-        summary.plots = report::plots::write_all(out, &run.info, &run.samples)
+        summary.plots = crate::plots::write_all(out, &run.info, &run.samples)
             .map_err(|(path, message)| SimulateError::Plot { path, message })?;
     }
     let json = out.join("summary.json");

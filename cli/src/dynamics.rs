@@ -4,16 +4,16 @@ use std::path::PathBuf;
 
 use serde::Serialize;
 
-use super::args::{vector_q, ArgError};
-use super::rows;
-use crate::dynamics::{independent_velocity, singular_stance_leg, Dynamics, VectorQ};
-use crate::{ContactSet, GeneratedDynamics, Model, NumericDynamics};
+use crate::args::{vector_q, ArgError};
+use crate::rows::rows;
+use quadbal::dynamics::{independent_velocity, singular_stance_leg, Dynamics, VectorQ};
+use quadbal::{ContactSet, GeneratedDynamics, Model, NumericDynamics};
 
 #[derive(Debug, clap::Args)]
 pub struct DynamicsArgs {
-    /// Model file.
-    #[arg(long, default_value = "models/starleth.toml")]
-    pub model: PathBuf,
+    /// Model file (default: the built-in model, `models/starleth.toml` as compiled in).
+    #[arg(long)]
+    pub model: Option<PathBuf>,
     /// Configuration q: 18 comma-separated numbers (x, y, z, yaw, pitch, roll, legs LF RF LH RH
     /// x HAA HFE KFE).
     #[arg(long, allow_hyphen_values = true)]
@@ -32,15 +32,15 @@ pub struct DynamicsArgs {
 #[derive(Debug, thiserror::Error)]
 pub enum DynamicsCliError {
     #[error(transparent)]
-    Model(#[from] crate::ModelError),
+    Model(#[from] quadbal::ModelError),
     #[error(transparent)]
-    Mismatch(#[from] crate::generated_dynamics::ModelMismatch),
+    Mismatch(#[from] quadbal::ModelMismatch),
     #[error(transparent)]
     Arg(#[from] ArgError),
     #[error("--stance: {0}")]
-    Stance(#[from] crate::UnknownLeg),
+    Stance(#[from] quadbal::UnknownLeg),
     #[error("stance leg {leg} is singular at this q (det J_L = {det:e}); chi is undefined")]
-    Singular { leg: crate::Leg, det: f64 },
+    Singular { leg: quadbal::Leg, det: f64 },
 }
 
 /// What `quadbal dynamics` prints.
@@ -76,7 +76,7 @@ pub fn report(
     set: ContactSet,
 ) -> Result<DynamicsReport, DynamicsCliError> {
     let det = dynamics.leg_jacobian_determinants(q);
-    if let Some((leg, det)) = singular_stance_leg(set, &det, crate::dynamics::SINGULAR_DET) {
+    if let Some((leg, det)) = singular_stance_leg(set, &det, quadbal::dynamics::SINGULAR_DET) {
         return Err(DynamicsCliError::Singular { leg, det });
     }
     let (mut m, mut h, mut g) = Default::default();
@@ -114,7 +114,10 @@ pub fn report(
 }
 
 pub fn run(args: &DynamicsArgs) -> Result<String, DynamicsCliError> {
-    let model = Model::from_file(&args.model)?;
+    let model = match &args.model {
+        Some(path) => Model::from_file(path)?,
+        None => quadbal::builtin::model(),
+    };
     let q = vector_q("q", &args.q)?;
     let v = vector_q("v", &args.v)?;
     let set: ContactSet = args.stance.parse()?;

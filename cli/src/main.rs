@@ -4,7 +4,15 @@ use std::io::Write;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
-use quadbal::cli;
+
+mod args;
+mod dynamics;
+mod plots;
+mod polar;
+mod rows;
+mod simulate;
+mod solve;
+mod sweep;
 
 #[derive(Debug, Parser)]
 #[command(
@@ -20,22 +28,22 @@ struct Cli {
 #[derive(Debug, Subcommand)]
 enum Command {
     /// Print M, h, G, foot positions, Jacobians, chi and chidot v at one state as JSON.
-    Dynamics(cli::dynamics::DynamicsArgs),
+    Dynamics(dynamics::DynamicsArgs),
     /// One control tick of the balance controller at a state, as JSON.
-    Solve(cli::solve::SolveArgs),
+    Solve(solve::SolveArgs),
     /// Run a scenario; write timeseries.csv, summary.json and the plots into --out.
-    Simulate(cli::simulate::SimulateArgs),
+    Simulate(simulate::SimulateArgs),
     /// Push-recovery capability map: the largest push recovered from, per direction.
-    Sweep(cli::sweep::SweepArgs),
+    Sweep(sweep::SweepArgs),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
-        Command::Dynamics(args) => cli::dynamics::run(args).map_err(|e| e.to_string()),
-        Command::Solve(args) => cli::solve::run(args).map_err(|e| e.to_string()),
-        Command::Simulate(args) => cli::simulate::run(args).map_err(|e| e.to_string()),
-        Command::Sweep(args) => cli::sweep::run(args),
+        Command::Dynamics(args) => dynamics::run(args).map_err(|e| e.to_string()),
+        Command::Solve(args) => solve::run(args).map_err(|e| e.to_string()),
+        Command::Simulate(args) => simulate::run(args).map_err(|e| e.to_string()),
+        Command::Sweep(args) => sweep::run(args),
     };
     match result {
         // A closed pipe (`quadbal ... | head`) is the reader's choice, not a crash.

@@ -5,8 +5,8 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
-use super::SweepPoint;
-use crate::report::plots::{render, PlotError};
+use crate::plots::{render, PlotError};
+use quadbal::sweep::SweepPoint;
 
 const COLORS: [RGBColor; 4] = [
     RGBColor(31, 119, 180),

@@ -3,9 +3,10 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use crate::report::write_atomic;
-use crate::scenario::ControllerKind;
-use crate::sweep::{progress_bar, sweep, to_csv, write_polar_plot, SweepConfig};
+use crate::polar::write_polar_plot;
+use quadbal::report::write_atomic;
+use quadbal::scenario::ControllerKind;
+use quadbal::sweep::{sweep, to_csv, SweepConfig};
 
 #[derive(Debug, clap::Args)]
 pub struct SweepArgs {
@@ -84,4 +85,21 @@ pub fn run(args: &SweepArgs) -> Result<String, String> {
         }
     }
     Ok(text)
+}
+
+/// A one-line progress bar on stderr.
+fn progress_bar(started: Instant) -> impl Fn(usize, usize) + Sync {
+    move |done, total| {
+        let width = 30;
+        let filled = done * width / total.max(1);
+        eprint!(
+            "\rsweep [{}{}] {done}/{total} points, {:.0} s",
+            "#".repeat(filled),
+            ".".repeat(width - filled),
+            started.elapsed().as_secs_f64()
+        );
+        if done == total {
+            eprintln!();
+        }
+    }
 }

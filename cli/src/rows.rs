@@ -1,10 +1,4 @@
-//! The `quadbal` command line: one module per subcommand.
-
-pub mod args;
-pub mod dynamics;
-pub mod simulate;
-pub mod solve;
-pub mod sweep;
+//! Matrices as JSON.
 
 /// Rows of a column-major matrix, for JSON output (matrices are printed as arrays of rows).
 pub fn rows<const R: usize, const C: usize>(m: &nalgebra::SMatrix<f64, R, C>) -> Vec<Vec<f64>> {

@@ -5,20 +5,20 @@ use std::path::PathBuf;
 
 use serde::Serialize;
 
-use super::args::{vector_q, ArgError};
-use crate::controller::{
+use crate::args::{vector_q, ArgError};
+use quadbal::controller::{
     BalanceController, Command, ControlError, PseudoInverseController, QpController, QpStatus,
     Reference, Settings, State,
 };
-use crate::dynamics::VectorQ;
-use crate::scenario::ControllerKind;
-use crate::{ContactSet, GeneratedDynamics, Model};
+use quadbal::dynamics::VectorQ;
+use quadbal::scenario::ControllerKind;
+use quadbal::{ContactSet, GeneratedDynamics, Model};
 
 #[derive(Debug, clap::Args)]
 pub struct SolveArgs {
-    /// Model file.
-    #[arg(long, default_value = "models/starleth.toml")]
-    pub model: PathBuf,
+    /// Model file (default: the built-in model, `models/starleth.toml` as compiled in).
+    #[arg(long)]
+    pub model: Option<PathBuf>,
     /// Configuration q (18 comma-separated numbers); default: the nominal stance.
     #[arg(long, allow_hyphen_values = true)]
     pub q: Option<String>,
@@ -42,13 +42,13 @@ pub struct SolveArgs {
 #[derive(Debug, thiserror::Error)]
 pub enum SolveCliError {
     #[error(transparent)]
-    Model(#[from] crate::ModelError),
+    Model(#[from] quadbal::ModelError),
     #[error(transparent)]
-    Mismatch(#[from] crate::ModelMismatch),
+    Mismatch(#[from] quadbal::ModelMismatch),
     #[error(transparent)]
     Arg(#[from] ArgError),
     #[error("--stance: {0}")]
-    Stance(#[from] crate::UnknownLeg),
+    Stance(#[from] quadbal::UnknownLeg),
     #[error(transparent)]
     Control(#[from] ControlError),
 }
@@ -96,7 +96,10 @@ fn report(name: &'static str, c: &Command) -> SolveReport {
 }
 
 pub fn run(args: &SolveArgs) -> Result<String, SolveCliError> {
-    let model = Model::from_file(&args.model)?;
+    let model = match &args.model {
+        Some(path) => Model::from_file(path)?,
+        None => quadbal::builtin::model(),
+    };
     let nominal = model.nominal_configuration();
     let parse = |flag, text: &Option<String>, default: VectorQ| match text {
         Some(t) => vector_q(flag, t),

@@ -141,7 +141,10 @@ fn simulate_writes_the_time_series_the_summary_and_the_plots() {
 #[test]
 fn standing_scenarios_have_no_swing_plots_and_a_scenario_file_path_works() {
     let dir = out_dir("standing");
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/standing-push.toml");
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../scenarios/standing-push.toml"
+    );
     let out = quadbal(&[
         "simulate",
         path,

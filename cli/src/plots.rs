@@ -22,11 +22,11 @@ use std::sync::Once;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 
-use super::record::{RunInfo, Sample};
-use crate::{ContactSet, Leg, N_LEGS};
+use quadbal::report::{RunInfo, Sample};
+use quadbal::{ContactSet, Leg, N_LEGS};
 
 /// The embedded font (DejaVu Sans; licence in `assets/fonts/LICENSE-DejaVu.txt`).
-pub const FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+pub const FONT: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
 const FAMILY: &str = "sans-serif";
 
 static REGISTER: Once = Once::new();

@@ -1,7 +1,7 @@
 //! Parsing of the numeric command-line arguments, with errors that say which flag and item.
 
-use crate::dynamics::VectorQ;
-use crate::NQ;
+use quadbal::dynamics::VectorQ;
+use quadbal::NQ;
 
 /// A command-line value that could not be used.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
