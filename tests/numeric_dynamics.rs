@@ -1,4 +1,4 @@
-//! The numeric reference dynamics (`quadbal::numeric`) against identities that any correct
+//! The numeric reference dynamics (`quadbal::dynamics::numeric`) against identities that any correct
 //! implementation satisfies and against independent direct computations, at seeded random
 //! states.
 
@@ -6,10 +6,10 @@ use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+use quadbal::dynamics::numeric::kinematics::link_poses;
+use quadbal::dynamics::numeric::tree::JointKind;
+use quadbal::dynamics::numeric::{NumericDynamics, SingularLeg};
 use quadbal::dynamics::{FootJacobians, FootPositions, FootVector, MatrixV, VectorQ};
-use quadbal::numeric::kinematics::link_poses;
-use quadbal::numeric::tree::JointKind;
-use quadbal::numeric::{NumericDynamics, SingularLeg};
 use quadbal::{ContactSet, Dynamics, Joint, Leg, Model, NV, N_BASE};
 
 const STATES: usize = 200;

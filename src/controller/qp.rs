@@ -24,7 +24,7 @@ use nalgebra::{SMatrix, SVector};
 use crate::controller::error::ControlError;
 use crate::controller::polygon::{cop_rows, MAX_EDGES};
 use crate::controller::settings::{FrictionModel, Settings};
-use crate::linalg::Cholesky;
+use crate::dynamics::linalg::Cholesky;
 use crate::{ContactSet, N_LEGS};
 
 /// QP variables besides the slacks: 3 per leg.

@@ -11,8 +11,8 @@
 // Index loops are the clearest way to write small dense factorizations.
 #![allow(clippy::needless_range_loop)]
 
+use crate::dynamics::linalg::Cholesky;
 use crate::dynamics::{FootJacobians, MatrixV, VectorQ};
-use crate::linalg::Cholesky;
 use crate::{Leg, JOINTS_PER_LEG, N_BASE, N_LEGS};
 
 const B: usize = N_BASE;

@@ -20,11 +20,11 @@ use nalgebra::{Matrix3, Vector3};
 
 use super::plant::{checked_substeps, FootReport, JointTorques, Plant, StepReport};
 use super::{Push, SimError};
+use crate::dynamics::linalg::Cholesky;
 use crate::dynamics::{
     chi_transpose_times, independent_velocity, mass_rows_times_chi, singular_stance_leg, AllTerms,
     Dynamics, FootJacobians, FootPositions, MatrixV, VectorQ, SINGULAR_DET,
 };
-use crate::linalg::Cholesky;
 use crate::{ContactSet, Leg, JOINTS_PER_LEG, NV, N_BASE, N_LEGS};
 
 /// The default substep of the rigid plant (s): one per tick of the 1 kHz controller.

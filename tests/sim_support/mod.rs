@@ -4,9 +4,9 @@
 
 use nalgebra::{SMatrix, Vector6};
 
+use quadbal::dynamics::numeric::kinematics::link_poses;
+use quadbal::dynamics::numeric::{NumericDynamics, Tree};
 use quadbal::dynamics::{FootJacobians, VectorQ};
-use quadbal::numeric::kinematics::link_poses;
-use quadbal::numeric::{NumericDynamics, Tree};
 use quadbal::sim::JointTorques;
 use quadbal::{Dynamics, GeneratedDynamics, Model, NV, N_BASE};
 

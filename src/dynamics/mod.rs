@@ -1,9 +1,13 @@
 //! The rigid-body terms the controller and the simulator consume, behind one trait with two
 //! implementations: the generated code ([`GeneratedDynamics`](crate::GeneratedDynamics)) and the
-//! hand-written numeric reference ([`NumericDynamics`](crate::numeric::NumericDynamics)).
+//! hand-written numeric reference ([`NumericDynamics`](crate::NumericDynamics)).
 //!
 //! Coordinates are those of SPEC section 2: q = [x, y, z, yaw, pitch, roll, q_LF, q_RF, q_LH,
 //! q_RH], v = dq/dt. Every Jacobian is in the world frame (rows: world-frame foot-tip velocity).
+
+pub mod generated;
+pub mod linalg;
+pub mod numeric;
 
 use nalgebra::{SMatrix, SVector};
 
