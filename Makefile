@@ -15,7 +15,7 @@ IR     := target/codegen/ir.json
 CHECK  := target/codegen-check
 PYPATH := PYTHONPATH=codegen/python
 
-.PHONY: venv codegen codegen-check test test-rust test-python lint bench bench-build clean-venv
+.PHONY: venv codegen codegen-check test test-rust test-dependant test-python lint bench bench-build clean-venv
 
 $(VENV)/.stamp: codegen/python/requirements.txt
 	$(PYTHON) -m venv $(VENV)
@@ -43,6 +43,12 @@ codegen-check: venv
 test-rust:
 	cargo test --workspace --release
 
+# A crate outside the workspace, depending on the library as a user's crate does: its ticks must
+# not allocate either (examples/dependant/tests/no_alloc.rs). Shares the build directory.
+test-dependant:
+	cargo test --release --manifest-path examples/dependant/Cargo.toml --target-dir target
+	cargo fmt --manifest-path examples/dependant/Cargo.toml -- --check
+
 test-python: venv
 	cargo build --release --quiet
 	$(PYPATH) $(PY) -m pytest codegen/python/tests -q
@@ -51,7 +57,7 @@ lint:
 	cargo fmt --all -- --check
 	cargo clippy --workspace --all-targets -- -D warnings
 
-test: codegen-check lint test-rust test-python
+test: codegen-check lint test-rust test-dependant test-python
 
 bench:
 	cargo bench -p quadbal --bench dynamics --bench controller --bench simulation

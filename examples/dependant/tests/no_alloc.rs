@@ -1,0 +1,91 @@
+//! A dependant's control tick does not allocate: the same check as the library's own
+//! `tests/controller_no_alloc.rs`, but from a crate outside the quadbal workspace, where a
+//! `[patch]` of the library's workspace would not apply. Ticks are counted separately where
+//! Clarabel solved (the case that allocated with stock Clarabel 0.11.1) and where the previous
+//! active set was reused.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
+use quadbal::controller::{BalanceController, QpController, QpStatus, Reference, Settings, State};
+use quadbal::{ContactSet, Dynamics, Leg, VectorQ};
+
+struct Counting;
+
+static ARMED: AtomicBool = AtomicBool::new(false);
+static COUNT: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        if ARMED.load(Ordering::Relaxed) {
+            COUNT.fetch_add(1, Ordering::Relaxed);
+        }
+        System.alloc(layout)
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        System.dealloc(ptr, layout)
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        if ARMED.load(Ordering::Relaxed) {
+            COUNT.fetch_add(1, Ordering::Relaxed);
+        }
+        System.realloc(ptr, layout, new_size)
+    }
+}
+
+#[global_allocator]
+static ALLOCATOR: Counting = Counting;
+
+/// Body velocities that make the QP's active set change from tick to tick (so Clarabel runs),
+/// over four and three feet.
+#[test]
+fn control_ticks_do_not_allocate_in_a_dependant() {
+    let dynamics = quadbal::builtin::dynamics();
+    let model = dynamics.model().clone();
+    let q0 = model.nominal_configuration();
+    let reference = Reference::at_rest(q0);
+    let mut controller = QpController::new(dynamics, Settings::for_model(&model)).unwrap();
+    let sets = [ContactSet::ALL, ContactSet::ALL.without(Leg::LF)];
+    let states: Vec<State> = (0..200)
+        .map(|k| {
+            let a = k as f64 * 0.7;
+            let mut v = VectorQ::zeros();
+            v[0] = 0.8 * a.cos();
+            v[1] = 0.8 * a.sin();
+            v[5] = 0.5 * (1.3 * a).sin();
+            State { q: q0, v }
+        })
+        .collect();
+    for &set in &sets {
+        controller.step(&states[0], &reference, set).unwrap();
+    }
+    let (mut solved, mut reused, mut allocations_solved, mut allocations_reused) = (0, 0, 0, 0);
+    for state in &states {
+        for &set in &sets {
+            COUNT.store(0, Ordering::Relaxed);
+            ARMED.store(true, Ordering::Relaxed);
+            let command = controller.step(state, &reference, set);
+            ARMED.store(false, Ordering::Relaxed);
+            let n = COUNT.load(Ordering::Relaxed);
+            let command = command.unwrap();
+            assert!(command.tau.iter().all(|t| t.is_finite()));
+            if command.warm_started || command.status == QpStatus::Unconstrained {
+                reused += 1;
+                allocations_reused += n;
+            } else {
+                solved += 1;
+                allocations_solved += n;
+            }
+        }
+    }
+    eprintln!(
+        "{solved} ticks solved by Clarabel ({allocations_solved} allocations), \
+         {reused} on the previous active set ({allocations_reused} allocations)"
+    );
+    assert!(
+        solved >= 50,
+        "only {solved} ticks reached Clarabel: the test would prove nothing"
+    );
+    assert_eq!(allocations_solved, 0, "Clarabel ticks allocated");
+    assert_eq!(allocations_reused, 0, "warm-started ticks allocated");
+}
