@@ -41,6 +41,17 @@ fn the_shipped_model_loads() {
     assert_eq!(m.name, "starleth");
     assert!((m.total_mass() - 50.0).abs() < 1e-12);
     assert_eq!(m.source.sha256.len(), 64);
+    assert_eq!(m.nominal.kfe_sign, -1.0);
+}
+
+#[test]
+fn sha256_is_of_the_file_bytes() {
+    use sha2::{Digest, Sha256};
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/starleth.toml");
+    let m = Model::from_file(path).unwrap();
+    let bytes = std::fs::read(path).unwrap();
+    assert_eq!(m.source.sha256, format!("{:x}", Sha256::digest(bytes)));
+    assert_eq!(m.source.path, std::path::Path::new(path));
 }
 
 #[test]
@@ -49,6 +60,15 @@ fn missing_field() {
         &edit("[legs.RF.thigh]", "mass = 2.0\n", ""),
         "legs.RF.thigh",
         "missing field `mass`",
+    );
+}
+
+#[test]
+fn missing_top_level_field() {
+    expect(
+        &GOOD.replace("gravity = 9.81", ""),
+        "",
+        "missing field `gravity`",
     );
 }
 
@@ -62,11 +82,29 @@ fn unknown_field() {
 }
 
 #[test]
+fn unknown_table() {
+    expect(
+        &GOOD.replace("[contact]", "[contacts]"),
+        "contacts",
+        "unknown field `contacts`",
+    );
+}
+
+#[test]
 fn wrong_type() {
     expect(
         &edit("[contact]", "0.25", "\"low\""),
         "contact.friction_coefficient",
-        "",
+        "expected f64",
+    );
+}
+
+#[test]
+fn boolean_is_not_a_number() {
+    expect(
+        &edit("[legs.LF]", "[1.0, 0.0, 0.0]", "[true, 0.0, 0.0]"),
+        "legs.LF.axes[0][0]",
+        "boolean",
     );
 }
 
@@ -79,7 +117,7 @@ fn wrong_vector_length() {
             "foot = [0.0, -0.22]",
         ),
         "legs.LH.foot",
-        "",
+        "invalid length 2",
     );
 }
 
@@ -98,6 +136,24 @@ fn not_a_number() {
         &edit("[body]", "mass = 40.0", "mass = nan"),
         "body.mass",
         "not a finite number",
+    );
+}
+
+#[test]
+fn non_positive_gravity() {
+    expect(
+        &GOOD.replace("gravity = 9.81", "gravity = 0.0"),
+        "gravity",
+        "must be positive",
+    );
+}
+
+#[test]
+fn kfe_sign() {
+    expect(
+        &GOOD.replace("kfe_sign = -1", "kfe_sign = 0.5"),
+        "nominal.kfe_sign",
+        "must be 1 or -1",
     );
 }
 
@@ -161,6 +217,12 @@ fn a_fifth_leg() {
 }
 
 #[test]
+fn leg_names_are_checked_before_leg_contents() {
+    let text = edit("[legs.LF.thigh]", "mass = 2.0", "mass = -2.0").replace("[legs.RH", "[legs.XX");
+    expect(&text, "legs.XX", "unknown leg");
+}
+
+#[test]
 fn axis_not_unit() {
     let text = edit(
         "[legs.RF]",
@@ -177,6 +239,16 @@ fn limits_reversed() {
 }
 
 #[test]
+fn torque_limit_not_positive() {
+    let text = edit(
+        "[legs.LH]",
+        "torque_limits = [60.0, 60.0, 60.0]",
+        "torque_limits = [60.0, 0.0, 60.0]",
+    );
+    expect(&text, "legs.LH.torque_limits", "must be positive");
+}
+
+#[test]
 fn unsupported_format_version() {
     expect(
         &GOOD.replace("format_version = 1", "format_version = 7"),
@@ -186,9 +258,24 @@ fn unsupported_format_version() {
 }
 
 #[test]
+fn format_version_must_be_an_integer() {
+    expect(
+        &GOOD.replace("format_version = 1", "format_version = 1.0"),
+        "format_version",
+        "expected u32",
+    );
+}
+
+#[test]
 fn not_toml() {
     let err = load("this is [ not toml").unwrap_err();
     assert!(matches!(err, ModelError::Syntax { .. }), "{err}");
+    assert_eq!(err.field(), "");
+    assert!(
+        err.to_string()
+            .starts_with("models/broken.toml: field ``: "),
+        "{err}"
+    );
 }
 
 #[test]
