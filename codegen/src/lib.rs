@@ -3,6 +3,10 @@
 //!
 //! The pipeline is `Ir::parse` (check everything) -> `lower` (SSA statements per function) ->
 //! `render` (view-models into askama templates, which hold no logic) -> `write_atomically`.
+//!
+//! The binary also runs the step before the derivation: `quadbal-codegen model-json` validates
+//! the model file with `quadbal-model` (the one validator) and writes it as the JSON the
+//! derivation reads (`quadbal_model::json`).
 
 mod error;
 pub mod ir;
@@ -11,4 +15,4 @@ pub mod render;
 
 pub use error::EmitError;
 pub use ir::Ir;
-pub use render::{render, write_atomically, RenderedFile};
+pub use render::{render, write_atomically, write_file_atomically, RenderedFile};

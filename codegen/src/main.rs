@@ -1,20 +1,46 @@
-//! `quadbal-codegen --ir target/codegen/ir.json --out generated/src`
+//! The Rust ends of `make codegen`:
 //!
-//! Renders the IR into the generated crate. Exit code 1 and nothing written on any error.
+//! * `quadbal-codegen model-json --model models/starleth.toml --out target/codegen/model.json`
+//!   reads and validates the model file with `quadbal-model` (the one validator) and writes the
+//!   validated model as the JSON the derivation reads (`quadbal_model::json`);
+//! * `quadbal-codegen render --ir target/codegen/ir.json --out generated/src` renders the
+//!   derivation's IR into the generated crate (`--ir .. --out ..` without the subcommand is
+//!   the same).
+//!
+//! On any error: the message on stderr (for a model, naming the file and the field), exit code
+//! 1, and nothing written. Exit code 2 for a malformed command line.
 
-use std::path::PathBuf;
+use std::error::Error;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use quadbal_codegen::{render, write_atomically, EmitError, Ir};
+use quadbal_codegen::{render, write_atomically, write_file_atomically, EmitError, Ir};
+use quadbal_model::Model;
 
-fn run(ir_path: PathBuf, out: PathBuf) -> Result<(), EmitError> {
-    let text = std::fs::read_to_string(&ir_path).map_err(|source| EmitError::Read {
-        path: ir_path.clone(),
+const USAGE: &str = "usage: quadbal-codegen model-json --model MODEL.toml --out MODEL.json
+       quadbal-codegen render --ir IR.json --out DIR";
+
+fn model_json(model_path: &Path, out: &Path) -> Result<(), Box<dyn Error>> {
+    // The path is recorded as given: the generated code's banner shows it.
+    let model = Model::from_file(model_path)?;
+    write_file_atomically(out, &quadbal_model::json::to_json(&model))?;
+    eprintln!(
+        "validated {} (sha256 {}...), wrote {}",
+        model_path.display(),
+        &model.source.sha256[..12],
+        out.display()
+    );
+    Ok(())
+}
+
+fn render_ir(ir_path: &Path, out: &Path) -> Result<(), Box<dyn Error>> {
+    let text = std::fs::read_to_string(ir_path).map_err(|source| EmitError::Read {
+        path: ir_path.to_owned(),
         source,
     })?;
     let ir = Ir::parse(&text)?;
     let (files, report) = render(&ir)?;
-    write_atomically(&out, &files)?;
+    write_atomically(out, &files)?;
     let (mut instr, mut ops, mut lines) = (0, 0, 0);
     eprintln!(
         "{:<44} {:>12} {:>8} {:>8}",
@@ -34,28 +60,52 @@ fn run(ir_path: PathBuf, out: PathBuf) -> Result<(), EmitError> {
     Ok(())
 }
 
-fn main() -> ExitCode {
-    let mut args = std::env::args().skip(1);
-    let (mut ir, mut out) = (None, None);
-    while let Some(a) = args.next() {
-        match a.as_str() {
-            "--ir" => ir = args.next().map(PathBuf::from),
-            "--out" => out = args.next().map(PathBuf::from),
-            _ => {
-                eprintln!("unknown argument `{a}`\nusage: quadbal-codegen --ir IR.json --out DIR");
-                return ExitCode::from(2);
-            }
+/// The values of exactly the flags `names`, each given once, in the order of `names`.
+fn flags<const N: usize>(args: &[String], names: [&str; N]) -> Result<[PathBuf; N], String> {
+    let mut values: [Option<PathBuf>; N] = std::array::from_fn(|_| None);
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        let i = names
+            .iter()
+            .position(|n| a == n)
+            .ok_or_else(|| format!("unknown argument `{a}`"))?;
+        let v = it.next().ok_or_else(|| format!("`{a}` needs a value"))?;
+        if values[i].replace(PathBuf::from(v)).is_some() {
+            return Err(format!("`{a}` given twice"));
         }
     }
-    let (Some(ir), Some(out)) = (ir, out) else {
-        eprintln!("usage: quadbal-codegen --ir IR.json --out DIR");
-        return ExitCode::from(2);
+    let mut missing = names.iter().zip(&values).filter(|(_, v)| v.is_none());
+    if let Some((name, _)) = missing.next() {
+        return Err(format!("missing `{name}`"));
+    }
+    Ok(values.map(|v| v.unwrap_or_default()))
+}
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let run = match args.first().map(String::as_str) {
+        Some("model-json") => {
+            flags(&args[1..], ["--model", "--out"]).map(|[model, out]| model_json(&model, &out))
+        }
+        Some("render") => {
+            flags(&args[1..], ["--ir", "--out"]).map(|[ir, out]| render_ir(&ir, &out))
+        }
+        // The form from before the subcommands.
+        Some(a) if a.starts_with("--") => {
+            flags(&args, ["--ir", "--out"]).map(|[ir, out]| render_ir(&ir, &out))
+        }
+        Some(a) => Err(format!("unknown command `{a}`")),
+        None => Err("no command".to_owned()),
     };
-    match run(ir, out) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
+    match run {
+        Err(usage) => {
+            eprintln!("{usage}\n{USAGE}");
+            ExitCode::from(2)
+        }
+        Ok(Err(e)) => {
             eprintln!("error: {e}");
             ExitCode::FAILURE
         }
+        Ok(Ok(())) => ExitCode::SUCCESS,
     }
 }

@@ -635,12 +635,76 @@ pub fn write_atomically(out: &Path, files: &[RenderedFile]) -> Result<(), EmitEr
     Ok(())
 }
 
+/// Writes `text` to the file `path` through a temporary file beside it that is then renamed
+/// over `path`: a reader finds the previous file or the complete new one, never a half-written
+/// one, and a failure leaves the previous file as it was. Creates the parent directory.
+pub fn write_file_atomically(path: &Path, text: &str) -> Result<(), EmitError> {
+    use std::io::Write;
+    let werr = |source| EmitError::Write {
+        path: path.to_owned(),
+        source,
+    };
+    let name = path.file_name().ok_or_else(|| {
+        werr(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            "not a file name",
+        ))
+    })?;
+    let parent = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    std::fs::create_dir_all(parent).map_err(werr)?;
+    let tmp = parent.join(format!(
+        ".{}.{}.tmp",
+        name.to_string_lossy(),
+        std::process::id()
+    ));
+    let written = std::fs::File::create(&tmp).and_then(|mut f| {
+        f.write_all(text.as_bytes())?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, path)
+    });
+    written.map_err(|source| {
+        // Best effort: the temporary file is ours and must not stay behind.
+        let _ = std::fs::remove_file(&tmp);
+        werr(source)
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     fn items(v: &[&str]) -> Vec<String> {
         v.iter().map(|s| (*s).to_owned()).collect()
+    }
+
+    #[test]
+    fn a_file_is_replaced_whole_and_a_failed_write_leaves_nothing_behind() {
+        let dir =
+            std::env::temp_dir().join(format!("quadbal-codegen-atomic-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let path = dir.join("a/model.json");
+        write_file_atomically(&path, "one\n").unwrap();
+        write_file_atomically(&path, "two\n").unwrap();
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), "two\n");
+        let names = |d: &Path| {
+            let mut v: Vec<_> = std::fs::read_dir(d)
+                .unwrap()
+                .map(|e| e.unwrap().file_name())
+                .collect();
+            v.sort();
+            v
+        };
+        assert_eq!(names(&dir.join("a")), ["model.json"]);
+        // A directory in the way: the rename fails, the temporary file is removed.
+        let blocked = dir.join("a/blocked");
+        std::fs::create_dir_all(blocked.join("inside")).unwrap();
+        let err = write_file_atomically(&blocked, "x").unwrap_err();
+        assert!(matches!(err, EmitError::Write { .. }), "{err}");
+        assert_eq!(names(&dir.join("a")), ["blocked", "model.json"]);
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]
