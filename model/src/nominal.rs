@@ -73,8 +73,8 @@ const MAX_ITERATIONS: usize = 100;
 /// Levenberg-Marquardt damping (m^2): keeps steps bounded near a singular leg; negligible at a
 /// regular solution (convergence stays practically quadratic).
 const DAMPING: f64 = 1e-12;
-/// The initial knee bend (rad), with the model's sign; the hip flexes by minus half of it so the
-/// first guess has the foot roughly below the hip.
+/// The initial knee bend (rad), with the model's sign; the hip flexes by minus half of it (about
+/// the knee's axis) so the first guess has the foot roughly below the hip.
 const INITIAL_KNEE: f64 = 1.0;
 
 /// Foot position in the body frame and the 3x3 leg Jacobian (body frame) at joint angles `q`.
@@ -105,7 +105,20 @@ pub(crate) fn solve(
         let hip = leg.origins[0];
         // The ground, z = 0 in the world, is z = -base_height in the (level) body frame.
         let target = Vector3::new(hip.x, hip.y, -base_height);
-        let mut q = [0.0, -0.5 * kfe_sign * INITIAL_KNEE, kfe_sign * INITIAL_KNEE];
+        // The first guess flexes the hip back by half the knee bend, measured about the knee's
+        // axis: for an HFE axis opposite to the KFE axis (compared at zero angles, where the
+        // joint frames are only translated) that is the opposite HFE angle. Otherwise Newton
+        // starts on, and ends in, the knee's other branch.
+        let hip_sense = if leg.axes[1].dot(&leg.axes[2]) < 0.0 {
+            -1.0
+        } else {
+            1.0
+        };
+        let mut q = [
+            0.0,
+            -0.5 * hip_sense * kfe_sign * INITIAL_KNEE,
+            kfe_sign * INITIAL_KNEE,
+        ];
         solve_leg(leg, name, &target, &mut q)?;
         let kfe = q[2];
         if kfe.is_nan() || kfe * kfe_sign <= 0.0 {

@@ -325,6 +325,34 @@ fn a_nominal_stance_outside_the_joint_limits_names_the_leg_and_field() {
 }
 
 #[test]
+fn a_reversed_hip_axis_still_finds_the_stance_with_the_knee_sign() {
+    // RF's HAA and HFE turn about -x and -y, its joints and foot are offset a little (the
+    // general model of codegen/python/tests/conftest.py): the same stance as LF's, up to the
+    // offsets, with the opposite HFE angle. A first guess that ignores the reversed axis ends
+    // on the knee's other branch.
+    let mut text = GOOD.to_owned();
+    for (from, to) in [
+        (
+            "origins = [[0.25, -0.185, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, -0.2]]",
+            "origins = [[0.25, -0.185, 0.01], [0.02, -0.01, 0.0], [0.01, 0.0, -0.2]]",
+        ),
+        (
+            "axes = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 1.0, 0.0]]",
+            "axes = [[-1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 1.0, 0.0]]",
+        ),
+        ("foot = [0.0, 0.0, -0.22]", "foot = [0.01, 0.02, -0.22]"),
+    ] {
+        let at = text.find("[legs.RF]").unwrap();
+        let at = at + text[at..].find(from).unwrap();
+        text.replace_range(at..at + from.len(), to);
+    }
+    let m = load(&text).unwrap();
+    let [lf, rf, ..] = m.nominal.joint_angles;
+    assert!(rf[2] < 0.0 && (rf[2] - lf[2]).abs() < 0.1, "{lf:?} {rf:?}");
+    assert!(lf[1] > 0.0 && (rf[1] + lf[1]).abs() < 0.1, "{lf:?} {rf:?}");
+}
+
+#[test]
 fn the_nominal_stance_is_solved_at_validation() {
     let m = load(GOOD).unwrap();
     let q = m.nominal_configuration();
