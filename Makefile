@@ -1,6 +1,7 @@
 # quadbal: build-time code generation, tests and benchmarks.
 #
-#   make codegen        model file -> CasADi (Python) -> IR JSON -> Rust emitter -> generated/src
+#   make codegen        model file -> Rust validator -> model JSON -> CasADi (Python) -> IR JSON
+#                       -> Rust emitter -> generated/src (stops, writing nothing, on a bad model)
 #   make codegen-check  regenerate into target/ and fail if generated/src differs (CI)
 #   make test           everything CI checks: freshness, Rust tests, Python tests vs Pinocchio
 #   make bench          criterion benchmarks
@@ -11,9 +12,12 @@ PYTHON ?= python3
 VENV   := .venv
 PY     := $(VENV)/bin/python
 MODEL  ?= models/starleth.toml
+MODEL_JSON := target/codegen/model.json
 IR     := target/codegen/ir.json
 CHECK  := target/codegen-check
 PYPATH := PYTHONPATH=codegen/python
+# model-json: the model file's one validator (quadbal-model); render: the IR into Rust.
+CODEGEN := cargo run --quiet --release -p quadbal-codegen --
 
 .PHONY: venv codegen codegen-check test test-rust test-python lint bench bench-build clean-venv
 
@@ -27,13 +31,15 @@ venv: $(VENV)/.stamp
 
 codegen: venv
 	@mkdir -p $(dir $(IR))
-	$(PYPATH) $(PY) -m quadbal_codegen derive --model $(MODEL) --out $(IR)
-	cargo run --quiet -p quadbal-codegen -- --ir $(IR) --out generated/src
+	$(CODEGEN) model-json --model $(MODEL) --out $(MODEL_JSON)
+	$(PYPATH) $(PY) -m quadbal_codegen derive --model-json $(MODEL_JSON) --out $(IR)
+	$(CODEGEN) render --ir $(IR) --out generated/src
 
 codegen-check: venv
 	@mkdir -p $(CHECK)
-	$(PYPATH) $(PY) -m quadbal_codegen derive --model $(MODEL) --out $(CHECK)/ir.json
-	cargo run --quiet -p quadbal-codegen -- --ir $(CHECK)/ir.json --out $(CHECK)/src
+	$(CODEGEN) model-json --model $(MODEL) --out $(CHECK)/model.json
+	$(PYPATH) $(PY) -m quadbal_codegen derive --model-json $(CHECK)/model.json --out $(CHECK)/ir.json
+	$(CODEGEN) render --ir $(CHECK)/ir.json --out $(CHECK)/src
 	@diff -r -q generated/src $(CHECK)/src >/dev/null || { \
 	  diff -r generated/src $(CHECK)/src | head -40; \
 	  echo "generated/ is stale: run 'make codegen' and commit the result"; exit 1; }
@@ -45,6 +51,7 @@ test-rust:
 
 test-python: venv
 	cargo build --release --quiet
+	cargo build --release --quiet -p quadbal-codegen
 	$(PYPATH) $(PY) -m pytest codegen/python/tests -q
 
 lint:

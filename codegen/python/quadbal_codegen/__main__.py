@@ -1,4 +1,8 @@
-"""Command line: ``python -m quadbal_codegen derive --model MODEL --out IR_JSON``."""
+"""Command line: ``python -m quadbal_codegen derive --model-json MODEL_JSON --out IR_JSON``.
+
+``MODEL_JSON`` is the validated model that ``quadbal-codegen model-json`` (Rust) wrote from the
+model file; the model file itself is never read here.
+"""
 
 from __future__ import annotations
 
@@ -6,7 +10,7 @@ import argparse
 import sys
 import time
 
-from .model import ModelError, load_model
+from .model import ModelJsonError, load_model_json
 
 
 def format_table(derivation) -> str:
@@ -34,8 +38,8 @@ def format_table(derivation) -> str:
 def derive_command(args) -> int:
     t0 = time.perf_counter()
     try:
-        model = load_model(args.model)
-    except ModelError as e:
+        model = load_model_json(args.model_json)
+    except ModelJsonError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
     from .derive import derive
@@ -43,12 +47,13 @@ def derive_command(args) -> int:
 
     derivation = derive(model, use_cse=not args.no_cse, with_chidot=not args.no_chidot)
     t1 = time.perf_counter()
-    ir = build_ir(model, args.model, derivation.specs)
+    # The model file's path as the Rust validator was given it, e.g. models/starleth.toml.
+    ir = build_ir(model, model.path, derivation.specs)
     write_ir(args.out, ir)
     t2 = time.perf_counter()
     print(format_table(derivation))
     print(
-        f"derived {len(derivation.specs)} functions from {args.model} "
+        f"derived {len(derivation.specs)} functions from {model.path} "
         f"(sha256 {model.sha256[:12]}...) in {t1 - t0:.2f} s, wrote {args.out} in {t2 - t1:.2f} s"
     )
     return 0
@@ -58,7 +63,12 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m quadbal_codegen", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
     d = sub.add_parser("derive", help="derive the symbolic functions and write the IR")
-    d.add_argument("--model", required=True, help="model file (TOML), e.g. models/starleth.toml")
+    d.add_argument(
+        "--model-json",
+        required=True,
+        help="the validated model, written by `quadbal-codegen model-json`, "
+        "e.g. target/codegen/model.json",
+    )
     d.add_argument("--out", required=True, help="IR file to write, e.g. target/codegen/ir.json")
     d.add_argument("--no-cse", action="store_true", help="skip CasADi's common subexpression elimination")
     d.add_argument("--no-chidot", action="store_true", help="leave out the chidot_<set> matrices")

@@ -1,5 +1,10 @@
-"""Shared fixtures: the model and one derivation per test session."""
+"""Shared fixtures: the model and one derivation per test session.
 
+The models come as the derivation gets them in ``make codegen``: validated by the Rust
+``quadbal-codegen model-json`` (the one validator), read back from its JSON.
+"""
+
+import subprocess
 import sys
 from pathlib import Path
 
@@ -9,14 +14,33 @@ ROOT = Path(__file__).resolve().parents[3]
 sys.path.insert(0, str(ROOT / "codegen" / "python"))
 
 from quadbal_codegen.derive import derive  # noqa: E402
-from quadbal_codegen.model import load_model, parse_model  # noqa: E402
+from quadbal_codegen.model import load_model_json  # noqa: E402
 
 MODEL_PATH = ROOT / "models" / "starleth.toml"
 
 
+def rust_model_json(model_path, out_dir: Path) -> Path:
+    """Validates ``model_path`` with ``quadbal-codegen model-json`` (run from the repository root,
+    so a relative path is recorded as given); the path of the JSON it wrote."""
+    out = Path(out_dir) / "model.json"
+    r = subprocess.run(
+        ["cargo", "run", "--release", "--quiet", "-p", "quadbal-codegen", "--",
+         "model-json", "--model", str(model_path), "--out", str(out)],
+        cwd=ROOT, capture_output=True, text=True,
+    )
+    assert r.returncode == 0, f"quadbal-codegen model-json {model_path} failed:\n{r.stderr}"
+    return out
+
+
 @pytest.fixture(scope="session")
-def model():
-    return load_model(MODEL_PATH)
+def model_json(tmp_path_factory):
+    """The model JSON of the shipped model, as ``make codegen`` writes it."""
+    return rust_model_json(MODEL_PATH.relative_to(ROOT), tmp_path_factory.mktemp("model"))
+
+
+@pytest.fixture(scope="session")
+def model(model_json):
+    return load_model_json(model_json)
 
 
 @pytest.fixture(scope="session")
@@ -75,9 +99,11 @@ def perturbed_model_text():
     return text
 
 
-
 @pytest.fixture(scope="session")
-def perturbed():
+def perturbed(tmp_path_factory):
     """(model, name -> Function) for the perturbed model."""
-    model = parse_model(perturbed_model_text().encode(), "perturbed.toml")
+    tmp = tmp_path_factory.mktemp("perturbed")
+    toml = tmp / "perturbed.toml"
+    toml.write_text(perturbed_model_text())
+    model = load_model_json(rust_model_json(toml, tmp))
     return model, {s.name: s.function for s in derive(model).specs}
