@@ -41,6 +41,17 @@ fn the_shipped_model_loads() {
     assert_eq!(m.name, "starleth");
     assert!((m.total_mass() - 50.0).abs() < 1e-12);
     assert_eq!(m.source.sha256.len(), 64);
+    assert_eq!(m.nominal.kfe_sign, -1.0);
+}
+
+#[test]
+fn sha256_is_of_the_file_bytes() {
+    use sha2::{Digest, Sha256};
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/starleth.toml");
+    let m = Model::from_file(path).unwrap();
+    let bytes = std::fs::read(path).unwrap();
+    assert_eq!(m.source.sha256, format!("{:x}", Sha256::digest(bytes)));
+    assert_eq!(m.source.path, std::path::Path::new(path));
 }
 
 #[test]
@@ -49,6 +60,15 @@ fn missing_field() {
         &edit("[legs.RF.thigh]", "mass = 2.0\n", ""),
         "legs.RF.thigh",
         "missing field `mass`",
+    );
+}
+
+#[test]
+fn missing_top_level_field() {
+    expect(
+        &GOOD.replace("gravity = 9.81", ""),
+        "",
+        "missing field `gravity`",
     );
 }
 
@@ -62,11 +82,29 @@ fn unknown_field() {
 }
 
 #[test]
+fn unknown_table() {
+    expect(
+        &GOOD.replace("[contact]", "[contacts]"),
+        "contacts",
+        "unknown field `contacts`",
+    );
+}
+
+#[test]
 fn wrong_type() {
     expect(
         &edit("[contact]", "0.25", "\"low\""),
         "contact.friction_coefficient",
-        "",
+        "expected f64",
+    );
+}
+
+#[test]
+fn boolean_is_not_a_number() {
+    expect(
+        &edit("[legs.LF]", "[1.0, 0.0, 0.0]", "[true, 0.0, 0.0]"),
+        "legs.LF.axes[0][0]",
+        "boolean",
     );
 }
 
@@ -79,7 +117,7 @@ fn wrong_vector_length() {
             "foot = [0.0, -0.22]",
         ),
         "legs.LH.foot",
-        "",
+        "invalid length 2",
     );
 }
 
@@ -98,6 +136,24 @@ fn not_a_number() {
         &edit("[body]", "mass = 40.0", "mass = nan"),
         "body.mass",
         "not a finite number",
+    );
+}
+
+#[test]
+fn non_positive_gravity() {
+    expect(
+        &GOOD.replace("gravity = 9.81", "gravity = 0.0"),
+        "gravity",
+        "must be positive",
+    );
+}
+
+#[test]
+fn kfe_sign() {
+    expect(
+        &GOOD.replace("kfe_sign = -1", "kfe_sign = 0.5"),
+        "nominal.kfe_sign",
+        "must be 1 or -1",
     );
 }
 
@@ -161,6 +217,12 @@ fn a_fifth_leg() {
 }
 
 #[test]
+fn leg_names_are_checked_before_leg_contents() {
+    let text = edit("[legs.LF.thigh]", "mass = 2.0", "mass = -2.0").replace("[legs.RH", "[legs.XX");
+    expect(&text, "legs.XX", "unknown leg");
+}
+
+#[test]
 fn axis_not_unit() {
     let text = edit(
         "[legs.RF]",
@@ -177,6 +239,16 @@ fn limits_reversed() {
 }
 
 #[test]
+fn torque_limit_not_positive() {
+    let text = edit(
+        "[legs.LH]",
+        "torque_limits = [60.0, 60.0, 60.0]",
+        "torque_limits = [60.0, 0.0, 60.0]",
+    );
+    expect(&text, "legs.LH.torque_limits", "must be positive");
+}
+
+#[test]
 fn unsupported_format_version() {
     expect(
         &GOOD.replace("format_version = 1", "format_version = 7"),
@@ -186,9 +258,24 @@ fn unsupported_format_version() {
 }
 
 #[test]
+fn format_version_must_be_an_integer() {
+    expect(
+        &GOOD.replace("format_version = 1", "format_version = 1.0"),
+        "format_version",
+        "expected u32",
+    );
+}
+
+#[test]
 fn not_toml() {
     let err = load("this is [ not toml").unwrap_err();
     assert!(matches!(err, ModelError::Syntax { .. }), "{err}");
+    assert_eq!(err.field(), "");
+    assert!(
+        err.to_string()
+            .starts_with("models/broken.toml: field ``: "),
+        "{err}"
+    );
 }
 
 #[test]
@@ -235,6 +322,34 @@ fn a_nominal_stance_outside_the_joint_limits_names_the_leg_and_field() {
         "legs.LH.position_limits",
         "nominal KFE angle",
     );
+}
+
+#[test]
+fn a_reversed_hip_axis_still_finds_the_stance_with_the_knee_sign() {
+    // RF's HAA and HFE turn about -x and -y, its joints and foot are offset a little (the
+    // general model of codegen/python/tests/conftest.py): the same stance as LF's, up to the
+    // offsets, with the opposite HFE angle. A first guess that ignores the reversed axis ends
+    // on the knee's other branch.
+    let mut text = GOOD.to_owned();
+    for (from, to) in [
+        (
+            "origins = [[0.25, -0.185, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, -0.2]]",
+            "origins = [[0.25, -0.185, 0.01], [0.02, -0.01, 0.0], [0.01, 0.0, -0.2]]",
+        ),
+        (
+            "axes = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 1.0, 0.0]]",
+            "axes = [[-1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 1.0, 0.0]]",
+        ),
+        ("foot = [0.0, 0.0, -0.22]", "foot = [0.01, 0.02, -0.22]"),
+    ] {
+        let at = text.find("[legs.RF]").unwrap();
+        let at = at + text[at..].find(from).unwrap();
+        text.replace_range(at..at + from.len(), to);
+    }
+    let m = load(&text).unwrap();
+    let [lf, rf, ..] = m.nominal.joint_angles;
+    assert!(rf[2] < 0.0 && (rf[2] - lf[2]).abs() < 0.1, "{lf:?} {rf:?}");
+    assert!(lf[1] > 0.0 && (rf[1] + lf[1]).abs() < 0.1, "{lf:?} {rf:?}");
 }
 
 #[test]
