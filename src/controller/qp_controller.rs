@@ -20,22 +20,13 @@ use crate::controller::baseline::min_norm_forces;
 use crate::controller::error::ControlError;
 use crate::controller::pd::desired_accelerations;
 use crate::controller::polygon::{centre_of_pressure, cop_coefficient, SupportPolygon};
-use crate::controller::qp::{DenseProblem, QpData, QpInstance, NX};
+use crate::controller::qp::{DenseProblem, QpData, QpInstance, Scaling, NX};
 use crate::controller::reference::{Command, QpStatus, Reference, Relaxation, State, N_JOINTS};
 use crate::controller::settings::{FrictionModel, Settings};
 use crate::controller::terms::{check_inputs, clear_swing_forces, Terms};
 use crate::controller::BalanceController;
 use crate::dynamics::{Dynamics, FootPositions, VectorQ};
 use crate::{ContactSet, Leg, JOINTS_PER_LEG, N_BASE, N_LEGS};
-
-/// The QP's variable scaling, for one contact set: x = D z.
-#[derive(Debug, Clone, Copy)]
-struct Scaling {
-    /// Swing accelerations in units of g.
-    accel: f64,
-    /// Forces in units of the nominal load per foot, m g / p.
-    force: f64,
-}
 
 /// The per-tick workspace (preallocated; `step` only overwrites it).
 #[derive(Debug, Clone)]
@@ -182,14 +173,6 @@ impl<D: Dynamics> QpController<D> {
             .map(|qp| qp.solve(data).1)
     }
 
-    fn scaling(&self, contacts: ContactSet) -> Scaling {
-        let p = contacts.n_stance().max(1) as f64;
-        Scaling {
-            accel: self.gravity,
-            force: self.total_mass * self.gravity / p,
-        }
-    }
-
     /// Everything up to the QP data: checks, dynamics terms, PD law, elimination, scaling.
     fn prepare(
         &mut self,
@@ -198,7 +181,7 @@ impl<D: Dynamics> QpController<D> {
         contacts: ContactSet,
     ) -> Result<SupportPolygon, ControlError> {
         check_inputs(state, reference)?;
-        let sc = self.scaling(contacts);
+        let sc = Scaling::new(contacts, self.total_mass, self.gravity);
         let ws = &mut self.ws;
         ws.terms.evaluate(
             &self.dynamics,
@@ -456,7 +439,7 @@ impl<D: Dynamics> BalanceController for QpController<D> {
         let start = Instant::now();
         let support = self.prepare(state, reference, contacts)?;
         let s = contacts.n_swing();
-        let sc = self.scaling(contacts);
+        let sc = Scaling::new(contacts, self.total_mass, self.gravity);
         let idx = contacts.bits() as usize;
 
         let solve_start = Instant::now();

@@ -1,5 +1,6 @@
-//! Which variables and constraint rows the QP of a contact set has, and in which order: the
-//! [`Layout`], fixed at construction by the contact set and the settings.
+//! Which variables and constraint rows the QP of a contact set has, and in which order (the
+//! [`Layout`], fixed at construction by the contact set and the settings), and the units of the
+//! variables (the [`Scaling`]).
 
 use clarabel::solver::SupportedConeT;
 
@@ -28,6 +29,27 @@ impl Slacks {
         [self.normal_force, self.cop, self.torque, self.friction]
             .into_iter()
             .flatten()
+    }
+}
+
+/// The QP's variable scaling, for one contact set: x = D z.
+#[derive(Debug, Clone, Copy)]
+pub(in crate::controller) struct Scaling {
+    /// Swing accelerations in units of g.
+    pub(in crate::controller) accel: f64,
+    /// Forces in units of the nominal load per foot, m g / p.
+    pub(in crate::controller) force: f64,
+}
+
+impl Scaling {
+    /// The scaling of `contacts` for a robot of `total_mass` under `gravity`.
+    pub(in crate::controller) fn new(contacts: ContactSet, total_mass: f64, gravity: f64) -> Self {
+        // Flight has no forces to scale; p = 1 keeps the unit finite.
+        let p = contacts.n_stance().max(1) as f64;
+        Scaling {
+            accel: gravity,
+            force: total_mass * gravity / p,
+        }
     }
 }
 

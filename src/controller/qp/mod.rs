@@ -6,7 +6,9 @@
 //! into the QP of the contact set, primary or relaxed (with slacks), and solves it:
 //!
 //! - `layout.rs`: the [`Layout`], which variables and rows the QP has and in which order (its
-//!   doc has the table of rows).
+//!   doc has the table of rows), and the scaling of the variables: accelerations in g, forces
+//!   in the nominal foot load, so that the data are O(1), the units the solver's and the
+//!   polish's tolerances are set in.
 //! - `assembly.rs`: writes a [`QpData`] into the dense P, q, A, b of the QP. It writes the same
 //!   entries whatever the values, because Clarabel's in-place updates need the sparsity pattern
 //!   it was built with: a coefficient that happens to be zero stays a stored nonzero.
@@ -29,4 +31,5 @@ mod layout;
 pub use assembly::QpData;
 pub use clarabel::{clarabel_settings, QpInstance};
 pub use dense::DenseProblem;
+pub(in crate::controller) use layout::Scaling;
 pub use layout::{Layout, NX, TORQUE_ROWS};
