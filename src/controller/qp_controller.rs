@@ -20,13 +20,16 @@ use crate::controller::baseline::min_norm_forces;
 use crate::controller::error::ControlError;
 use crate::controller::pd::desired_accelerations;
 use crate::controller::polygon::{centre_of_pressure, cop_coefficient, SupportPolygon};
-use crate::controller::qp::{DenseProblem, QpData, QpInstance, Scaling, NX};
+use crate::controller::qp::{qp_status, usable, DenseProblem, QpData, QpInstance, Scaling, NX};
 use crate::controller::reference::{Command, QpStatus, Reference, Relaxation, State, N_JOINTS};
 use crate::controller::settings::{FrictionModel, Settings};
 use crate::controller::terms::{check_inputs, clear_swing_forces, Terms};
 use crate::controller::BalanceController;
 use crate::dynamics::{Dynamics, FootPositions, VectorQ};
 use crate::{ContactSet, Leg, JOINTS_PER_LEG, N_BASE, N_LEGS};
+
+// Defined here before the QP had a module for Clarabel; kept at this path.
+pub use crate::controller::qp::status_name;
 
 /// The per-tick workspace (preallocated; `step` only overwrites it).
 #[derive(Debug, Clone)]
@@ -413,19 +416,6 @@ impl<D: Dynamics> QpController<D> {
     }
 }
 
-fn usable(status: SolverStatus, x: &[f64]) -> bool {
-    let finite = x.iter().take(NX).all(|v| v.is_finite());
-    finite
-        && !matches!(
-            status,
-            SolverStatus::PrimalInfeasible
-                | SolverStatus::AlmostPrimalInfeasible
-                | SolverStatus::DualInfeasible
-                | SolverStatus::AlmostDualInfeasible
-                | SolverStatus::Unsolved
-        )
-}
-
 impl<D: Dynamics> BalanceController for QpController<D> {
     /// One control tick. Errors: non-finite state or reference, a singular stance leg, a
     /// singular base block, or both QPs failing. A relaxed or inexact solve is a status, with
@@ -460,12 +450,7 @@ impl<D: Dynamics> BalanceController for QpController<D> {
         } else if let Some(qp) = self.primary[idx].as_mut() {
             let (st, it) = qp.solve(&self.ws.data);
             iterations += it;
-            status = match st {
-                SolverStatus::Solved => QpStatus::Solved,
-                SolverStatus::AlmostSolved => QpStatus::AlmostSolved,
-                SolverStatus::MaxIterations | SolverStatus::MaxTime => QpStatus::MaxIterations,
-                _ => QpStatus::Inaccurate,
-            };
+            status = qp_status(st);
             if usable(st, qp.x()) {
                 polished = solver.polish
                     && matches!(st, SolverStatus::Solved | SolverStatus::AlmostSolved)
@@ -571,23 +556,5 @@ impl<D: Dynamics> BalanceController for QpController<D> {
             solve_time,
             tick_time: start.elapsed(),
         })
-    }
-}
-
-/// Clarabel's status as a static name.
-pub fn status_name(status: SolverStatus) -> &'static str {
-    match status {
-        SolverStatus::Unsolved => "Unsolved",
-        SolverStatus::Solved => "Solved",
-        SolverStatus::PrimalInfeasible => "PrimalInfeasible",
-        SolverStatus::DualInfeasible => "DualInfeasible",
-        SolverStatus::AlmostSolved => "AlmostSolved",
-        SolverStatus::AlmostPrimalInfeasible => "AlmostPrimalInfeasible",
-        SolverStatus::AlmostDualInfeasible => "AlmostDualInfeasible",
-        SolverStatus::MaxIterations => "MaxIterations",
-        SolverStatus::MaxTime => "MaxTime",
-        SolverStatus::NumericalError => "NumericalError",
-        SolverStatus::InsufficientProgress => "InsufficientProgress",
-        SolverStatus::CallbackTerminated => "CallbackTerminated",
     }
 }

@@ -1,11 +1,13 @@
 //! One Clarabel solver per contact set and variant (primary or relaxed), built once on the
-//! pattern of the assembled data, then per tick updated in place and run; Clarabel's settings.
+//! pattern of the assembled data, then per tick updated in place and run; Clarabel's settings,
+//! and its statuses as the controller reads them.
 
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus};
 
 use super::assembly::{Buffers, QpData};
-use super::layout::{Layout, MAX_ROWS};
+use super::layout::{Layout, MAX_ROWS, NX};
 use crate::controller::error::ControlError;
+use crate::controller::reference::QpStatus;
 use crate::controller::settings::Settings;
 use crate::ContactSet;
 
@@ -114,5 +116,48 @@ impl QpInstance {
     /// The dual solution (multipliers of the rows) of the last solve.
     pub fn z(&self) -> &[f64] {
         &self.solver.solution.z
+    }
+}
+
+/// The controller's status of a primary QP from Clarabel's.
+pub(in crate::controller) fn qp_status(status: SolverStatus) -> QpStatus {
+    match status {
+        SolverStatus::Solved => QpStatus::Solved,
+        SolverStatus::AlmostSolved => QpStatus::AlmostSolved,
+        SolverStatus::MaxIterations | SolverStatus::MaxTime => QpStatus::MaxIterations,
+        _ => QpStatus::Inaccurate,
+    }
+}
+
+/// Whether the solution `x` of a solve that ended with `status` can be used: finite, and not
+/// from a solve that found the QP infeasible or never started.
+pub(in crate::controller) fn usable(status: SolverStatus, x: &[f64]) -> bool {
+    let finite = x.iter().take(NX).all(|v| v.is_finite());
+    finite
+        && !matches!(
+            status,
+            SolverStatus::PrimalInfeasible
+                | SolverStatus::AlmostPrimalInfeasible
+                | SolverStatus::DualInfeasible
+                | SolverStatus::AlmostDualInfeasible
+                | SolverStatus::Unsolved
+        )
+}
+
+/// Clarabel's status as a static name.
+pub fn status_name(status: SolverStatus) -> &'static str {
+    match status {
+        SolverStatus::Unsolved => "Unsolved",
+        SolverStatus::Solved => "Solved",
+        SolverStatus::PrimalInfeasible => "PrimalInfeasible",
+        SolverStatus::DualInfeasible => "DualInfeasible",
+        SolverStatus::AlmostSolved => "AlmostSolved",
+        SolverStatus::AlmostPrimalInfeasible => "AlmostPrimalInfeasible",
+        SolverStatus::AlmostDualInfeasible => "AlmostDualInfeasible",
+        SolverStatus::MaxIterations => "MaxIterations",
+        SolverStatus::MaxTime => "MaxTime",
+        SolverStatus::NumericalError => "NumericalError",
+        SolverStatus::InsufficientProgress => "InsufficientProgress",
+        SolverStatus::CallbackTerminated => "CallbackTerminated",
     }
 }

@@ -14,7 +14,8 @@
 //!   it was built with: a coefficient that happens to be zero stays a stored nonzero.
 //! - `clarabel.rs`: the [`QpInstance`], one Clarabel solver built on that pattern at
 //!   construction; each tick copies the dense values into its nonzeros, updates it in place and
-//!   runs it. Construction is the only allocation: `step` must not allocate.
+//!   runs it. Construction is the only allocation: `step` must not allocate. Also Clarabel's
+//!   settings and what its statuses mean to the controller.
 //! - `active_set.rs`: the exact solve of the equality-constrained QP on a set of active rows,
 //!   accepted only if the KKT conditions hold. After Clarabel it polishes the interior-point
 //!   solution (which stops at a tolerance) to the exact one; before it, from the last tick's
@@ -29,7 +30,8 @@ mod dense;
 mod layout;
 
 pub use assembly::QpData;
-pub use clarabel::{clarabel_settings, QpInstance};
+pub use clarabel::{clarabel_settings, status_name, QpInstance};
+pub(in crate::controller) use clarabel::{qp_status, usable};
 pub use dense::DenseProblem;
 pub(in crate::controller) use layout::Scaling;
 pub use layout::{Layout, NX, TORQUE_ROWS};
