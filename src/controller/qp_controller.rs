@@ -128,10 +128,12 @@ impl<D: Dynamics> QpController<D> {
         Ok(controller)
     }
 
+    /// The dynamics the controller evaluates.
     pub fn dynamics(&self) -> &D {
         &self.dynamics
     }
 
+    /// The settings the controller was built with (validated).
     pub fn settings(&self) -> &Settings {
         &self.settings
     }

@@ -21,6 +21,7 @@ pub struct QpData {
     pub cop: SMatrix<f64, MAX_EDGES, N_LEGS>,
     /// tau_j / tau_max,j = (tau_a z + tau_b)_j.
     pub tau_a: SMatrix<f64, NX, NX>,
+    /// The constant part of tau_j / tau_max,j; see `tau_a`.
     pub tau_b: SVector<f64, NX>,
     /// f_min / f_ref.
     pub fz_min: f64,

@@ -13,6 +13,7 @@ use crate::ContactSet;
 
 /// One Clarabel solver for one contact set (primary or relaxed), its pattern and buffers.
 pub struct QpInstance {
+    /// Where the variables and rows of this QP are.
     pub layout: Layout,
     /// The active set of the last successful polish or warm start.
     pub(super) last_active: [bool; MAX_ROWS],

@@ -5,12 +5,19 @@ use super::clarabel::QpInstance;
 /// A QP in dense form with its last solution; see [`QpInstance::dense_problem`].
 #[derive(Debug, Clone)]
 pub struct DenseProblem {
+    /// P, n x n, both triangles.
     pub p: nalgebra::DMatrix<f64>,
+    /// q, n.
     pub q: nalgebra::DVector<f64>,
+    /// A, m x n, its rows in the order of [`Layout`](super::Layout).
     pub a: nalgebra::DMatrix<f64>,
+    /// b, m.
     pub b: nalgebra::DVector<f64>,
+    /// The rows of the nonnegative cone, first; the rest are 3-dim second-order cones.
     pub n_nonneg: usize,
+    /// The primal solution of the last solve, n.
     pub x: nalgebra::DVector<f64>,
+    /// The dual solution of the last solve (the rows' multipliers), m.
     pub z: nalgebra::DVector<f64>,
 }
 

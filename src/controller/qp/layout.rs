@@ -72,18 +72,25 @@ impl Scaling {
 /// The relaxed variant subtracts its group's slack from every row of the group.
 #[derive(Debug, Clone, Copy)]
 pub struct Layout {
+    /// The contact set whose QP this is.
     pub contacts: ContactSet,
-    /// Stance feet p and swing legs s.
+    /// Stance feet p.
     pub p: usize,
+    /// Swing legs s.
     pub s: usize,
     /// Rows F_z,i >= f_min: p if f_min > 0, else none.
     pub n_fz: usize,
+    /// COP rows, fixed per contact set (see [`cop_rows`]).
     pub n_cop: usize,
+    /// Torque rows: [`TORQUE_ROWS`] with torque limits, else none.
     pub n_tau: usize,
+    /// Friction rows: 4 pyramid rows or one second-order cone per stance foot.
     pub friction: FrictionModel,
+    /// The relaxed QP, with one slack variable per relaxable row group.
     pub relaxed: bool,
-    /// Variables and rows.
+    /// Variables: [`NX`], and the slacks of the relaxed QP.
     pub n: usize,
+    /// Rows.
     pub m: usize,
     pub(super) slacks: Slacks,
     pub(super) row_fz: usize,
@@ -96,6 +103,8 @@ pub struct Layout {
 }
 
 impl Layout {
+    /// The layout of the primary (`relaxed == false`) or relaxed QP of `contacts` under
+    /// `settings`.
     pub fn new(contacts: ContactSet, settings: &Settings, relaxed: bool) -> Self {
         let p = contacts.n_stance();
         let s = contacts.n_swing();

@@ -18,8 +18,9 @@
 //!   settings and what its statuses mean to the controller.
 //! - `active_set.rs`: the exact solve of the equality-constrained QP on a set of active rows,
 //!   accepted only if the KKT conditions hold. After Clarabel it polishes the interior-point
-//!   solution (which stops at a tolerance) to the exact one; before it, from the last tick's
-//!   active set, it skips Clarabel whenever the active set has not changed.
+//!   solution (which stops at a tolerance) to the exact one; before it, started from the last
+//!   tick's active set, it replaces Clarabel whenever that set, or one a few corrections away,
+//!   passes the check.
 //! - `dense.rs`: [`DenseProblem`], a dense copy of the last problem and its solution, for tests
 //!   and diagnostics.
 
