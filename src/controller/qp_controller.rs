@@ -20,7 +20,7 @@ use crate::controller::baseline::min_norm_forces;
 use crate::controller::error::ControlError;
 use crate::controller::pd::desired_accelerations;
 use crate::controller::polygon::{centre_of_pressure, cop_coefficient, SupportPolygon};
-use crate::controller::qp::{DenseProblem, QpData, QpInstance, NX};
+use crate::controller::qp::{qp_status, usable, DenseProblem, QpData, QpInstance, Scaling, NX};
 use crate::controller::reference::{Command, QpStatus, Reference, Relaxation, State, N_JOINTS};
 use crate::controller::settings::{FrictionModel, Settings};
 use crate::controller::terms::{check_inputs, clear_swing_forces, Terms};
@@ -28,14 +28,8 @@ use crate::controller::BalanceController;
 use crate::dynamics::{Dynamics, FootPositions, VectorQ};
 use crate::{ContactSet, Leg, JOINTS_PER_LEG, N_BASE, N_LEGS};
 
-/// The QP's variable scaling, for one contact set: x = D z.
-#[derive(Debug, Clone, Copy)]
-struct Scaling {
-    /// Swing accelerations in units of g.
-    accel: f64,
-    /// Forces in units of the nominal load per foot, m g / p.
-    force: f64,
-}
+// Defined here before the QP had a module for Clarabel; kept at this path.
+pub use crate::controller::qp::status_name;
 
 /// The per-tick workspace (preallocated; `step` only overwrites it).
 #[derive(Debug, Clone)]
@@ -134,10 +128,12 @@ impl<D: Dynamics> QpController<D> {
         Ok(controller)
     }
 
+    /// The dynamics the controller evaluates.
     pub fn dynamics(&self) -> &D {
         &self.dynamics
     }
 
+    /// The settings the controller was built with (validated).
     pub fn settings(&self) -> &Settings {
         &self.settings
     }
@@ -182,14 +178,6 @@ impl<D: Dynamics> QpController<D> {
             .map(|qp| qp.solve(data).1)
     }
 
-    fn scaling(&self, contacts: ContactSet) -> Scaling {
-        let p = contacts.n_stance().max(1) as f64;
-        Scaling {
-            accel: self.gravity,
-            force: self.total_mass * self.gravity / p,
-        }
-    }
-
     /// Everything up to the QP data: checks, dynamics terms, PD law, elimination, scaling.
     fn prepare(
         &mut self,
@@ -198,7 +186,7 @@ impl<D: Dynamics> QpController<D> {
         contacts: ContactSet,
     ) -> Result<SupportPolygon, ControlError> {
         check_inputs(state, reference)?;
-        let sc = self.scaling(contacts);
+        let sc = Scaling::new(contacts, self.total_mass, self.gravity);
         let ws = &mut self.ws;
         ws.terms.evaluate(
             &self.dynamics,
@@ -430,19 +418,6 @@ impl<D: Dynamics> QpController<D> {
     }
 }
 
-fn usable(status: SolverStatus, x: &[f64]) -> bool {
-    let finite = x.iter().take(NX).all(|v| v.is_finite());
-    finite
-        && !matches!(
-            status,
-            SolverStatus::PrimalInfeasible
-                | SolverStatus::AlmostPrimalInfeasible
-                | SolverStatus::DualInfeasible
-                | SolverStatus::AlmostDualInfeasible
-                | SolverStatus::Unsolved
-        )
-}
-
 impl<D: Dynamics> BalanceController for QpController<D> {
     /// One control tick. Errors: non-finite state or reference, a singular stance leg, a
     /// singular base block, or both QPs failing. A relaxed or inexact solve is a status, with
@@ -456,7 +431,7 @@ impl<D: Dynamics> BalanceController for QpController<D> {
         let start = Instant::now();
         let support = self.prepare(state, reference, contacts)?;
         let s = contacts.n_swing();
-        let sc = self.scaling(contacts);
+        let sc = Scaling::new(contacts, self.total_mass, self.gravity);
         let idx = contacts.bits() as usize;
 
         let solve_start = Instant::now();
@@ -477,12 +452,7 @@ impl<D: Dynamics> BalanceController for QpController<D> {
         } else if let Some(qp) = self.primary[idx].as_mut() {
             let (st, it) = qp.solve(&self.ws.data);
             iterations += it;
-            status = match st {
-                SolverStatus::Solved => QpStatus::Solved,
-                SolverStatus::AlmostSolved => QpStatus::AlmostSolved,
-                SolverStatus::MaxIterations | SolverStatus::MaxTime => QpStatus::MaxIterations,
-                _ => QpStatus::Inaccurate,
-            };
+            status = qp_status(st);
             if usable(st, qp.x()) {
                 polished = solver.polish
                     && matches!(st, SolverStatus::Solved | SolverStatus::AlmostSolved)
@@ -588,23 +558,5 @@ impl<D: Dynamics> BalanceController for QpController<D> {
             solve_time,
             tick_time: start.elapsed(),
         })
-    }
-}
-
-/// Clarabel's status as a static name.
-pub fn status_name(status: SolverStatus) -> &'static str {
-    match status {
-        SolverStatus::Unsolved => "Unsolved",
-        SolverStatus::Solved => "Solved",
-        SolverStatus::PrimalInfeasible => "PrimalInfeasible",
-        SolverStatus::DualInfeasible => "DualInfeasible",
-        SolverStatus::AlmostSolved => "AlmostSolved",
-        SolverStatus::AlmostPrimalInfeasible => "AlmostPrimalInfeasible",
-        SolverStatus::AlmostDualInfeasible => "AlmostDualInfeasible",
-        SolverStatus::MaxIterations => "MaxIterations",
-        SolverStatus::MaxTime => "MaxTime",
-        SolverStatus::NumericalError => "NumericalError",
-        SolverStatus::InsufficientProgress => "InsufficientProgress",
-        SolverStatus::CallbackTerminated => "CallbackTerminated",
     }
 }
