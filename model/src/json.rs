@@ -3,8 +3,8 @@
 //! `python -m quadbal_codegen derive --model-json`.
 //!
 //! The derivation trusts this file: it checks the format name and version, nothing else. Every
-//! rule on a model lives in [`crate::file`]'s validator, so the two sides can never accept
-//! different files. The layout (version [`JSON_VERSION`]):
+//! rule on a model lives in the validator behind [`Model::from_toml_str`], so the two sides can
+//! never accept different files. The layout (version [`JSON_VERSION`]):
 //!
 //! ```text
 //! { "format": "quadbal-model", "version": 1,

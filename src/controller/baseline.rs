@@ -31,6 +31,11 @@ pub struct PseudoInverseController<D: Dynamics> {
 }
 
 impl<D: Dynamics> PseudoInverseController<D> {
+    /// Validates `settings` and records each leg's det J_L in the model's nominal stance, the
+    /// reference of the singular-leg test. No solver is built, and unlike
+    /// [`QpController::new`] it does not check that the nominal stance is regular.
+    ///
+    /// [`QpController::new`]: crate::controller::QpController::new
     pub fn new(dynamics: D, settings: Settings) -> Result<Self, ControlError> {
         settings.validate()?;
         let nominal_det =
@@ -44,10 +49,12 @@ impl<D: Dynamics> PseudoInverseController<D> {
         })
     }
 
+    /// The dynamics the controller evaluates.
     pub fn dynamics(&self) -> &D {
         &self.dynamics
     }
 
+    /// The settings it was built with (validated).
     pub fn settings(&self) -> &Settings {
         &self.settings
     }

@@ -12,7 +12,10 @@ pub const MAX_EDGES: usize = N_LEGS;
 /// The half-plane `normal . p + offset <= 0` (`normal` a unit vector pointing out).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct HalfPlane {
+    /// Outward unit normal, in the ground plane (world x, y).
     pub normal: Vector2<f64>,
+    /// Offset (m): minus the distance of the boundary line from the world origin along
+    /// `normal`.
     pub offset: f64,
 }
 

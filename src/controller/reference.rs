@@ -17,15 +17,22 @@ pub type Torques = SVector<f64, N_JOINTS>;
 /// The measured state: q = [x, y, z, yaw, pitch, roll, q_L] and v = dq/dt (SPEC section 2).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct State {
+    /// Configuration: the body frame's origin (m, world frame), its Z-Y-X Euler angles yaw,
+    /// pitch, roll (rad), the 12 joint angles (rad).
     pub q: VectorQ,
+    /// dq/dt, in the same layout: the body's world-frame linear velocity, the Euler-angle
+    /// rates (not the angular velocity), the joint rates.
     pub v: VectorQ,
 }
 
 /// A Cartesian target for a swing foot (world frame).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct FootTarget {
+    /// Desired foot-tip position (m, world frame).
     pub position: Vector3<f64>,
+    /// Desired foot-tip velocity (m/s, world frame).
     pub velocity: Vector3<f64>,
+    /// Feed-forward foot-tip acceleration (m/s^2, world frame), added to the Cartesian PD law.
     pub acceleration: Vector3<f64>,
 }
 

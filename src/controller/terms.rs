@@ -17,6 +17,8 @@ pub struct Terms {
     pub all: AllTerms,
     /// Jdot v of all feet; only computed when a swing foot has a Cartesian target.
     pub jdot_v: FootVector,
+    /// chi of the tick's contact set (qd = chi qd_ind, eq. 8-10): its first `n_ind` columns,
+    /// the rest zero.
     pub chi: MatrixV,
     /// chidot qd_ind.
     pub chidot_v: VectorQ,

@@ -14,9 +14,13 @@ use crate::{ContactSet, Model, N_LEGS};
      ({generated_path}, sha256 {generated}); run `make codegen` after changing a model"
 )]
 pub struct ModelMismatch {
+    /// Where the offered model was read from.
     pub path: String,
+    /// SHA-256 of the offered file's bytes (hex).
     pub file: String,
+    /// The model file the code was generated from ([`quadbal_generated::MODEL_PATH`]).
     pub generated_path: &'static str,
+    /// SHA-256 of that file's bytes (hex), [`quadbal_generated::MODEL_SHA256`].
     pub generated: &'static str,
 }
 

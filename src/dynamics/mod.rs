@@ -13,12 +13,16 @@ use nalgebra::{SMatrix, SVector};
 
 use crate::{ContactSet, Model, JOINTS_PER_LEG, NV, N_BASE, N_LEGS};
 
+/// A vector over the 18 coordinates of q (and v, qdd, generalized forces), in the order of
+/// SPEC section 2.
 pub type VectorQ = SVector<f64, NV>;
+/// An 18 x 18 matrix over the coordinates: M(q), chi.
 pub type MatrixV = SMatrix<f64, NV, NV>;
 /// Foot positions in the world frame, column j = `Leg::ALL[j]`.
 pub type FootPositions = SMatrix<f64, 3, N_LEGS>;
 /// Stacked foot Jacobians, rows 3j..3j+3 = `Leg::ALL[j]`.
 pub type FootJacobians = SMatrix<f64, { 3 * N_LEGS }, NV>;
+/// A 3-vector per foot, stacked like the rows of [`FootJacobians`] (world frame), e.g. Jdot v.
 pub type FootVector = SVector<f64, { 3 * N_LEGS }>;
 
 /// The terms of one state that every control tick and every compliant-plant substep needs:

@@ -19,11 +19,16 @@ use crate::controller::pd::wrap_angle;
 use crate::controller::QpStatus;
 use crate::Leg;
 
-/// Median, 99th percentile and maximum (microseconds).
+/// Median, 99th percentile and maximum of a sample, by nearest rank (the sorted element at
+/// index round(p (n - 1)), no interpolation); all zero for an empty sample. In the summary the
+/// values are wall times in microseconds.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
 pub struct Percentiles {
+    /// The element at rank round(0.5 (n - 1)).
     pub median: f64,
+    /// The element at rank round(0.99 (n - 1)): with 51 values or fewer, the maximum.
     pub p99: f64,
+    /// The largest element.
     pub max: f64,
 }
 
@@ -43,58 +48,102 @@ impl Percentiles {
     }
 }
 
-/// How many ticks ended with each controller status.
+/// How many ticks ended with each controller status ([`QpStatus`]); the counts add up to the
+/// ticks done.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
 pub struct StatusCounts {
+    /// [`QpStatus::Solved`]: solved to tolerance, or exactly by the warm start or the polish
+    /// (also the ticks in flight).
     pub solved: usize,
+    /// [`QpStatus::AlmostSolved`]: Clarabel's reduced accuracy.
     pub almost_solved: usize,
+    /// [`QpStatus::SolvedRelaxed`]: the QP was infeasible and a constraint group was relaxed.
     pub solved_relaxed: usize,
+    /// [`QpStatus::MaxIterations`]: Clarabel's last iterate at its iteration limit.
     pub max_iterations: usize,
+    /// [`QpStatus::Inaccurate`]: Clarabel stopped early for another reason.
     pub inaccurate: usize,
+    /// [`QpStatus::Unconstrained`]: ticks of the pseudo-inverse baseline (no QP).
     pub unconstrained: usize,
 }
 
 /// The contents of `summary.json`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Summary {
+    /// The scenario's name ([`Scenario::name`](crate::scenario::Scenario::name)).
     pub scenario: String,
+    /// `rigid` or `compliant` ([`PlantKind::name`](crate::scenario::PlantKind::name)).
     pub plant: String,
+    /// `qp` or `pseudo-inverse`
+    /// ([`ControllerKind::name`](crate::scenario::ControllerKind::name)).
     pub controller: String,
-    /// Simulated time (s) and ticks done.
+    /// Simulated time (s): the ticks done times the control period, shorter than the
+    /// scenario's duration when the run stopped early.
     pub duration_s: f64,
+    /// Control ticks done (one sample each).
     pub ticks: usize,
-    /// Push window (s), if any.
+    /// Start of the push window (s); `null` without a push.
     pub push_start_s: Option<f64>,
+    /// End of the push window (s), exclusive; `null` without a push.
     pub push_end_s: Option<f64>,
+    /// Whether every recovery criterion holds (see the module documentation); exactly when
+    /// `not_recovered_because` is empty.
     pub recovered: bool,
-    /// Why `recovered` is false (empty when it is true).
+    /// Why `recovered` is false, one sentence per failed criterion (empty when it is true).
     pub not_recovered_because: Vec<String>,
+    /// Time from the end of the push (from 0 without one; 0 if the errors were back before it
+    /// ended) after which both pose errors stay within the tolerances to the end (s). `null`
+    /// if they are outside at the end or the run stopped early.
     pub settle_time_s: Option<f64>,
+    /// Largest body position error |p - p_d| over the run (m, world frame).
     pub max_position_error_m: f64,
+    /// Largest body angle error over the run: the Euclidean norm of the wrapped yaw, pitch and
+    /// roll errors (rad).
     pub max_angle_error_rad: f64,
-    /// Errors at the end of the run.
+    /// Body position error at the start of the last tick done (m).
     pub final_position_error_m: f64,
+    /// Body angle error at the start of the last tick done (rad).
     pub final_angle_error_rad: f64,
-    /// |F_t| / F_z over the stance feet and time (`null`: a pull with a tangential force).
+    /// Largest |F_t| / F_z of the plant's force on a stance foot over the run; `null` (infinite)
+    /// when a stance foot had a tangential force with F_z <= 0.
     pub max_friction_ratio: f64,
-    /// The slip limit mu, and the controller's bound (mu / sqrt 2 with the pyramid).
+    /// The slip limit mu: the model's on the rigid plant, the ground's on the compliant one.
     pub friction_coefficient: f64,
+    /// The controller's friction bound: its assumed mu with the cone; with the pyramid
+    /// mu / sqrt 2, the bound on each of |F_x| / F_z and |F_y| / F_z.
     pub controller_friction_bound: f64,
+    /// Smallest plant normal force F_z on a stance foot over the run (N); negative when the
+    /// rigid plant's pinned foot would have had to pull; 0 without any stance foot.
     pub min_normal_force_n: f64,
+    /// Smallest signed distance of the plant forces' centre of pressure inside the unshrunk
+    /// support polygon of the stance feet (m, negative outside); ticks without a COP or a
+    /// polygon are skipped; 0 if there was none.
     pub min_cop_margin_m: f64,
+    /// Largest horizontal slip of a stance foot from its touch-down point (m); 0 on the rigid
+    /// plant, whose feet cannot slide.
     pub max_foot_slip_m: f64,
+    /// Whether a stance foot lifted off (or, on the rigid plant, would have) in any tick.
     pub lift_off: bool,
-    /// Ticks in which the plant reported a (would-be) slip / lift-off of a stance foot.
+    /// Ticks in which the plant reported a (would-be) slip of a stance foot.
     pub slip_ticks: usize,
+    /// Ticks in which the plant reported a (would-be) lift-off of a stance foot.
     pub lift_off_ticks: usize,
+    /// Wall time of the QP solve(s) per tick (us); for the pseudo-inverse controller, its whole
+    /// tick.
     pub qp_solve_us: Percentiles,
+    /// Wall time of the controller's whole tick (us).
     pub controller_tick_us: Percentiles,
+    /// How many ticks ended with each controller status.
     pub qp_status: StatusCounts,
-    /// Simulated seconds per wall-clock second of the loop.
+    /// Simulated seconds per wall-clock second of the loop (0 if no wall time was measured).
     pub realtime_factor: f64,
+    /// Wall-clock time of the simulation loop (s), controller and plant together.
     pub wall_time_s: f64,
+    /// Why the run stopped early: the controller's or plant's error and when; `null` when it
+    /// ran to the end.
     pub failure: Option<String>,
-    /// The plot files written (names in the output directory).
+    /// The plot files written (names in the output directory); empty until the caller that
+    /// writes them fills it in.
     pub plots: Vec<String>,
 }
 

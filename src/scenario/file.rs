@@ -23,8 +23,9 @@
 //! ```
 //!
 //! Optional tables `[recovery]` (the criteria of `recovered`), `[controller_settings]` (gains,
-//! margins, the friction coefficient the controller assumes) and `[ground]` (the compliant ground) override the documented defaults. Unknown
-//! keys, values of the wrong type, and values out of range are errors naming the field.
+//! margins, the friction coefficient the controller assumes) and `[ground]` (the compliant
+//! ground) override the documented defaults. Unknown keys, values of the wrong type, and values
+//! out of range are errors naming the field.
 
 use std::path::{Path, PathBuf};
 
@@ -41,25 +42,39 @@ pub enum ScenarioError {
     /// The file could not be read.
     #[error("{path}: cannot read scenario file: {source}")]
     Io {
+        /// The path as given.
         path: PathBuf,
+        /// The operating system's reason.
         #[source]
         source: std::io::Error,
     },
-    /// A name that is neither a file nor a shipped scenario.
+    /// A name that is neither a file nor a shipped scenario (see [`Scenario::resolve`]).
     #[error("no scenario `{name}`: not a file, not scenarios/{name}.toml, and not one of the shipped scenarios ({known})")]
-    UnknownName { name: String, known: String },
+    UnknownName {
+        /// The name as given.
+        name: String,
+        /// The names of the shipped scenarios ([`BUILTIN`]), comma-separated.
+        known: String,
+    },
     /// Not TOML, a missing or unknown key, or a value of the wrong type.
     #[error("{path}: field `{field}`: {message}")]
     Syntax {
+        /// The file, or `<builtin>/NAME.toml` for a shipped scenario.
         path: PathBuf,
+        /// Dotted path of the field, e.g. `push.force`; empty when the error concerns the whole
+        /// file (text that is not TOML, say).
         field: String,
+        /// The parser's reason, with the line number when it gives one.
         message: String,
     },
     /// Well-formed TOML whose values do not make a scenario.
     #[error("{path}: field `{field}`: {message}")]
     Invalid {
+        /// The file, or `<builtin>/NAME.toml` for a shipped scenario.
         path: PathBuf,
+        /// Dotted path of the field, e.g. `gait.sequence[2]` or `controller_settings.kp_body`.
         field: String,
+        /// Why: usually the bound broken and the value given.
         message: String,
     },
 }
@@ -85,6 +100,8 @@ pub enum ControllerKind {
 }
 
 impl ControllerKind {
+    /// The name used in scenario files, on the command line and in the outputs: `qp` or
+    /// `pseudo-inverse` (the inverse of its [`FromStr`](std::str::FromStr)).
     pub fn name(self) -> &'static str {
         match self {
             ControllerKind::Qp => "qp",
@@ -117,6 +134,8 @@ pub enum PlantKind {
 }
 
 impl PlantKind {
+    /// The name used in scenario files, on the command line and in the outputs: `rigid` or
+    /// `compliant` (the inverse of its [`FromStr`](std::str::FromStr)).
     pub fn name(self) -> &'static str {
         match self {
             PlantKind::Rigid => "rigid",
@@ -228,15 +247,28 @@ impl Default for RecoveryCriteria {
 #[derive(Debug, Clone, Default, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SettingsOverrides {
+    /// [`Settings::kp_body`]: body PD stiffness per coordinate, x, y, z, yaw, pitch, roll
+    /// (1/s^2).
     pub kp_body: Option<[f64; 6]>,
+    /// [`Settings::kv_body`]: body PD damping per coordinate, same order (1/s).
     pub kv_body: Option<[f64; 6]>,
+    /// [`Settings::kp_swing`]: joint-space stiffness of the swing legs without a foot target
+    /// (1/s^2).
     pub kp_swing: Option<f64>,
+    /// [`Settings::kv_swing`]: joint-space damping of the swing legs (1/s).
     pub kv_swing: Option<f64>,
+    /// [`Settings::kp_foot`]: Cartesian stiffness of a swing foot with a target (1/s^2).
     pub kp_foot: Option<f64>,
+    /// [`Settings::kv_foot`]: Cartesian damping of a swing foot with a target (1/s).
     pub kv_foot: Option<f64>,
+    /// [`Settings::margin_four_feet`]: how far the COP must stay inside the four-foot support
+    /// polygon (m).
     pub margin_four_feet: Option<f64>,
+    /// [`Settings::margin_three_feet`]: the same inside the support triangle (m).
     pub margin_three_feet: Option<f64>,
+    /// [`Settings::min_normal_force`]: lower bound on each stance foot's F_z (N).
     pub min_normal_force: Option<f64>,
+    /// [`Settings::friction_model`]: `"pyramid"` (the paper's) or `"cone"`.
     pub friction_model: Option<FrictionModel>,
     /// The friction coefficient the controller assumes (default: the model's mu). Below the
     /// ground's, it leaves the feet a safety margin inside the real cone.
@@ -270,10 +302,17 @@ impl SettingsOverrides {
 #[derive(Debug, Clone, Copy, Default, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GroundOverrides {
+    /// [`GroundParams::normal_stiffness`] k_n (N/m, > 0).
     pub normal_stiffness: Option<f64>,
+    /// [`GroundParams::normal_damping`] c_n (N s/m, >= 0).
     pub normal_damping: Option<f64>,
+    /// [`GroundParams::tangential_stiffness`] k_t of the stiction spring (N/m, > 0).
     pub tangential_stiffness: Option<f64>,
+    /// [`GroundParams::tangential_damping`] c_t (N s/m, >= 0).
     pub tangential_damping: Option<f64>,
+    /// [`GroundParams::friction_coefficient`]: the ground's real Coulomb mu (> 0), the slip
+    /// limit of the compliant plant; the controller's assumed mu is set separately
+    /// ([`SettingsOverrides::friction_coefficient`]).
     pub friction_coefficient: Option<f64>,
 }
 
@@ -297,21 +336,36 @@ impl GroundOverrides {
 /// A validated scenario.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scenario {
+    /// The file's `name`, or its stem when it has none; never empty. Names the run in
+    /// `summary.json` and the terminal verdict.
     pub name: String,
+    /// The file's free-text `description` (empty without one).
     pub description: String,
     /// Where it was read from (a path, or `<builtin>/NAME.toml`).
     pub source: PathBuf,
-    /// Simulated time (s).
+    /// Simulated time (s), at least one control period.
     pub duration: f64,
     /// Controller rate (Hz).
     pub control_rate: f64,
+    /// The balance controller that runs.
     pub controller: ControllerKind,
+    /// The simulated plant.
     pub plant: PlantKind,
+    /// Integration substeps of both plants; only the one of [`Scenario::plant`] is used (see
+    /// [`Scenario::substep`]).
     pub physics: Physics,
+    /// The push, if any; its window lies within the simulated time.
     pub push: Option<Push>,
+    /// What the feet and the body are asked to do; a crawl ends within the simulated time.
     pub gait: GaitSpec,
+    /// The thresholds of `recovered` in `summary.json`.
     pub recovery: RecoveryCriteria,
+    /// The `[controller_settings]` table, applied to [`Settings::for_model`] when the run
+    /// starts. Validated when the file is read, on the defaults with mu = 0.25 (no model is
+    /// known then).
     pub controller_settings: SettingsOverrides,
+    /// The `[ground]` table, applied to [`GroundParams::for_model`] when the run starts; used
+    /// by the compliant plant only.
     pub ground: GroundOverrides,
 }
 

@@ -33,7 +33,9 @@ use crate::{ContactSet, Leg, N_LEGS};
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("field `{field}`: {message}")]
 pub struct GaitError {
+    /// Dotted path of the scenario-file field to change, e.g. `gait.body_margin`.
     pub field: &'static str,
+    /// Why the plan cannot be made with it.
     pub message: String,
 }
 

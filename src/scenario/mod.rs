@@ -1,5 +1,5 @@
-//! Scenarios: the file format ([`file`]), the reference generator of the gait ([`gait`]) and
-//! the simulation loop ([`run`]).
+//! Scenarios: the file format ([`file`](mod@file)), the reference generator of the gait
+//! ([`gait`]) and the simulation loop ([`run`](mod@run)).
 
 pub mod file;
 pub mod gait;

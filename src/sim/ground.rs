@@ -179,7 +179,8 @@ impl FootContact {
 
     /// The ground force on the foot at `p` moving at `pdot` over a substep of `h` seconds if
     /// it sticks, updating touch-down and lift-off. Whether it sticks is decided by the plant
-    /// on the force that acts once the step is solved (see [`FootContact::slide`]).
+    /// on the force that acts once the step is solved
+    /// (see [`FootContact::slide_direction`]).
     pub fn stick(
         &mut self,
         params: &GroundParams,

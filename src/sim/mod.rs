@@ -3,7 +3,7 @@
 //! - [`RigidPlant`], the paper's: stance feet pinned, the reduced dynamics (18) integrated in
 //!   the independent coordinates, the contact forces reconstructed so that a would-be slip or
 //!   lift-off is reported.
-//! - [`CompliantPlant`]: the full 18-DoF dynamics on a compliant [ground](ground) where feet
+//! - [`CompliantPlant`]: the full 18-DoF dynamics on a compliant [ground] where feet
 //!   really slide and lift off.
 //!
 //! Both are generic over the [`Dynamics`](crate::Dynamics) they integrate, step without

@@ -17,7 +17,9 @@ use crate::{ContactSet, Leg, JOINTS_PER_LEG, N_BASE};
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 #[error("stance leg {leg} is singular: conditioning of J_L = {conditioning:e}")]
 pub struct SingularLeg {
+    /// The first singular stance leg.
     pub leg: Leg,
+    /// Its [`leg_conditioning`], at most [`SINGULAR_LEG_TOLERANCE`], or NaN.
     pub conditioning: f64,
 }
 

@@ -26,6 +26,8 @@ pub struct NumericDynamics {
 }
 
 impl NumericDynamics {
+    /// Builds the kinematic tree of `model`. Any model that passed validation will do (no
+    /// generated code is involved).
     pub fn new(model: Model) -> Self {
         let tree = Tree::from_model(&model);
         NumericDynamics { model, tree }

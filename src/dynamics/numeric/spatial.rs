@@ -10,22 +10,30 @@ use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 /// velocity of the body-fixed point at the frame origin.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Motion {
+    /// Angular part ω, in the frame's coordinates (rad/s for a velocity, rad/s² for an
+    /// acceleration; a unit axis for a revolute joint's subspace).
     pub angular: Vector3<f64>,
+    /// Linear part: the velocity of the body-fixed point at the frame origin (m/s). For an
+    /// acceleration (m/s²) this is the spatial one, not that point's classical acceleration.
     pub linear: Vector3<f64>,
 }
 
 /// A spatial force vector: moment about the frame origin, then the force.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Force {
+    /// Moment about the frame origin (N m), in the frame's coordinates.
     pub angular: Vector3<f64>,
+    /// Force (N), in the frame's coordinates.
     pub linear: Vector3<f64>,
 }
 
 impl Motion {
+    /// The motion [angular; linear].
     pub const fn new(angular: Vector3<f64>, linear: Vector3<f64>) -> Self {
         Motion { angular, linear }
     }
 
+    /// No motion.
     pub fn zero() -> Self {
         Motion::new(Vector3::zeros(), Vector3::zeros())
     }
@@ -70,10 +78,12 @@ impl Motion {
 }
 
 impl Force {
+    /// The force [moment; force].
     pub const fn new(angular: Vector3<f64>, linear: Vector3<f64>) -> Self {
         Force { angular, linear }
     }
 
+    /// No force.
     pub fn zero() -> Self {
         Force::new(Vector3::zeros(), Vector3::zeros())
     }
@@ -133,11 +143,14 @@ vector_ops!(Force);
 /// coordinates. As a 6x6 motion matrix it is [E 0; -E r× E].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Transform {
+    /// E: takes A coordinates to B coordinates (the transpose of B's orientation in A).
     pub rotation: Matrix3<f64>,
+    /// r: the origin of B relative to the origin of A, in A coordinates (m).
     pub translation: Vector3<f64>,
 }
 
 impl Transform {
+    /// B coincides with A.
     pub fn identity() -> Self {
         Transform {
             rotation: Matrix3::identity(),
@@ -237,12 +250,16 @@ impl Transform {
 /// Ī = I_c + m (|c|² 1 - c cᵀ). As a 6x6 matrix it is [Ī h×; h×ᵀ m 1].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SpatialInertia {
+    /// m (kg).
     pub mass: f64,
+    /// h = m c, c the centre of mass in the frame's coordinates (kg m).
     pub first_moment: Vector3<f64>,
+    /// Ī: rotational inertia about the frame origin, not the centre of mass (kg m²).
     pub rotational: Matrix3<f64>,
 }
 
 impl SpatialInertia {
+    /// A massless body, such as the links between the root joints.
     pub fn zero() -> Self {
         SpatialInertia {
             mass: 0.0,

@@ -21,7 +21,9 @@ pub const BODY: usize = N_BASE - 1;
 /// A one-degree-of-freedom joint with a fixed unit axis in its own frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum JointKind {
+    /// Translation along the unit axis by q (m).
     Prismatic(Vector3<f64>),
+    /// Right-handed rotation about the unit axis by q (rad).
     Revolute(Vector3<f64>),
 }
 
@@ -55,6 +57,7 @@ impl JointKind {
 pub struct Tree {
     /// Parent body of each body; `None` for the world (only body 0).
     pub parent: [Option<usize>; N_BODIES],
+    /// The joint of each body, between it and its parent.
     pub joint: [JointKind; N_BODIES],
     /// Origin of each joint frame in its parent's frame at zero joint angle.
     pub origin: [Vector3<f64>; N_BODIES],
@@ -65,6 +68,8 @@ pub struct Tree {
 }
 
 impl Tree {
+    /// The tree of `model`: the root chain, the body's inertia on the RX joint, and each leg's
+    /// joints, links and foot point as the model file gives them (axes normalized).
     pub fn from_model(model: &Model) -> Self {
         let mut parent = [None; N_BODIES];
         let mut joint = [JointKind::Revolute(Vector3::x()); N_BODIES];
