@@ -2,7 +2,7 @@
 //! controller's limit is above the paper's 200 N push and above the pseudo-inverse baseline's.
 
 use quadbal::scenario::ControllerKind;
-use quadbal::sweep::{sweep, to_csv, SweepConfig};
+use quadbal::sweep::{sweep, to_csv, SweepConfig, SweepError};
 
 #[test]
 fn qp_recovers_from_larger_pushes_than_the_baseline() {
@@ -48,14 +48,27 @@ fn qp_recovers_from_larger_pushes_than_the_baseline() {
 fn bad_sweep_settings_are_refused() {
     let mut config = SweepConfig::new().unwrap();
     config.directions = 0;
-    assert!(config.validate().unwrap_err().starts_with("directions"));
+    let e = config.validate().unwrap_err();
+    assert_eq!(e, SweepError::NoDirections);
+    assert!(e.to_string().starts_with("directions"), "{e}");
     let mut config = SweepConfig::new().unwrap();
     config.resolution = -1.0;
-    assert!(config.validate().unwrap_err().starts_with("resolution"));
+    let e = config.validate().unwrap_err();
+    assert_eq!(e, SweepError::Resolution(-1.0));
+    assert!(e.to_string().starts_with("resolution"), "{e}");
     for bad in [0.0, -1e-4, f64::NAN] {
         let mut config = SweepConfig::new().unwrap();
         config.cases[0].scenario.physics.compliant_substep = bad;
         let e = config.validate().unwrap_err();
-        assert!(e.contains("compliant_substep"), "{e}");
+        assert!(
+            matches!(&e, SweepError::Substep { substep, .. } if substep.to_bits() == bad.to_bits()),
+            "{e:?}"
+        );
+        assert!(e.to_string().contains("compliant_substep"), "{e}");
     }
+    let mut config = SweepConfig::new().unwrap();
+    config.cases[0].scenario.push = None;
+    let e = config.validate().unwrap_err();
+    assert!(matches!(e, SweepError::NoPush { .. }), "{e:?}");
+    assert!(e.to_string().starts_with("cases"), "{e}");
 }

@@ -17,8 +17,10 @@ use crate::scenario::{self, ControllerKind, PlantKind, RunError, Scenario};
 /// One case of the map: a scenario whose push direction and magnitude are varied.
 #[derive(Debug, Clone)]
 pub struct Case {
-    /// Short name (`standing`, `walking`).
+    /// Short name (`standing`, `walking`), the `case` column of the CSV.
     pub name: String,
+    /// The base scenario: its plant, gait, push timing and duration and recovery criteria are
+    /// kept; the push force is replaced for each run, the controller for each map.
     pub scenario: Scenario,
 }
 
@@ -27,7 +29,10 @@ pub struct Case {
 pub struct SweepConfig {
     /// Push directions, evenly spaced in the horizontal plane from +x. Default 16.
     pub directions: usize,
+    /// The controllers to map, each on every case. Default: the QP and the pseudo-inverse
+    /// baseline.
     pub controllers: Vec<ControllerKind>,
+    /// The scenarios whose push is varied. Default: `standing` and `walking`.
     pub cases: Vec<Case>,
     /// Upper end of the bisection (N). Default 2000.
     pub max_force: f64,
@@ -62,46 +67,90 @@ impl SweepConfig {
         })
     }
 
-    /// Checks the numbers; the error names the field.
-    pub fn validate(&self) -> Result<(), String> {
+    /// Checks the numbers; the error names the field and its bound.
+    pub fn validate(&self) -> Result<(), SweepError> {
         if self.directions == 0 {
-            return Err("directions: must be at least 1".into());
+            return Err(SweepError::NoDirections);
         }
         if !(self.max_force.is_finite() && self.max_force > 0.0) {
-            return Err("max_force: must be positive".into());
+            return Err(SweepError::MaxForce(self.max_force));
         }
         if !(self.resolution.is_finite() && self.resolution > 0.0) {
-            return Err("resolution: must be positive".into());
+            return Err(SweepError::Resolution(self.resolution));
         }
         if self.threads == 0 {
-            return Err("threads: must be at least 1".into());
+            return Err(SweepError::NoThreads);
         }
         if self.controllers.is_empty() || self.cases.is_empty() {
-            return Err("controllers, cases: need at least one of each".into());
+            return Err(SweepError::Empty);
         }
         if let Some(c) = self.cases.iter().find(|c| {
             let h = c.scenario.physics.compliant_substep;
             !(h.is_finite() && h > 0.0)
         }) {
-            return Err(format!(
-                "cases: scenario `{}` has compliant_substep {} (must be positive)",
-                c.scenario.name, c.scenario.physics.compliant_substep
-            ));
+            return Err(SweepError::Substep {
+                scenario: c.scenario.name.clone(),
+                substep: c.scenario.physics.compliant_substep,
+            });
         }
         if let Some(c) = self.cases.iter().find(|c| c.scenario.push.is_none()) {
-            return Err(format!(
-                "cases: scenario `{}` has no push to vary",
-                c.scenario.name
-            ));
+            return Err(SweepError::NoPush {
+                scenario: c.scenario.name.clone(),
+            });
         }
         Ok(())
     }
 }
 
+/// A [`SweepConfig`] that cannot be swept, from [`SweepConfig::validate`]. Each message starts
+/// with the name of the offending field.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SweepError {
+    /// [`SweepConfig::directions`] is 0.
+    #[error("directions: must be at least 1")]
+    NoDirections,
+    /// [`SweepConfig::max_force`] is not a positive finite force.
+    #[error("max_force: must be positive")]
+    MaxForce(
+        /// The rejected value (N).
+        f64,
+    ),
+    /// [`SweepConfig::resolution`] is not a positive finite force.
+    #[error("resolution: must be positive")]
+    Resolution(
+        /// The rejected value (N).
+        f64,
+    ),
+    /// [`SweepConfig::threads`] is 0.
+    #[error("threads: must be at least 1")]
+    NoThreads,
+    /// [`SweepConfig::controllers`] or [`SweepConfig::cases`] is empty.
+    #[error("controllers, cases: need at least one of each")]
+    Empty,
+    /// A case's compliant-plant substep is not a positive finite time.
+    #[error("cases: scenario `{scenario}` has compliant_substep {substep} (must be positive)")]
+    Substep {
+        /// The case's scenario name.
+        scenario: String,
+        /// Its rejected [`Physics::compliant_substep`] (s).
+        ///
+        /// [`Physics::compliant_substep`]: crate::scenario::file::Physics::compliant_substep
+        substep: f64,
+    },
+    /// A case's scenario has no push whose force could be varied.
+    #[error("cases: scenario `{scenario}` has no push to vary")]
+    NoPush {
+        /// The case's scenario name.
+        scenario: String,
+    },
+}
+
 /// The result for one (case, controller, direction).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct SweepPoint {
+    /// The [`Case::name`].
     pub case: String,
+    /// The controller's name ([`ControllerKind::name`]).
     pub controller: &'static str,
     /// Push direction in the horizontal plane, counter-clockwise from +x (degrees).
     pub direction_deg: f64,
