@@ -6,7 +6,7 @@ pub mod record;
 pub mod summary;
 pub mod timeseries;
 
-pub use record::{RunInfo, Sample};
+pub use record::{Recorder, RunInfo, Sample, Tick};
 pub use summary::Summary;
 
 use std::io::Write;

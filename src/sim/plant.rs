@@ -120,6 +120,34 @@ pub trait Plant {
     fn step(&mut self, tau: &JointTorques, push: &Push, dt: f64) -> Result<StepReport, SimError>;
 }
 
+/// A boxed plant is a plant (the simulation's built-in one is a `Box<dyn Plant>`).
+impl<P: Plant + ?Sized> Plant for Box<P> {
+    fn name(&self) -> &'static str {
+        (**self).name()
+    }
+    fn q(&self) -> &VectorQ {
+        (**self).q()
+    }
+    fn v(&self) -> &VectorQ {
+        (**self).v()
+    }
+    fn time(&self) -> f64 {
+        (**self).time()
+    }
+    fn contacts(&self) -> ContactSet {
+        (**self).contacts()
+    }
+    fn anchors(&self) -> [Option<Vector3<f64>>; N_LEGS] {
+        (**self).anchors()
+    }
+    fn set_stance(&mut self, set: ContactSet) -> Result<(), SimError> {
+        (**self).set_stance(set)
+    }
+    fn step(&mut self, tau: &JointTorques, push: &Push, dt: f64) -> Result<StepReport, SimError> {
+        (**self).step(tau, push, dt)
+    }
+}
+
 /// Checks the inputs of a plant step (a positive finite `dt`, finite torques, a valid push) and
 /// returns the number of equal substeps of at most `max_substep` (to a relative 1e-9) that make
 /// up `dt`. `time` is the plant's time, for the error.
