@@ -1,12 +1,15 @@
-//! Scenarios: the file format ([`file`]), the reference generator of the gait ([`gait`]) and
-//! the simulation loop ([`run`]).
+//! Scenarios: the file format ([`file`]), the reference generator of the gait ([`gait`]), the
+//! simulation stepped one control tick at a time ([`simulation`]) and the whole run over it
+//! ([`run`](mod@run)).
 
 pub mod file;
 pub mod gait;
 pub mod run;
+pub mod simulation;
 
 pub use file::{
     ControllerKind, CrawlSpec, GaitSpec, PlantKind, RecoveryCriteria, Scenario, ScenarioError,
 };
 pub use gait::{Gait, GaitError, GaitSample};
-pub use run::{run, Run, RunError};
+pub use run::{run, Run};
+pub use simulation::{RunError, Simulation, Stop};

@@ -1,0 +1,499 @@
+//! A scenario as a simulation you step: the controller at the scenario's rate, the plant
+//! integrating with its substeps under the torques held over each tick (zero-order hold), the
+//! push, the gait's reference and contact schedule. [`Simulation::step`] does one control tick
+//! and returns its [`Sample`]; [`scenario::run`](super::run()) is the loop over all ticks.
+//!
+//! Initial state: the nominal standing configuration at rest. On the compliant plant the body
+//! starts lowered by the static sink of the ground (a quarter of the weight per foot), so the
+//! feet start loaded and nothing falls; the reference is that initial pose.
+//!
+//! The plant is the scenario's (rigid or compliant) or one of your own: anything implementing
+//! [`Plant`], given with [`Simulation::with_plant`], gets the same reference and contact
+//! schedule as `quadbal simulate`.
+//!
+//! ```
+//! use quadbal::scenario::{Scenario, Simulation, Stop};
+//!
+//! let scenario = Scenario::resolve("standing-push")?;
+//! let mut sim = Simulation::new(&scenario)?;
+//! let mut worst = 0.0_f64;
+//! while sim.tick() < 100 {
+//!     match sim.step() {
+//!         Ok(sample) => worst = worst.max((sample.q[2] - sample.q_des[2]).abs()),
+//!         Err(Stop::Finished) => break,
+//!         Err(failure) => return Err(failure.into()),
+//!     }
+//! }
+//! assert_eq!(sim.time(), 100.0 * sim.control_period());
+//! assert!(worst < 1e-3, "{worst}");
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use nalgebra::Vector3;
+
+use super::file::{ControllerKind, PlantKind, Scenario, ScenarioError};
+use super::gait::{Gait, GaitError, GaitSample};
+use crate::controller::{
+    BalanceController, ControlError, FootTarget, FrictionModel, PseudoInverseController,
+    QpController, Settings, State,
+};
+use crate::dynamics::{Dynamics, FootPositions, VectorQ};
+use crate::report::record::{RunInfo, Sample, Tick};
+use crate::report::Recorder;
+use crate::sim::{CompliantPlant, GroundParams, Plant, Push, RigidPlant, SimError};
+use crate::{ContactSet, GeneratedDynamics, Leg, Model, N_LEGS};
+
+/// Why a simulation could not start.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    /// The scenario is invalid.
+    #[error(transparent)]
+    Scenario(#[from] ScenarioError),
+    /// The controller could not be built from the scenario's settings.
+    #[error("controller: {0}")]
+    Controller(#[from] ControlError),
+    /// The plant could not be built (its parameters or initial state).
+    #[error("plant: {0}")]
+    Plant(#[from] SimError),
+    /// The gait cannot be planned on the robot's feet.
+    #[error("{}: {source}", path.display())]
+    Gait {
+        /// The scenario file (its [`Scenario::source`]).
+        path: PathBuf,
+        /// Why the plan cannot be made.
+        #[source]
+        source: GaitError,
+    },
+}
+
+/// Why a simulation stopped stepping: the end of the scenario, or the first failure (the
+/// simulation stops there, and [`RunInfo::failure`] records it).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum Stop {
+    /// Every tick of the scenario is done.
+    #[error("the scenario's end was reached")]
+    Finished,
+    /// The controller failed at the tick starting at `t` (no torques).
+    #[error("controller at t = {t:.3} s: {source}")]
+    Controller {
+        /// Time at the start of the tick (s).
+        t: f64,
+        /// The controller's error.
+        #[source]
+        source: ControlError,
+    },
+    /// The plant failed at the tick starting at `t`: its stance change or its step (its state
+    /// is as before the failed call).
+    #[error("plant at t = {t:.3} s: {source}")]
+    Plant {
+        /// Time at the start of the tick (s).
+        t: f64,
+        /// The plant's error.
+        #[source]
+        source: SimError,
+    },
+}
+
+impl Stop {
+    /// Whether the simulation stopped early (not [`Stop::Finished`]).
+    pub fn is_failure(&self) -> bool {
+        !matches!(self, Stop::Finished)
+    }
+}
+
+/// The controller settings of `scenario` for `model`.
+pub fn settings(scenario: &Scenario, model: &Model) -> Settings {
+    scenario
+        .controller_settings
+        .apply(Settings::for_model(model))
+}
+
+/// The compliant ground of `scenario` for `model`.
+pub fn ground(scenario: &Scenario, model: &Model) -> GroundParams {
+    scenario.ground.apply(GroundParams::for_model(model))
+}
+
+/// The initial configuration of `scenario` for `model`: the nominal stance, lowered on the
+/// compliant plant by the ground's static sink under a quarter of the weight.
+pub fn initial_configuration(scenario: &Scenario, model: &Model) -> VectorQ {
+    let mut q0 = model.nominal_configuration();
+    if scenario.plant == PlantKind::Compliant {
+        let ground = ground(scenario, model);
+        q0[2] -= ground.static_sink(model.total_mass() * model.gravity / N_LEGS as f64);
+    }
+    q0
+}
+
+/// A scenario being simulated, one control tick per [`step`](Self::step): the controller,
+/// the plant `P` (by default the scenario's, boxed), the gait and the tick counter.
+///
+/// Each tick, in order: the gait's contact set and reference at the tick's start (on a
+/// compliant scenario a foot due down that the plant does not have on the ground yet keeps
+/// moving down, see [`tick_inputs`](Self::tick_inputs)); the plant told the new stance if it
+/// changed ([`Plant::set_stance`]); the controller on the plant's state; the plant stepped by
+/// the control period under the torques and the push.
+pub struct Simulation<P: Plant = Box<dyn Plant>> {
+    /// The built-in model's dynamics: the controller's, and the recording's.
+    dynamics: GeneratedDynamics,
+    controller: Box<dyn BalanceController>,
+    plant: P,
+    gait: Gait,
+    push: Push,
+    dt: f64,
+    ticks: usize,
+    /// Ticks done (the index of the next one).
+    tick: usize,
+    /// The contact set last given to the plant.
+    stance: ContactSet,
+    /// Touch-downs wait for the plant to feel the ground (compliant scenarios).
+    waits_for_ground: bool,
+    info: RunInfo,
+    stopped: Option<Stop>,
+}
+
+impl Simulation {
+    /// The simulation of `scenario` on its own plant (rigid or compliant), at its first tick.
+    pub fn new(scenario: &Scenario) -> Result<Self, RunError> {
+        let dynamics = crate::builtin::dynamics();
+        let model = dynamics.model().clone();
+        let settings = settings(scenario, &model);
+        let ground = ground(scenario, &model);
+        let q0 = initial_configuration(scenario, &model);
+        let mut feet0 = FootPositions::zeros();
+        dynamics.foot_positions(&q0, &mut feet0);
+        let gait = Gait::new(&scenario.gait, &q0, &feet0).map_err(|source| RunError::Gait {
+            path: scenario.source.clone(),
+            source,
+        })?;
+        let first = gait.sample(0.0);
+
+        let controller: Box<dyn BalanceController> = match scenario.controller {
+            ControllerKind::Qp => Box::new(QpController::new(dynamics.clone(), settings.clone())?),
+            ControllerKind::PseudoInverse => Box::new(PseudoInverseController::new(
+                dynamics.clone(),
+                settings.clone(),
+            )?),
+        };
+        let plant: Box<dyn Plant> = match scenario.plant {
+            PlantKind::Rigid => Box::new(
+                RigidPlant::new(dynamics.clone(), q0, VectorQ::zeros(), first.contacts)?
+                    .with_substep(scenario.physics.rigid_substep)?,
+            ),
+            PlantKind::Compliant => Box::new(
+                CompliantPlant::new(dynamics.clone(), q0, VectorQ::zeros(), ground)?
+                    .with_substep(scenario.physics.compliant_substep)?,
+            ),
+        };
+
+        let push = scenario.push_or_none();
+        let dt = scenario.control_period();
+        let ticks = scenario.ticks();
+        let mu_controller = match settings.friction_model {
+            FrictionModel::Pyramid => settings.friction_coefficient / std::f64::consts::SQRT_2,
+            FrictionModel::Cone => settings.friction_coefficient,
+        };
+        let info = RunInfo {
+            scenario: scenario.name.clone(),
+            description: scenario.description.clone(),
+            plant: scenario.plant.name(),
+            controller: scenario.controller.name(),
+            duration: ticks as f64 * dt,
+            control_period: dt,
+            substep: scenario.substep(),
+            mu: match scenario.plant {
+                PlantKind::Rigid => model.friction_coefficient,
+                PlantKind::Compliant => ground.friction_coefficient,
+            },
+            mu_controller,
+            push: scenario.push.map(|p| (p.start, p.end())),
+            push_force: push.force,
+            window: scenario.recovery.window,
+            position_tolerance: scenario.recovery.position_tolerance,
+            angle_tolerance: scenario.recovery.angle_tolerance,
+            max_slip: scenario.recovery.max_slip,
+            walking: gait.has_swing(),
+            wall_time: 0.0,
+            failure: None,
+        };
+        Ok(Simulation {
+            dynamics,
+            controller,
+            plant,
+            gait,
+            push,
+            dt,
+            ticks,
+            tick: 0,
+            stance: first.contacts,
+            waits_for_ground: scenario.plant == PlantKind::Compliant,
+            info,
+            stopped: None,
+        })
+    }
+}
+
+impl<P: Plant> Simulation<P> {
+    /// The same simulation on `plant` instead: the schedule, the controller and the tick
+    /// counter carry on, the state is `plant`'s from now on (the old plant is dropped). Start
+    /// it where the scenario starts, at [`state`](Self::state), with the feet of
+    /// [`stance`](Self::stance) on the ground, and it reproduces the scenario's own plant if it
+    /// integrates the same way.
+    ///
+    /// Whether touch-downs wait for the ground stays the scenario's choice (its
+    /// [`PlantKind::Compliant`]): set the scenario's `plant` to the kind yours behaves like.
+    ///
+    /// ```
+    /// use quadbal::scenario::{Scenario, Simulation};
+    /// use quadbal::sim::RigidPlant;
+    ///
+    /// let scenario = Scenario::resolve("standing-push")?;
+    /// let sim = Simulation::new(&scenario)?;
+    /// // A rigid plant of your own, with a finer substep than the scenario's.
+    /// let start = sim.state();
+    /// let mine = RigidPlant::new(quadbal::builtin::dynamics(), start.q, start.v, sim.stance())?
+    ///     .with_substep(0.25e-3)?;
+    /// let mut sim = sim.with_plant(mine);
+    /// for _ in 0..50 {
+    ///     let sample = sim.step()?;
+    ///     assert!(sample.plant_contacts == sample.contacts);
+    /// }
+    /// assert_eq!(sim.plant().time(), 50.0 * sim.control_period());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn with_plant<Q: Plant>(self, plant: Q) -> Simulation<Q> {
+        Simulation {
+            dynamics: self.dynamics,
+            controller: self.controller,
+            plant,
+            gait: self.gait,
+            push: self.push,
+            dt: self.dt,
+            ticks: self.ticks,
+            tick: self.tick,
+            stance: self.stance,
+            waits_for_ground: self.waits_for_ground,
+            info: self.info,
+            stopped: self.stopped,
+        }
+    }
+
+    /// One control tick (the controller, then the plant over one control period) and its
+    /// record. `Err` when there is none: the scenario's end ([`Stop::Finished`]) or a failure
+    /// of this tick, after which the simulation stays stopped (every later call returns the
+    /// same [`Stop`]). Does not allocate when the controller and the plant do not (the
+    /// built-in ones do not, after the controller's first solve of each contact set).
+    pub fn step(&mut self) -> Result<Sample, Stop> {
+        self.running()?;
+        let started = Instant::now();
+        let sample = self
+            .tick_unrecorded()
+            .map(|tick| Sample::from_tick(&tick, &self.dynamics));
+        self.info.wall_time += started.elapsed().as_secs_f64();
+        sample
+    }
+
+    /// [`step`](Self::step) without the recording: the raw [`Tick`] (the controller's whole
+    /// [`Command`](crate::controller::Command), the plant's
+    /// [`StepReport`](crate::sim::StepReport)); [`Sample::from_tick`] makes its sample.
+    pub fn advance(&mut self) -> Result<Tick, Stop> {
+        self.running()?;
+        let started = Instant::now();
+        let tick = self.tick_unrecorded();
+        self.info.wall_time += started.elapsed().as_secs_f64();
+        tick
+    }
+
+    /// Steps to the end (or the first failure), handing each sample to `recorder`; returns
+    /// how it stopped, or the recorder's first error (the simulation can carry on from the
+    /// tick after the one that could not be recorded).
+    pub fn run_to_end<R: Recorder + ?Sized>(&mut self, recorder: &mut R) -> Result<Stop, R::Error> {
+        loop {
+            match self.step() {
+                Ok(sample) => recorder.record(&sample)?,
+                Err(stop) => return Ok(stop),
+            }
+        }
+    }
+
+    /// The contact set and reference the controller gets at the next tick if the plant then
+    /// has the feet of `plant_contacts` on the ground: the gait's at [`time`](Self::time),
+    /// except, on a compliant scenario, for a foot the gait puts down that was not in
+    /// [`stance`](Self::stance) and is not in `plant_contacts`: it keeps swinging, its target
+    /// moving down from its planned touch-down point at [`TOUCHDOWN_SEARCH_SPEED`], until the
+    /// plant feels the ground or [`TOUCHDOWN_SEARCH_TIME`] has passed. `plant_contacts` is not
+    /// read on a rigid scenario (the plant's feet are down when it is told so).
+    pub fn tick_inputs(&self, plant_contacts: ContactSet) -> GaitSample {
+        let t = self.time();
+        let mut g = self.gait.sample(t);
+        if self.waits_for_ground {
+            late_touchdown(&self.gait, &mut g, self.stance, plant_contacts, t);
+        }
+        g
+    }
+
+    /// Time at the start of the next tick (s): the ticks done times the control period (the
+    /// scenario's clock, which the plant's [`Plant::time`] follows to rounding).
+    pub fn time(&self) -> f64 {
+        self.tick as f64 * self.dt
+    }
+
+    /// The number of ticks done (the index of the next one).
+    pub fn tick(&self) -> usize {
+        self.tick
+    }
+
+    /// The scenario's number of ticks.
+    pub fn ticks(&self) -> usize {
+        self.ticks
+    }
+
+    /// The control period (s).
+    pub fn control_period(&self) -> f64 {
+        self.dt
+    }
+
+    /// The facts of the run so far: the scenario's, the wall time of the ticks done, and the
+    /// failure if the simulation stopped on one.
+    pub fn info(&self) -> &RunInfo {
+        &self.info
+    }
+
+    /// The run's facts, consuming the simulation.
+    pub fn into_info(self) -> RunInfo {
+        self.info
+    }
+
+    /// The plant's state: measured q and v at the start of the next tick.
+    pub fn state(&self) -> State {
+        State {
+            q: *self.plant.q(),
+            v: *self.plant.v(),
+        }
+    }
+
+    /// The contact set last given to the plant (at the start, the gait's first).
+    pub fn stance(&self) -> ContactSet {
+        self.stance
+    }
+
+    /// Why the simulation stopped, if it did.
+    pub fn stopped(&self) -> Option<&Stop> {
+        self.stopped.as_ref()
+    }
+
+    /// The plant.
+    pub fn plant(&self) -> &P {
+        &self.plant
+    }
+
+    /// The plant, to change it between ticks (a disturbance, a reset).
+    pub fn plant_mut(&mut self) -> &mut P {
+        &mut self.plant
+    }
+
+    /// The plant, consuming the simulation.
+    pub fn into_plant(self) -> P {
+        self.plant
+    }
+
+    /// The gait: the planned reference and contact schedule.
+    pub fn gait(&self) -> &Gait {
+        &self.gait
+    }
+
+    /// The scenario's push (none: [`Push::NONE`]).
+    pub fn push(&self) -> &Push {
+        &self.push
+    }
+
+    /// `Err` once stopped; at the end, stops with [`Stop::Finished`].
+    fn running(&mut self) -> Result<(), Stop> {
+        if self.stopped.is_none() && self.tick >= self.ticks {
+            self.stopped = Some(Stop::Finished);
+        }
+        match &self.stopped {
+            Some(stop) => Err(stop.clone()),
+            None => Ok(()),
+        }
+    }
+
+    /// Stops on `stop`, recording it in the run's facts.
+    fn fail(&mut self, stop: Stop) -> Stop {
+        self.info.failure = Some(stop.to_string());
+        self.stopped = Some(stop.clone());
+        stop
+    }
+
+    /// The tick itself: gait, stance, controller, plant.
+    fn tick_unrecorded(&mut self) -> Result<Tick, Stop> {
+        let t = self.time();
+        let plant_contacts = if self.waits_for_ground {
+            self.plant.contacts()
+        } else {
+            self.stance
+        };
+        let g = self.tick_inputs(plant_contacts);
+        if g.contacts != self.stance {
+            if let Err(source) = self.plant.set_stance(g.contacts) {
+                return Err(self.fail(Stop::Plant { t, source }));
+            }
+            self.stance = g.contacts;
+        }
+        let state = self.state();
+        let command = match self.controller.step(&state, &g.reference, g.contacts) {
+            Ok(c) => c,
+            Err(source) => return Err(self.fail(Stop::Controller { t, source })),
+        };
+        let report = match self.plant.step(&command.tau, &self.push, self.dt) {
+            Ok(r) => r,
+            Err(source) => return Err(self.fail(Stop::Plant { t, source })),
+        };
+        self.tick += 1;
+        Ok(Tick {
+            t,
+            contacts: g.contacts,
+            reference: g.reference,
+            state,
+            command,
+            report,
+        })
+    }
+}
+
+/// Speed (m/s) at which a swing foot that has not reached the ground at its planned
+/// touch-down time keeps moving down.
+pub const TOUCHDOWN_SEARCH_SPEED: f64 = 0.02;
+/// Longest wait (s) for a late touch-down, after which the foot counts as down anyway.
+pub const TOUCHDOWN_SEARCH_TIME: f64 = 0.1;
+
+/// Late touch-down on the compliant plant: a foot that the gait puts down at `t` but that the
+/// plant does not have on the ground yet (it was swinging in the previous tick, `previous`)
+/// keeps swinging, its target moving down from the planned touch-down point at
+/// [`TOUCHDOWN_SEARCH_SPEED`], until the ground is felt (or [`TOUCHDOWN_SEARCH_TIME`] passed).
+fn late_touchdown(gait: &Gait, g: &mut GaitSample, previous: ContactSet, down: ContactSet, t: f64) {
+    for leg in Leg::ALL {
+        if !g.contacts.contains(leg) || previous.contains(leg) || down.contains(leg) {
+            continue;
+        }
+        let Some((point, at)) = gait.last_touchdown(leg, t) else {
+            continue;
+        };
+        let waited = t - at;
+        if waited > TOUCHDOWN_SEARCH_TIME {
+            continue;
+        }
+        g.contacts = g.contacts.without(leg);
+        let target = FootTarget {
+            position: point - Vector3::z() * (TOUCHDOWN_SEARCH_SPEED * waited),
+            velocity: -Vector3::z() * TOUCHDOWN_SEARCH_SPEED,
+            acceleration: Vector3::zeros(),
+        };
+        g.reference.swing_feet[leg.index()] = Some(target);
+        if g.swing.is_none() {
+            g.swing = Some((leg, target));
+        }
+    }
+}
