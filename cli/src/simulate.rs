@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use quadbal::report::{self, Summary};
-use quadbal::scenario::{self, ControllerKind, PlantKind, Scenario};
+use quadbal::scenario::{self, ControllerKind, PlantKind, Scenario, Simulation};
 
 #[derive(Debug, clap::Args)]
 pub struct SimulateArgs {
@@ -65,7 +65,18 @@ pub fn simulate_to(
 ) -> Result<(Summary, scenario::Run), SimulateError> {
     let io = |path: PathBuf| move |source| SimulateError::Io { path, source };
     std::fs::create_dir_all(out).map_err(io(out.to_owned()))?;
-    let run = scenario::run(scenario)?;
+    let mut sim = Simulation::new(scenario)?;
+    let mut samples = Vec::with_capacity(sim.ticks());
+    // Each tick's sample is kept for the summary and the plots; a failure stops the loop and
+    // is in the run's facts.
+    match sim.run_to_end(&mut samples) {
+        Ok(_) => {}
+        Err(never) => match never {},
+    }
+    let run = scenario::Run {
+        info: sim.into_info(),
+        samples,
+    };
     let mut summary = Summary::new(&run.info, &run.samples);
     let csv = out.join("timeseries.csv");
     report::timeseries::write(&csv, &run.samples).map_err(io(csv.clone()))?;
