@@ -51,3 +51,41 @@ fn plants_step_without_allocating() {
     assert_eq!(allocated.count, 0, "{allocated:?}");
     assert!(slid, "no foot slid on ice");
 }
+
+/// A simulation's `step` (gait, stance change, controller, plant and the sample) does not
+/// allocate once the controller has solved each contact set once: every step of the walking
+/// push on both plants, with the QP controller and the pseudo-inverse, counted in the ticks
+/// whose contact set an earlier tick had (the failing tick, which formats its reason, aside).
+#[test]
+fn simulation_steps_without_allocating() {
+    use quadbal::scenario::{ControllerKind, PlantKind, Scenario, Simulation};
+    for plant in [PlantKind::Rigid, PlantKind::Compliant] {
+        for controller in [ControllerKind::Qp, ControllerKind::PseudoInverse] {
+            let mut s = Scenario::resolve("walking-push").unwrap();
+            s.plant = plant;
+            s.controller = controller;
+            let tag = format!("{plant:?} with {controller:?}");
+            let mut sim = Simulation::new(&s).unwrap();
+            let mut seen: Vec<ContactSet> = Vec::with_capacity(64);
+            let (mut checked, mut allocated, mut changes) = (0, 0, 0);
+            loop {
+                let before = sim.stance();
+                let (a, sample) = allocations(|| sim.step());
+                let Ok(sample) = sample else { break };
+                if seen.contains(&sample.contacts) {
+                    checked += 1;
+                    allocated += a.count;
+                    changes += usize::from(before != sample.contacts);
+                } else {
+                    seen.push(sample.contacts);
+                }
+            }
+            assert_eq!(
+                allocated, 0,
+                "{tag}: {allocated} allocations in {checked} steps"
+            );
+            assert!(checked > 300, "{tag}: {checked} steps checked");
+            assert!(changes > 0 || sim.stopped().unwrap().is_failure(), "{tag}");
+        }
+    }
+}
