@@ -1,6 +1,6 @@
-//! Scenarios: the file format ([`file`]), the reference generator of the gait ([`gait`]), the
-//! simulation stepped one control tick at a time ([`simulation`]) and the whole run over it
-//! ([`run`](mod@run)).
+//! Scenarios: the file format ([`file`](mod@file)), the reference generator of the gait
+//! ([`gait`]), the simulation stepped one control tick at a time ([`simulation`]) and the
+//! whole run over it ([`run`](mod@run)).
 
 pub mod file;
 pub mod gait;

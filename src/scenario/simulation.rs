@@ -247,7 +247,7 @@ impl<P: Plant> Simulation<P> {
     ///
     /// ```
     /// use quadbal::scenario::{Scenario, Simulation};
-    /// use quadbal::sim::RigidPlant;
+    /// use quadbal::sim::{Plant, RigidPlant};
     ///
     /// let scenario = Scenario::resolve("standing-push")?;
     /// let sim = Simulation::new(&scenario)?;
@@ -260,7 +260,7 @@ impl<P: Plant> Simulation<P> {
     ///     let sample = sim.step()?;
     ///     assert!(sample.plant_contacts == sample.contacts);
     /// }
-    /// assert_eq!(sim.plant().time(), 50.0 * sim.control_period());
+    /// assert!((sim.plant().time() - sim.time()).abs() < 1e-12);
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn with_plant<Q: Plant>(self, plant: Q) -> Simulation<Q> {
