@@ -7,7 +7,7 @@ use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 
-#[path = "../tests/sim_support/mod.rs"]
+#[path = "../tests/sim/support.rs"]
 mod sim_support;
 
 use quadbal::dynamics::VectorQ;

@@ -2,9 +2,7 @@
 //! positive definite and equal to RNEA column by column, G = h(q, 0), and for every contact set
 //! J_stance chi = 0, chi^T J^T = 0 and chidot v_ind = d/dt chi v_ind (finite differences).
 
-mod common;
-
-use common::{model, random_state, rng};
+use crate::support::{model, random_state, rng};
 use quadbal::dynamics::{independent_velocity, Dynamics, FootJacobians, MatrixV, VectorQ};
 use quadbal::{ContactSet, GeneratedDynamics, NumericDynamics};
 

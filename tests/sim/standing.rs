@@ -8,15 +8,13 @@
 //! sinks into the ground first, adds a weak joint-space PD about the nominal joint angles, which
 //! does no work at the equilibrium.
 
-mod sim_support;
-
 use std::time::Instant;
 
+use crate::support::*;
 use nalgebra::Vector3;
 use quadbal::dynamics::VectorQ;
 use quadbal::sim::{CompliantPlant, GroundParams, Plant, Push, RigidPlant};
 use quadbal::{ContactSet, Dynamics, Leg};
-use sim_support::*;
 
 const DT: f64 = 1e-3;
 /// The compliant test's joint PD (N m/rad, N m s/rad).

@@ -2,9 +2,7 @@
 //! friction pyramid after a sideways push, where the QP keeps every force inside it; both satisfy
 //! the dynamics rows and give plant-consistent torques.
 
-mod controller_support;
-
-use controller_support::*;
+use crate::support::*;
 use quadbal::controller::{
     BalanceController, FrictionModel, PseudoInverseController, QpController, QpStatus, State,
 };

@@ -3,9 +3,7 @@
 //! `contact_terms`: one generated function each, the numeric side the trait's default of
 //! separate calls) likewise.
 
-mod common;
-
-use common::{model, random_state, rel_err, rng};
+use crate::support::{model, random_state, rel_err, rng};
 use quadbal::dynamics::{
     independent_velocity, AllTerms, Dynamics, FootJacobians, FootPositions, FootVector, MatrixV,
     VectorQ,

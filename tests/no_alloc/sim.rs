@@ -1,16 +1,12 @@
 //! Stepping either plant (and changing the rigid plant's stance) never touches the heap: a
 //! counting global allocator, armed on this thread only, around the step loop.
 
-#[path = "support/counting_alloc.rs"]
-mod counting_alloc;
-mod sim_support;
-
-use counting_alloc::allocations;
+use crate::counting_alloc::allocations;
+use crate::sim_support::*;
 use nalgebra::Vector3;
 use quadbal::dynamics::VectorQ;
 use quadbal::sim::{CompliantPlant, GroundParams, Plant, Push, RigidPlant};
 use quadbal::{ContactSet, Dynamics, Leg};
-use sim_support::*;
 
 #[test]
 fn plants_step_without_allocating() {

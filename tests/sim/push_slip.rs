@@ -7,13 +7,11 @@
 //! legs pass on almost nothing but their static forces (friction ratio 0.02 under 200 N on the
 //! rigid plant). The push reaches the ground only through a stiff leg.
 
-mod sim_support;
-
+use crate::support::*;
 use nalgebra::Vector3;
 use quadbal::dynamics::VectorQ;
 use quadbal::sim::{CompliantPlant, GroundParams, Plant, Push, RigidPlant};
 use quadbal::{ContactSet, Dynamics};
-use sim_support::*;
 
 const DT: f64 = 1e-3;
 /// The posture-holding joint PD (N m/rad, N m s/rad).

@@ -2,9 +2,7 @@
 //! enough to bind, every torque stays within its limit while the friction and dynamics rows
 //! still hold.
 
-mod controller_support;
-
-use controller_support::*;
+use crate::support::*;
 use quadbal::controller::{BalanceController, QpController, QpStatus};
 use quadbal::{Model, NumericDynamics};
 

@@ -2,13 +2,11 @@
 //! velocity) through a swing, a push and a touch-down, and its reconstructed contact forces
 //! satisfy the full equations of motion (4).
 
-mod sim_support;
-
+use crate::support::*;
 use nalgebra::Vector3;
 use quadbal::dynamics::{FootJacobians, FootPositions, MatrixV, VectorQ};
 use quadbal::sim::{JointTorques, Plant, Push, RigidPlant};
 use quadbal::{ContactSet, Dynamics, Leg, N_BASE};
-use sim_support::*;
 
 const DT: f64 = 1e-3;
 

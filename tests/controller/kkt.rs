@@ -5,9 +5,7 @@
 //! verified at the returned T: stationarity with multipliers from a least-squares fit over the
 //! active rows, dual feasibility (inequality multipliers >= 0), primal feasibility.
 
-mod controller_support;
-
-use controller_support::*;
+use crate::support::*;
 use nalgebra::{DMatrix, DVector, Vector2};
 use quadbal::controller::{BalanceController, FrictionModel, QpController, Reference, State};
 use quadbal::dynamics::VectorQ;

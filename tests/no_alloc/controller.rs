@@ -6,12 +6,8 @@
 //! Clarabel 0.11.1 as published allocates once per solve in its timers; the vendored copy
 //! (vendor/clarabel/PATCH.md) resets them in place, and this test is what holds it to that.
 
-mod controller_support;
-#[path = "support/counting_alloc.rs"]
-mod counting_alloc;
-
-use controller_support::*;
-use counting_alloc::allocations;
+use crate::controller_support::*;
+use crate::counting_alloc::allocations;
 use quadbal::controller::{
     BalanceController, FrictionModel, PseudoInverseController, QpController, QpStatus, State,
 };

@@ -1,9 +1,7 @@
 //! Every one of the 16 contact sets (flight to full stance) gives a finite, plant-consistent
 //! command, and a swing foot with a Cartesian target gets the joint accelerations of its PD law.
 
-mod controller_support;
-
-use controller_support::*;
+use crate::support::*;
 use nalgebra::Vector3;
 use quadbal::controller::{
     BalanceController, FootTarget, PseudoInverseController, QpController, QpStatus, Reference,

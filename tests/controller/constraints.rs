@@ -2,9 +2,7 @@
 //! force inside its friction pyramid (or cone) with F_z >= 0 to 1e-7, the COP inside every
 //! margin row, the dynamics equality (35) to 1e-8, and the torques consistent with the plant.
 
-mod controller_support;
-
-use controller_support::*;
+use crate::support::*;
 use quadbal::controller::{BalanceController, FrictionModel, QpController, QpStatus, Settings};
 use quadbal::{ContactSet, Dynamics, GeneratedDynamics};
 

@@ -1,12 +1,10 @@
 //! Free fall (zero torque, no contact): total energy and horizontal momentum are conserved to
 //! integration accuracy on both plants, and the drift shrinks with the step size.
 
-mod sim_support;
-
+use crate::support::*;
 use quadbal::dynamics::VectorQ;
 use quadbal::sim::{CompliantPlant, GroundParams, JointTorques, Plant, Push, RigidPlant};
 use quadbal::{ContactSet, Dynamics};
-use sim_support::*;
 
 const DURATION: f64 = 0.5;
 

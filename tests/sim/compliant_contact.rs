@@ -2,13 +2,11 @@
 //! and comes to rest about a millimetre deep; an upward pull larger than its weight lifts the
 //! feet off, and the plant says so. Bad inputs are refused without changing the state.
 
-mod sim_support;
-
+use crate::support::*;
 use nalgebra::Vector3;
 use quadbal::dynamics::{FootPositions, VectorQ};
 use quadbal::sim::{CompliantPlant, GroundParams, Plant, Push, SimError};
 use quadbal::{ContactSet, Dynamics};
-use sim_support::*;
 
 const DT: f64 = 1e-3;
 

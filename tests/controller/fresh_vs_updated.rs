@@ -1,9 +1,7 @@
 //! A freshly built solver and one whose data were updated in place over many earlier ticks
 //! (other states, other contact sets) give the same solution.
 
-mod controller_support;
-
-use controller_support::*;
+use crate::support::*;
 use quadbal::controller::{BalanceController, Command, FrictionModel, QpController};
 
 fn assert_same(a: &Command, b: &Command, what: &str) {

@@ -1,8 +1,6 @@
 //! A minimum normal force: every stance foot keeps at least f_min, the other rows still hold.
 
-mod controller_support;
-
-use controller_support::*;
+use crate::support::*;
 use quadbal::controller::{BalanceController, QpController, QpStatus};
 
 #[test]

@@ -9,9 +9,7 @@
 //! orders of magnitude more. Outputs are filled with NaN first and must hold none afterwards:
 //! every element is written.
 
-mod common;
-
-use common::{model, random_state, rel_err, rng};
+use crate::support::{model, random_state, rel_err, rng};
 use quadbal::dynamics::{independent_velocity, AllTerms, Dynamics, MatrixV, VectorQ};
 use quadbal::{ContactSet, GeneratedDynamics};
 

@@ -4,8 +4,7 @@
 //! violations and how many of 300 solves the active-set polish made exact, on states with
 //! three times the velocities of the accuracy tests (so that rows bind).
 
-mod controller_support;
-use controller_support::*;
+use crate::support::*;
 use quadbal::controller::{BalanceController, QpController, Settings};
 use std::time::Instant;
 

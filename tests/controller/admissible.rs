@@ -2,9 +2,7 @@
 //! support polygon), the QP returns them: admissible == desired, to the bias of the force
 //! regularisation.
 
-mod controller_support;
-
-use controller_support::*;
+use crate::support::*;
 use quadbal::controller::{BalanceController, QpController, QpStatus, Reference, State};
 use quadbal::dynamics::VectorQ;
 use quadbal::ContactSet;

@@ -2,10 +2,7 @@
 //! allocator, armed on this thread only, around calls of every method of the `Dynamics` trait
 //! (the fused `all_terms` and `contact_terms` included) and of the extra ones.
 
-#[path = "support/counting_alloc.rs"]
-mod counting_alloc;
-
-use counting_alloc::allocations;
+use crate::counting_alloc::allocations;
 use quadbal::dynamics::{AllTerms, FootJacobians, FootPositions, FootVector, MatrixV, VectorQ};
 use quadbal::{ContactSet, Dynamics, Model, NumericDynamics};
 

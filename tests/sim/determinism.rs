@@ -1,12 +1,10 @@
 //! The same run twice gives bit-identical states and reports, on both plants.
 
-mod sim_support;
-
+use crate::support::*;
 use nalgebra::Vector3;
 use quadbal::dynamics::VectorQ;
 use quadbal::sim::{CompliantPlant, GroundParams, Plant, Push, RigidPlant, StepReport};
 use quadbal::{ContactSet, Dynamics};
-use sim_support::*;
 
 fn run(plant: &mut impl Plant) -> (Vec<u64>, Vec<StepReport>) {
     let pd = JointPd::standing(&dynamics(), 100.0, 2.0);

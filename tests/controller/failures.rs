@@ -2,9 +2,7 @@
 //! leg (an error naming the leg), an infeasible QP (the relaxed fallback: finite torques and a
 //! status saying what was relaxed and by how much), the iteration limit, invalid settings.
 
-mod controller_support;
-
-use controller_support::*;
+use crate::support::*;
 use quadbal::controller::{
     BalanceController, ControlError, FootTarget, PseudoInverseController, QpController, QpStatus,
     Reference, Settings, State,

@@ -1,0 +1,12 @@
+//! Scenarios: the file format, the tick-by-tick simulation, the paper's scenarios' verdicts and
+//! the capability sweep.
+//!
+//! One test binary per area (each links the library and Clarabel once); one module per
+//! behaviour.
+
+mod baseline;
+mod file;
+mod friction_margin;
+mod recovery;
+mod stepping;
+mod sweep;

@@ -1,0 +1,13 @@
+//! The plants: conservation laws, standing, contact, slip, determinism and convergence.
+//!
+//! One test binary per area (each links the library and Clarabel once); one module per
+//! behaviour.
+
+mod compliant_contact;
+mod determinism;
+mod free_fall;
+mod push_slip;
+mod rigid_feet_fixed;
+mod standing;
+mod substep_convergence;
+mod support;
