@@ -21,7 +21,7 @@
 //! still implicit (a rank-one term per sliding foot, solved by Woodbury on the same
 //! factorization); one that would have been pulled is released; and the step is solved again.
 //! The friction force is then exactly on the cone, at any substep, and the feet's slip
-//! converges as the substep shrinks (`tests/sim_substep_convergence.rs`).
+//! converges as the substep shrinks (`tests/sim/substep_convergence.rs`).
 
 use nalgebra::{Matrix4, Vector2, Vector3, Vector4};
 
@@ -34,7 +34,7 @@ use crate::{ContactSet, Leg, JOINTS_PER_LEG, N_BASE, N_LEGS};
 
 /// The default physics substep of the compliant plant (s): two per tick of the 1 kHz
 /// controller. Chosen by accuracy against a converged reference
-/// (`tests/sim_substep_convergence.rs`, README "Simulation"): the contact is implicit, so the
+/// (`tests/sim/substep_convergence.rs`, README "Simulation"): the contact is implicit, so the
 /// step is stable at any size; at 0.5 ms the body stays within 0.2 mm and 0.1 mrad of a
 /// 1/16 ms run of the oblique push, and the feet's slip within 0.15 mm. Smaller substeps
 /// (`physics.compliant_substep` in a scenario) converge at first order.
