@@ -348,19 +348,11 @@ impl<D: Dynamics> QpController<D> {
         Ok(support)
     }
 
-    /// Friction bound mu_A (pyramid) or mu (cone).
-    fn mu_bound(&self) -> f64 {
-        match self.settings.friction_model {
-            FrictionModel::Pyramid => self.settings.friction_coefficient / std::f64::consts::SQRT_2,
-            FrictionModel::Cone => self.settings.friction_coefficient,
-        }
-    }
-
     /// Projects each stance force onto {F_z >= f_min} and then its friction pyramid or cone:
     /// removes the interior-point solver's feasibility residual (~tol_feas) so the friction
     /// rows hold to rounding.
     fn polish(&self, contacts: ContactSet, forces: &mut FootPositions) {
-        let mu = self.mu_bound();
+        let mu = self.settings.friction_bound();
         for leg in contacts.stance_legs() {
             let mut f = forces.column_mut(leg.index());
             f[2] = f[2].max(self.settings.min_normal_force);
@@ -391,7 +383,7 @@ impl<D: Dynamics> QpController<D> {
         cop: Option<&nalgebra::Vector2<f64>>,
         tau: &SVector<f64, N_JOINTS>,
     ) -> Relaxation {
-        let mu = self.mu_bound();
+        let mu = self.settings.friction_bound();
         let mut r = Relaxation::default();
         for leg in contacts.stance_legs() {
             let f = forces.column(leg.index());

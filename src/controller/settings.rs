@@ -184,6 +184,15 @@ impl Settings {
         }
     }
 
+    /// The bound the QP puts on each tangential force component, per unit normal force: mu_A =
+    /// mu / sqrt(2) for the pyramid (its corners on the Coulomb cone), mu for the cone.
+    pub fn friction_bound(&self) -> f64 {
+        match self.friction_model {
+            FrictionModel::Pyramid => self.friction_coefficient / std::f64::consts::SQRT_2,
+            FrictionModel::Cone => self.friction_coefficient,
+        }
+    }
+
     /// Checks every field; the error names the first invalid one.
     pub fn validate(&self) -> Result<(), ControlError> {
         fn bad(field: &'static str, reason: &'static str) -> Result<(), ControlError> {

@@ -37,8 +37,8 @@ use nalgebra::Vector3;
 use super::file::{ControllerKind, PlantKind, Scenario, ScenarioError};
 use super::gait::{Gait, GaitError, GaitSample};
 use crate::controller::{
-    BalanceController, ControlError, FootTarget, FrictionModel, PseudoInverseController,
-    QpController, Settings, State,
+    BalanceController, ControlError, FootTarget, PseudoInverseController, QpController, Settings,
+    State,
 };
 use crate::dynamics::{Dynamics, FootPositions, VectorQ};
 use crate::report::record::{RunInfo, Sample, Tick};
@@ -191,10 +191,7 @@ impl Simulation {
         let push = scenario.push_or_none();
         let dt = scenario.control_period();
         let ticks = scenario.ticks();
-        let mu_controller = match settings.friction_model {
-            FrictionModel::Pyramid => settings.friction_coefficient / std::f64::consts::SQRT_2,
-            FrictionModel::Cone => settings.friction_coefficient,
-        };
+        let mu_controller = settings.friction_bound();
         let info = RunInfo {
             scenario: scenario.name.clone(),
             description: scenario.description.clone(),

@@ -104,10 +104,7 @@ pub(super) struct Buffers {
 impl Buffers {
     /// Zeroed buffers for `layout`, with the friction bound and slack weights of `settings`.
     pub(super) fn new(layout: Layout, settings: &Settings) -> Self {
-        let mu = match settings.friction_model {
-            FrictionModel::Pyramid => settings.friction_coefficient / std::f64::consts::SQRT_2,
-            FrictionModel::Cone => settings.friction_coefficient,
-        };
+        let mu = settings.friction_bound();
         let w = &settings.slack_weights;
         Buffers {
             layout,
