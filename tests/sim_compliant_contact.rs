@@ -99,7 +99,7 @@ fn bad_inputs_are_refused_and_leave_the_state_alone() {
     nan[4] = f64::NAN;
     assert!(matches!(
         plant.step(&nan, &Push::NONE, DT),
-        Err(SimError::NonFinite { .. })
+        Err(SimError::NonFiniteTorque { .. })
     ));
     assert!(matches!(
         plant.step(&tau, &Push::NONE, 0.0),
@@ -108,7 +108,7 @@ fn bad_inputs_are_refused_and_leave_the_state_alone() {
     let bad_push = Push::at_centre(Vector3::new(f64::INFINITY, 0.0, 0.0), 0.0, 1.0);
     assert!(matches!(
         plant.step(&tau, &bad_push, DT),
-        Err(SimError::NonFinite { .. })
+        Err(SimError::NonFinitePush { .. })
     ));
     assert_eq!(before, (*plant.q(), *plant.v(), plant.time()));
     let mut ground = GroundParams::for_model(plant.dynamics().model());

@@ -26,8 +26,11 @@
 use nalgebra::{Matrix4, Vector2, Vector3, Vector4};
 
 use super::arrowhead::{Arrowhead, ArrowheadFactor};
+use super::error::first_non_finite;
 use super::ground::{FootContact, GroundParams};
-use super::plant::{checked_substeps, FootReport, JointTorques, Plant, StepReport};
+use super::plant::{
+    applied_force, check_state, checked_substeps, FootReport, JointTorques, Plant, StepReport,
+};
 use super::{Push, SimError};
 use crate::dynamics::{AllTerms, Dynamics, FootJacobians, FootPositions, VectorQ};
 use crate::{ContactSet, Leg, JOINTS_PER_LEG, N_BASE, N_LEGS};
@@ -72,16 +75,18 @@ impl<D: Dynamics> CompliantPlant<D> {
         ground: GroundParams,
     ) -> Result<Self, SimError> {
         ground.validate()?;
-        if !q.iter().all(|x| x.is_finite()) {
-            return Err(SimError::NonFinite {
-                what: "initial q",
-                time: 0.0,
+        if let Some((coordinate, value)) = first_non_finite(q.iter()) {
+            return Err(SimError::NonFiniteInitial {
+                which: "q",
+                coordinate,
+                value,
             });
         }
-        if !v.iter().all(|x| x.is_finite()) {
-            return Err(SimError::NonFinite {
-                what: "initial v",
-                time: 0.0,
+        if let Some((coordinate, value)) = first_non_finite(v.iter()) {
+            return Err(SimError::NonFiniteInitial {
+                which: "v",
+                coordinate,
+                value,
             });
         }
         let mut p = FootPositions::zeros();
@@ -235,15 +240,12 @@ impl<D: Dynamics> CompliantPlant<D> {
         }
         let v_new = v + dv;
         let q_new = q + v_new * h;
-        if !q_new.iter().chain(v_new.iter()).all(|x| x.is_finite()) {
-            return Err(SimError::NonFinite {
-                what: "state",
-                time,
-            });
+        for leg in Leg::ALL {
+            out.forces.set_column(leg.index(), &forces[leg.index()]);
         }
+        check_state(&q_new, &v_new, Some(&out.forces), time)?;
         for leg in Leg::ALL {
             let j = leg.index();
-            out.forces.set_column(j, &forces[j]);
             if let Mode::Slide(_) = mode[j] {
                 // Where the implicit step put the foot (its linearized position).
                 let p_new =
@@ -325,11 +327,14 @@ impl<D: Dynamics> Plant for CompliantPlant<D> {
                 t0 + dt * k as f64 / n as f64,
                 t0 + dt * (k + 1) as f64 / n as f64,
             );
-            let mut applied = push.generalized_force(&self.q, &push.mean_force(ta, tb));
-            for i in 0..12 {
-                applied[N_BASE + i] += tau[i];
-            }
             self.time = ta;
+            let applied = match applied_force(&self.q, tau, push, ta, tb) {
+                Ok(a) => a,
+                Err(e) => {
+                    (self.q, self.v, self.feet, self.time) = (q0, v0, feet0, t0);
+                    return Err(e);
+                }
+            };
             let sub = match self.substep_once(&applied, h) {
                 Ok(s) => s,
                 Err(e) => {

@@ -1,17 +1,57 @@
 //! Why a plant step failed. A failed step leaves the plant's state as it was before the step.
 
-use crate::Leg;
+use crate::{Joint, Leg};
 
 /// A simulation failure.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SimError {
-    /// An input (torque, push, step size) or the plant's own state is NaN or infinite.
-    #[error("non-finite {what} at t = {time} s")]
-    NonFinite {
-        /// The quantity: `initial q`, `initial v`, `joint torque`, `push` or `state` (the
-        /// plant's own state or contact forces after a substep).
+    /// The initial q or v given to a plant's constructor has a NaN or infinite element.
+    #[error("non-finite initial {which}[{coordinate}] = {value}")]
+    NonFiniteInitial {
+        /// `q` or `v`.
+        which: &'static str,
+        /// The first offending coordinate (0-based, SPEC section 2 order).
+        coordinate: usize,
+        /// Its value: NaN or an infinity.
+        value: f64,
+    },
+    /// A joint torque given to a step is NaN or infinite.
+    #[error("non-finite torque {value} on joint {leg} {} at t = {time} s", joint.name())]
+    NonFiniteTorque {
+        /// The leg of the first offending joint.
+        leg: Leg,
+        /// The joint within the leg.
+        joint: Joint,
+        /// The torque: NaN or an infinity.
+        value: f64,
+        /// The plant's time at the start of the step (s).
+        time: f64,
+    },
+    /// The push given to a step is invalid: a NaN or infinite field, a negative duration, or
+    /// a force so large that its generalized force J_push^T F overflows.
+    #[error("non-finite push ({what}) at t = {time} s")]
+    NonFinitePush {
+        /// What is wrong: `force`, `point`, `window` (start or duration not finite, or a
+        /// negative duration) or `generalized force` (J_push^T F is not finite).
         what: &'static str,
-        /// The plant's time when it was detected (s): the start of the step or substep.
+        /// The plant's time (s): the start of the step, or of the substep whose generalized
+        /// force overflowed.
+        time: f64,
+    },
+    /// A substep made the plant's state NaN, infinite or larger than
+    /// [`STATE_LIMIT`](crate::sim::plant::STATE_LIMIT) (where the dynamics overflow), or its
+    /// contact forces NaN or infinite: e.g. a finite but huge push or velocity whose effect
+    /// overflowed. The state is left as it was before the step.
+    #[error("the state became non-finite at t = {time} s: {which}[{coordinate}] = {value:e}")]
+    NonFiniteState {
+        /// `q`, `v` or `contact force` (then `coordinate` is 3 leg + axis, legs in the order
+        /// of [`Leg::ALL`]).
+        which: &'static str,
+        /// The first offending coordinate (0-based).
+        coordinate: usize,
+        /// Its value: NaN, an infinity, or beyond the limit.
+        value: f64,
+        /// The plant's time at the start of the substep that made it (s).
         time: f64,
     },
     /// The step size is not a positive finite number.
@@ -70,4 +110,15 @@ pub enum SimError {
         /// The bound it breaks, e.g. `must be positive`.
         reason: &'static str,
     },
+}
+
+/// The first NaN or infinite element of `values`: its index and value.
+pub(crate) fn first_non_finite<'a>(
+    values: impl IntoIterator<Item = &'a f64>,
+) -> Option<(usize, f64)> {
+    values
+        .into_iter()
+        .enumerate()
+        .find(|(_, x)| !x.is_finite())
+        .map(|(i, x)| (i, *x))
 }

@@ -3,9 +3,10 @@
 
 use nalgebra::{SVector, Vector3};
 
+use super::error::first_non_finite;
 use super::{Push, SimError};
 use crate::dynamics::VectorQ;
-use crate::{ContactSet, Leg, N_LEGS};
+use crate::{ContactSet, Joint, Leg, JOINTS_PER_LEG, N_LEGS};
 
 /// Joint torques, in the order of q_L (LF, RF, LH, RH; HAA, HFE, KFE), N m.
 pub type JointTorques = SVector<f64, 12>;
@@ -161,14 +162,78 @@ pub(crate) fn checked_substeps(
     if !(dt.is_finite() && dt > 0.0) {
         return Err(SimError::InvalidStep { dt });
     }
-    if !tau.iter().all(|x| x.is_finite()) {
-        return Err(SimError::NonFinite {
-            what: "joint torque",
+    if let Some((i, value)) = first_non_finite(tau.iter()) {
+        return Err(SimError::NonFiniteTorque {
+            leg: Leg::ALL[i / JOINTS_PER_LEG],
+            joint: Joint::ALL[i % JOINTS_PER_LEG],
+            value,
             time,
         });
     }
-    if !push.is_valid() {
-        return Err(SimError::NonFinite { what: "push", time });
+    if let Some(what) = push.invalid_field() {
+        return Err(SimError::NonFinitePush { what, time });
     }
     Ok(((dt / max_substep) * (1.0 - 1e-9)).ceil().max(1.0) as u32)
+}
+
+/// The largest magnitude of a state element (q or v) a plant accepts at the end of a substep:
+/// sqrt(f64::MAX), about 1.3e154. The dynamics terms are quadratic in v (Coriolis and
+/// centrifugal terms v_i v_j), so beyond this they overflow at the next evaluation: such a
+/// state is as good as infinite, and is reported at the substep that made it rather than as a
+/// later, unrelated failure (a singular leg, a non-finite dynamics term in the controller).
+pub const STATE_LIMIT: f64 = 1.340_780_792_994_259_7e154;
+
+/// Checks the end of a substep: the new `q`, `v` must be finite and within [`STATE_LIMIT`],
+/// the contact `forces` (columns per leg) finite. `time` is the substep's start, for the
+/// error.
+pub(crate) fn check_state(
+    q: &VectorQ,
+    v: &VectorQ,
+    forces: Option<&crate::dynamics::FootPositions>,
+    time: f64,
+) -> Result<(), SimError> {
+    let bad = |which, (coordinate, value)| SimError::NonFiniteState {
+        which,
+        coordinate,
+        value,
+        time,
+    };
+    let out_of_range = |x: &VectorQ| {
+        x.iter()
+            .enumerate()
+            .find(|(_, x)| !(x.abs() <= STATE_LIMIT))
+            .map(|(i, x)| (i, *x))
+    };
+    if let Some(e) = out_of_range(q) {
+        return Err(bad("q", e));
+    }
+    if let Some(e) = out_of_range(v) {
+        return Err(bad("v", e));
+    }
+    if let Some(e) = forces.and_then(|f| first_non_finite(f.iter())) {
+        return Err(bad("contact force", e));
+    }
+    Ok(())
+}
+
+/// The generalized applied force of a substep, [0; tau] + J_push^T F with F the push's mean
+/// force over `[ta, tb]`; an error if it overflowed (a finite but huge push).
+pub(crate) fn applied_force(
+    q: &VectorQ,
+    tau: &JointTorques,
+    push: &Push,
+    ta: f64,
+    tb: f64,
+) -> Result<VectorQ, SimError> {
+    let mut applied = push.generalized_force(q, &push.mean_force(ta, tb));
+    if first_non_finite(applied.iter()).is_some() {
+        return Err(SimError::NonFinitePush {
+            what: "generalized force",
+            time: ta,
+        });
+    }
+    for i in 0..12 {
+        applied[crate::N_BASE + i] += tau[i];
+    }
+    Ok(applied)
 }

@@ -58,6 +58,20 @@ impl Push {
             && self.duration >= 0.0
     }
 
+    /// The first invalid part of the push, if any: `force` or `point` (not finite), `window`
+    /// (start or duration not finite, or a negative duration).
+    pub fn invalid_field(&self) -> Option<&'static str> {
+        if !self.force.iter().all(|x| x.is_finite()) {
+            Some("force")
+        } else if !self.point.iter().all(|x| x.is_finite()) {
+            Some("point")
+        } else if !(self.start.is_finite() && self.duration.is_finite() && self.duration >= 0.0) {
+            Some("window")
+        } else {
+            None
+        }
+    }
+
     /// The force at time `t` (zero outside the window).
     pub fn force_at(&self, t: f64) -> Vector3<f64> {
         if t >= self.start && t < self.end() {

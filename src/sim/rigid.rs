@@ -18,14 +18,17 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::plant::{checked_substeps, FootReport, JointTorques, Plant, StepReport};
+use super::error::first_non_finite;
+use super::plant::{
+    applied_force, check_state, checked_substeps, FootReport, JointTorques, Plant, StepReport,
+};
 use super::{Push, SimError};
 use crate::dynamics::linalg::Cholesky;
 use crate::dynamics::{
     chi_transpose_times, independent_velocity, mass_rows_times_chi, singular_stance_leg, AllTerms,
     Dynamics, FootJacobians, FootPositions, MatrixV, VectorQ, SINGULAR_DET,
 };
-use crate::{ContactSet, Leg, JOINTS_PER_LEG, NV, N_BASE, N_LEGS};
+use crate::{ContactSet, Leg, JOINTS_PER_LEG, NV, N_LEGS};
 
 /// The default substep of the rigid plant (s): one per tick of the 1 kHz controller.
 pub const RIGID_SUBSTEP: f64 = 1e-3;
@@ -53,16 +56,18 @@ impl<D: Dynamics> RigidPlant<D> {
     /// `v` is made consistent with the pinned feet: v = chi v_ind with v_ind taken from `v`
     /// (the body rates and the swing-leg joint rates).
     pub fn new(dynamics: D, q: VectorQ, v: VectorQ, stance: ContactSet) -> Result<Self, SimError> {
-        if !q.iter().all(|x| x.is_finite()) {
-            return Err(SimError::NonFinite {
-                what: "initial q",
-                time: 0.0,
+        if let Some((coordinate, value)) = first_non_finite(q.iter()) {
+            return Err(SimError::NonFiniteInitial {
+                which: "q",
+                coordinate,
+                value,
             });
         }
-        if !v.iter().all(|x| x.is_finite()) {
-            return Err(SimError::NonFinite {
-                what: "initial v",
-                time: 0.0,
+        if let Some((coordinate, value)) = first_non_finite(v.iter()) {
+            return Err(SimError::NonFiniteInitial {
+                which: "v",
+                coordinate,
+                value,
             });
         }
         let mu = dynamics.model().friction_coefficient;
@@ -183,18 +188,14 @@ impl<D: Dynamics> RigidPlant<D> {
         // Semi-implicit Euler in the independent coordinates, then back onto the constraint.
         let v_ind_new = v_ind + a_ind * h;
         let mut q_new = q + chi * v_ind_new * h;
+        // Checked before the projection, which would otherwise report an overflow as a foot
+        // that could not be held.
+        check_state(&q_new, &(chi * v_ind_new), Some(&forces), time)?;
         self.project(&mut q_new)?;
         let mut chi_new = MatrixV::zeros();
         self.dynamics.chi(set, &q_new, &mut chi_new);
         let v_new = chi_new * v_ind_new;
-        if !(q_new.iter().chain(v_new.iter()).all(|x| x.is_finite())
-            && forces.iter().all(|x| x.is_finite()))
-        {
-            return Err(SimError::NonFinite {
-                what: "state",
-                time,
-            });
-        }
+        check_state(&q_new, &v_new, None, time)?;
         self.q = q_new;
         self.v = v_new;
         Ok(forces)
@@ -322,11 +323,14 @@ impl<D: Dynamics> Plant for RigidPlant<D> {
                 t0 + dt * k as f64 / n as f64,
                 t0 + dt * (k + 1) as f64 / n as f64,
             );
-            let mut applied = push.generalized_force(&self.q, &push.mean_force(ta, tb));
-            for i in 0..12 {
-                applied[N_BASE + i] += tau[i];
-            }
             self.time = ta;
+            let applied = match applied_force(&self.q, tau, push, ta, tb) {
+                Ok(a) => a,
+                Err(e) => {
+                    (self.q, self.v, self.time) = (q0, v0, t0);
+                    return Err(e);
+                }
+            };
             let forces = match self.substep_once(&applied, h) {
                 Ok(f) => f,
                 Err(e) => {
