@@ -20,6 +20,9 @@ pub mod rigid;
 pub use compliant::{CompliantPlant, COMPLIANT_SUBSTEP};
 pub use error::SimError;
 pub use ground::{FootContact, GroundParams};
-pub use plant::{friction_ratio, FootReport, JointTorques, Plant, StepReport};
+pub use plant::{
+    force_roundoff, friction_ratio, without_roundoff, FootReport, JointTorques, Plant, StepReport,
+    FORCE_ROUNDOFF_ULPS,
+};
 pub use push::Push;
 pub use rigid::{RigidPlant, RIGID_SUBSTEP};

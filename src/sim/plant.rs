@@ -58,6 +58,34 @@ pub fn friction_ratio(f: &Vector3<f64>) -> f64 {
     }
 }
 
+/// How many units in the last place of the robot's weight m g a reconstructed contact force
+/// may be off by rounding alone: [`force_roundoff`] is this many ulps of m g.
+///
+/// The rigid plant reconstructs a stance foot's force from the equations of motion,
+/// J_L^T F = (M qdd + h - [0; tau])_L: a difference of terms of the order of the weight (the
+/// gravity load each leg carries), each rounded, then a 3 x 3 solve. When the controller has
+/// unloaded the foot (F = 0 exactly in the QP), what comes back is that rounding, observed at
+/// 1e-15 to 2e-14 N, i.e. up to about 100 ulps of m g for the 250 N robot. 256 ulps (5.7e-14 m g,
+/// 1.4e-11 N) is above that with margin and still eleven orders of magnitude below any force
+/// that matters (a real pull of 1 N, the controller's minimum normal force).
+pub const FORCE_ROUNDOFF_ULPS: f64 = 256.0;
+
+/// The magnitude below which a reconstructed contact force is rounding, not force (N):
+/// [`FORCE_ROUNDOFF_ULPS`] ulps of `weight` (m g, N).
+pub fn force_roundoff(weight: f64) -> f64 {
+    FORCE_ROUNDOFF_ULPS * f64::EPSILON * weight.abs()
+}
+
+/// `f`, or zero if its magnitude is at most `roundoff` (see [`force_roundoff`]): a foot the
+/// controller unloaded carries no force, and has neither a friction ratio nor a pull.
+pub fn without_roundoff(f: Vector3<f64>, roundoff: f64) -> Vector3<f64> {
+    if f.norm() <= roundoff {
+        Vector3::zeros()
+    } else {
+        f
+    }
+}
+
 /// What a step did.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct StepReport {
@@ -236,4 +264,37 @@ pub(crate) fn applied_force(
         applied[crate::N_BASE + i] += tau[i];
     }
     Ok(applied)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The robot's weight is about 250 N; the threshold is of the order of 1e-11 N.
+    const WEIGHT: f64 = 250.0;
+
+    #[test]
+    fn round_off_is_no_force_but_a_real_pull_is() {
+        let tol = force_roundoff(WEIGHT);
+        assert!(tol > 1e-12 && tol < 1e-10, "{tol}");
+        // What the rigid plant reconstructs on an unloaded foot.
+        for f in [
+            Vector3::new(0.0, 0.0, 1e-15),
+            Vector3::new(0.0, 0.0, -1e-15),
+            Vector3::new(3e-15, -2e-15, -1.5e-14),
+        ] {
+            let f = without_roundoff(f, tol);
+            assert_eq!(f, Vector3::zeros());
+            assert_eq!(friction_ratio(&f), 0.0);
+            assert!(f.z >= 0.0);
+        }
+        // A real pull of 1 N, with or without a tangential force, stays.
+        let pull = without_roundoff(Vector3::new(0.0, 0.0, -1.0), tol);
+        assert_eq!(pull.z, -1.0);
+        let pull = without_roundoff(Vector3::new(0.5, 0.0, -1.0), tol);
+        assert_eq!(friction_ratio(&pull), f64::INFINITY);
+        // A small but real force keeps its ratio.
+        let f = without_roundoff(Vector3::new(1e-3, 0.0, 4e-3), tol);
+        assert_eq!(friction_ratio(&f), 0.25);
+    }
 }

@@ -14,13 +14,16 @@
 //!    feet neither drift nor move.
 //!
 //! A foot that would need a force outside the friction cone (|F_t| > mu F_z) or a pull
-//! (F_z < 0) stays pinned; the step report says it would have slipped or lifted off.
+//! (F_z < 0) stays pinned; the step report says it would have slipped or lifted off. A force
+//! no larger than the rounding of its reconstruction ([`force_roundoff`] of the weight: a foot
+//! the controller unloaded) counts as zero: no slip, no lift-off, a friction ratio of 0.
 
 use nalgebra::{Matrix3, Vector3};
 
 use super::error::first_non_finite;
 use super::plant::{
-    applied_force, check_state, checked_substeps, FootReport, JointTorques, Plant, StepReport,
+    applied_force, check_state, checked_substeps, force_roundoff, without_roundoff, FootReport,
+    JointTorques, Plant, StepReport,
 };
 use super::{Push, SimError};
 use crate::dynamics::linalg::Cholesky;
@@ -47,6 +50,8 @@ pub struct RigidPlant<D: Dynamics> {
     anchors: FootPositions,
     substep: f64,
     mu: f64,
+    /// Forces up to this magnitude are rounding ([`force_roundoff`] of the weight, N).
+    roundoff: f64,
     /// Workspace: the dynamics terms of the current substep.
     terms: AllTerms,
 }
@@ -70,7 +75,9 @@ impl<D: Dynamics> RigidPlant<D> {
                 value,
             });
         }
-        let mu = dynamics.model().friction_coefficient;
+        let model = dynamics.model();
+        let mu = model.friction_coefficient;
+        let roundoff = force_roundoff(model.total_mass() * model.gravity);
         let mut plant = RigidPlant {
             dynamics,
             q,
@@ -80,6 +87,7 @@ impl<D: Dynamics> RigidPlant<D> {
             anchors: FootPositions::zeros(),
             substep: RIGID_SUBSTEP,
             mu,
+            roundoff,
             terms: AllTerms::default(),
         };
         plant.check_regular(&q)?;
@@ -331,7 +339,7 @@ impl<D: Dynamics> Plant for RigidPlant<D> {
                     return Err(e);
                 }
             };
-            let forces = match self.substep_once(&applied, h) {
+            let mut forces = match self.substep_once(&applied, h) {
                 Ok(f) => f,
                 Err(e) => {
                     (self.q, self.v, self.time) = (q0, v0, t0);
@@ -339,7 +347,8 @@ impl<D: Dynamics> Plant for RigidPlant<D> {
                 }
             };
             for leg in self.stance.stance_legs() {
-                let f = forces.column(leg.index()).into_owned();
+                let f = without_roundoff(forces.column(leg.index()).into_owned(), self.roundoff);
+                forces.set_column(leg.index(), &f);
                 let foot = &mut report.feet[leg.index()];
                 foot.slipping |= f.x.hypot(f.y) > self.mu * f.z;
                 foot.lift_off |= f.z < 0.0;
