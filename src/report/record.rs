@@ -117,6 +117,9 @@ pub struct RunInfo {
     pub wall_time: f64,
     /// Why the run stopped early, if it did (the first failure; the run stops there).
     pub failure: Option<String>,
+    /// When it stopped early: the start of the failing tick (s), which was not done (the
+    /// samples end one control period before); `None` when it ran to the end.
+    pub stopped_at: Option<f64>,
 }
 
 /// One control tick as the simulation did it, before recording: what the controller was given

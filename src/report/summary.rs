@@ -142,6 +142,9 @@ pub struct Summary {
     /// Why the run stopped early: the controller's or plant's error and when; `null` when it
     /// ran to the end.
     pub failure: Option<String>,
+    /// When the run stopped early: the start of the failing tick (s), the time a plot marks;
+    /// `null` when it ran to the end.
+    pub stopped_at_s: Option<f64>,
     /// The plot files written (names in the output directory); empty until the caller that
     /// writes them fills it in.
     pub plots: Vec<String>,
@@ -291,6 +294,7 @@ impl Summary {
             },
             wall_time_s: info.wall_time,
             failure: info.failure.clone(),
+            stopped_at_s: info.stopped_at,
             plots: Vec::new(),
         }
     }
@@ -300,28 +304,71 @@ impl Summary {
         serde_json::to_string_pretty(self).expect("a summary serializes")
     }
 
-    /// A one-line verdict for the terminal.
+    /// A one-line verdict for the terminal: recovered or not, and if the run stopped early
+    /// when and why ([`failure`](Self::failure)); then the figures of merit. The timing is the
+    /// QP's median solve for the QP controller, the controller's median tick for the
+    /// pseudo-inverse one (which solves no QP). No figure prints as "-0.0".
     pub fn verdict(&self) -> String {
+        let outcome = match (&self.failure, self.recovered) {
+            (Some(why), _) => format!("NOT recovered, the run stopped early ({why})"),
+            (None, true) => "recovered".to_owned(),
+            (None, false) => "NOT recovered".to_owned(),
+        };
+        let timing = if self.qp_status.unconstrained == self.ticks && self.ticks > 0
+            || self.controller == "pseudo-inverse"
+        {
+            format!(
+                "controller tick median {} us",
+                fixed(self.controller_tick_us.median, 0)
+            )
+        } else {
+            format!("QP median {} us", fixed(self.qp_solve_us.median, 0))
+        };
         format!(
-            "{} on {} with {}: {} (settle {}, max error {:.1} mm / {:.4} rad, friction ratio {:.3} (mu {}), min Fz {:.1} N, min COP margin {:.1} mm, slip {:.2} mm, lift-off {}, QP median {:.0} us, {:.0}x real time)",
+            "{} on {} with {}: {} (settle {}, max error {} mm / {} rad, friction ratio {} (mu {}), min Fz {} N, min COP margin {} mm, slip {} mm, lift-off {}, {}, {}x real time)",
             self.scenario,
             self.plant,
             self.controller,
-            if self.recovered { "recovered" } else { "NOT recovered" },
+            outcome,
             self.settle_time_s
-                .map(|t| format!("{t:.3} s"))
+                .map(|t| format!("{} s", fixed(t, 3)))
                 .unwrap_or_else(|| "never".to_owned()),
-            self.max_position_error_m * 1e3,
-            self.max_angle_error_rad,
-            self.max_friction_ratio,
+            fixed(self.max_position_error_m * 1e3, 1),
+            fixed(self.max_angle_error_rad, 4),
+            fixed(self.max_friction_ratio, 3),
             self.friction_coefficient,
-            self.min_normal_force_n,
-            self.min_cop_margin_m * 1e3,
-            self.max_foot_slip_m * 1e3,
+            fixed(self.min_normal_force_n, 1),
+            fixed(self.min_cop_margin_m * 1e3, 1),
+            fixed(self.max_foot_slip_m * 1e3, 2),
             self.lift_off,
-            self.qp_solve_us.median,
-            self.realtime_factor,
+            timing,
+            fixed(self.realtime_factor, 0),
         )
+    }
+}
+
+/// `x` with `digits` decimals, without the sign of a value that rounds to zero ("0.0", never
+/// "-0.0").
+pub fn fixed(x: f64, digits: usize) -> String {
+    let s = format!("{x:.digits$}");
+    match s.strip_prefix('-') {
+        Some(rest) if rest.bytes().all(|b| b == b'0' || b == b'.') => rest.to_owned(),
+        _ => s,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::fixed;
+
+    #[test]
+    fn no_negative_zero() {
+        assert_eq!(fixed(-0.0, 1), "0.0");
+        assert_eq!(fixed(-0.04, 1), "0.0");
+        assert_eq!(fixed(-1e-14, 1), "0.0");
+        assert_eq!(fixed(-0.05001, 1), "-0.1");
+        assert_eq!(fixed(2.5, 0), "2");
+        assert_eq!(fixed(f64::INFINITY, 3), "inf");
     }
 }
 

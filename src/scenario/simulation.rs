@@ -102,6 +102,14 @@ impl Stop {
     pub fn is_failure(&self) -> bool {
         !matches!(self, Stop::Finished)
     }
+
+    /// The start of the failing tick (s); `None` for [`Stop::Finished`].
+    pub fn time(&self) -> Option<f64> {
+        match self {
+            Stop::Finished => None,
+            Stop::Controller { t, .. } | Stop::Plant { t, .. } => Some(*t),
+        }
+    }
 }
 
 /// The controller settings of `scenario` for `model`.
@@ -217,6 +225,7 @@ impl Simulation {
             walking: gait.has_swing(),
             wall_time: 0.0,
             failure: None,
+            stopped_at: None,
         };
         Ok(Simulation {
             dynamics,
@@ -423,6 +432,7 @@ impl<P: Plant> Simulation<P> {
     /// Stops on `stop`, recording it in the run's facts.
     fn fail(&mut self, stop: Stop) -> Stop {
         self.info.failure = Some(stop.to_string());
+        self.info.stopped_at = stop.time();
         self.stopped = Some(stop.clone());
         stop
     }
