@@ -1,6 +1,6 @@
 //! `quadbal simulate`: run a scenario and write `timeseries.csv`, `summary.json` and the plots.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use quadbal::report::{self, Summary};
 use quadbal::scenario::{self, ControllerKind, PlantKind, Scenario, Simulation};
@@ -16,7 +16,8 @@ pub struct SimulateArgs {
     /// The controller, instead of the scenario's.
     #[arg(long)]
     pub controller: Option<ControllerKind>,
-    /// Output directory (created if missing).
+    /// Output directory (created if missing). The files of a previous run there
+    /// (timeseries.csv, summary.json, the plots) are removed first; other files are kept.
     #[arg(long)]
     pub out: PathBuf,
     /// Skip the plots.
@@ -36,6 +37,8 @@ pub enum SimulateError {
         #[source]
         source: std::io::Error,
     },
+    #[error("--out {}: is a file, not a directory", path.display())]
+    OutIsFile { path: PathBuf },
     #[error("plot {path}: {message}")]
     Plot { path: PathBuf, message: String },
 }
@@ -64,7 +67,13 @@ pub fn simulate_to(
     plots: bool,
 ) -> Result<(Summary, scenario::Run), SimulateError> {
     let io = |path: PathBuf| move |source| SimulateError::Io { path, source };
+    if out.exists() && !out.is_dir() {
+        return Err(SimulateError::OutIsFile {
+            path: out.to_owned(),
+        });
+    }
     std::fs::create_dir_all(out).map_err(io(out.to_owned()))?;
+    remove_previous_outputs(out)?;
     let mut sim = Simulation::new(scenario)?;
     let mut samples = Vec::with_capacity(sim.ticks());
     // Each tick's sample is kept for the summary and the plots; a failure stops the loop and
@@ -87,4 +96,48 @@ pub fn simulate_to(
     let json = out.join("summary.json");
     report::write_atomic(&json, summary.to_json().as_bytes()).map_err(io(json.clone()))?;
     Ok((summary, run))
+}
+
+/// The files `quadbal simulate` writes into its output directory, besides the plots named in
+/// its `summary.json`: every plot `plots::write_all` can write (keep in step with it).
+pub const OUTPUT_FILES: [&str; 9] = [
+    "timeseries.csv",
+    "summary.json",
+    "body_pose.png",
+    "accelerations.png",
+    "joint_torques.png",
+    "contact_forces.png",
+    "cop.png",
+    "swing_tip.png",
+    "swing_accelerations.png",
+];
+
+/// Removes what a previous run wrote into `out`, so that no stale plot sits beside the new
+/// summary (a standing run after a walking one, a run with `--no-plots`): the files of
+/// [`OUTPUT_FILES`] and the plain `.png` names listed in the old `summary.json`'s `plots`.
+/// Only these names are touched; anything else in the directory is kept. Removal, not a
+/// refusal, because rerunning into the same directory is the ordinary way to iterate on a
+/// scenario.
+fn remove_previous_outputs(out: &Path) -> Result<(), SimulateError> {
+    let mut names: Vec<String> = OUTPUT_FILES.iter().map(|s| (*s).to_owned()).collect();
+    if let Ok(text) = std::fs::read_to_string(out.join("summary.json")) {
+        if let Ok(json) = serde_json::from_str::<serde_json::Value>(&text) {
+            let listed = json["plots"].as_array().into_iter().flatten();
+            for name in listed.filter_map(|v| v.as_str()) {
+                let plain = Path::new(name).file_name() == Some(name.as_ref());
+                if plain && name.ends_with(".png") && !names.iter().any(|n| n == name) {
+                    names.push(name.to_owned());
+                }
+            }
+        }
+    }
+    for name in names {
+        let path = out.join(&name);
+        match std::fs::remove_file(&path) {
+            Ok(()) => {}
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+            Err(source) => return Err(SimulateError::Io { path, source }),
+        }
+    }
+    Ok(())
 }
