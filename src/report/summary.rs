@@ -357,6 +357,11 @@ pub fn fixed(x: f64, digits: usize) -> String {
     }
 }
 
+/// The legs, for column names.
+pub fn leg_names() -> [&'static str; 4] {
+    Leg::ALL.map(|l| l.name())
+}
+
 #[cfg(test)]
 mod tests {
     use super::fixed;
@@ -370,9 +375,4 @@ mod tests {
         assert_eq!(fixed(2.5, 0), "2");
         assert_eq!(fixed(f64::INFINITY, 3), "inf");
     }
-}
-
-/// The legs, for column names.
-pub fn leg_names() -> [&'static str; 4] {
-    Leg::ALL.map(|l| l.name())
 }

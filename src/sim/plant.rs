@@ -229,7 +229,7 @@ pub(crate) fn check_state(
     let out_of_range = |x: &VectorQ| {
         x.iter()
             .enumerate()
-            .find(|(_, x)| !(x.abs() <= STATE_LIMIT))
+            .find(|(_, x)| x.is_nan() || x.abs() > STATE_LIMIT)
             .map(|(i, x)| (i, *x))
     };
     if let Some(e) = out_of_range(q) {
