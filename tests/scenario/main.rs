@@ -10,3 +10,5 @@ mod friction_margin;
 mod recovery;
 mod stepping;
 mod sweep;
+mod unloaded_foot;
+mod verdict;

@@ -5,6 +5,7 @@
 
 mod compliant_contact;
 mod determinism;
+mod faults;
 mod free_fall;
 mod push_slip;
 mod rigid_feet_fixed;

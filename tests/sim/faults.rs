@@ -2,13 +2,11 @@
 //! that its generalized force overflows, and a state whose dynamics overflow refuses the step
 //! with the error that names the cause (not a later, unrelated one), and keeps its state.
 
-mod sim_support;
-
+use crate::support::*;
 use nalgebra::Vector3;
 use quadbal::dynamics::VectorQ;
 use quadbal::sim::{CompliantPlant, GroundParams, Plant, Push, RigidPlant, SimError};
 use quadbal::{ContactSet, Joint, Leg};
-use sim_support::*;
 
 const DT: f64 = 1e-3;
 
