@@ -72,3 +72,56 @@ fn bad_sweep_settings_are_refused() {
     assert!(matches!(e, SweepError::NoPush { .. }), "{e:?}");
     assert!(e.to_string().starts_with("cases"), "{e}");
 }
+
+#[test]
+fn sweep_sizes_and_resolutions_are_bounded() {
+    use quadbal::bounds;
+    // The fuzz's reproducers: a job list of 1e12 directions, a bisection below float spacing.
+    let mut config = SweepConfig::new().unwrap();
+    config.directions = 1_000_000_000_000;
+    config.max_force = 400.0;
+    config.resolution = 150.0;
+    config.threads = 1;
+    let e = config.validate().unwrap_err();
+    assert_eq!(e, SweepError::TooManyDirections(1_000_000_000_000));
+    assert!(e.to_string().contains("360"), "{e}");
+
+    let mut config = SweepConfig::new().unwrap();
+    config.directions = 1;
+    config.max_force = 400.0;
+    config.resolution = 1e-300;
+    let e = config.validate().unwrap_err();
+    assert_eq!(e, SweepError::Resolution(1e-300));
+
+    let mut config = SweepConfig::new().unwrap();
+    config.directions = bounds::MAX_DIRECTIONS;
+    config.cases.push(config.cases[0].clone());
+    config.cases.push(config.cases[0].clone());
+    let e = config.validate().unwrap_err();
+    assert!(matches!(e, SweepError::TooManyPoints(_)), "{e:?}");
+
+    let mut config = SweepConfig::new().unwrap();
+    config.max_force = 1e9;
+    assert_eq!(config.validate().unwrap_err(), SweepError::MaxForce(1e9));
+
+    let mut config = SweepConfig::new().unwrap();
+    config.threads = 0;
+    assert_eq!(config.validate().unwrap_err(), SweepError::Threads(0));
+}
+
+#[test]
+fn a_substep_longer_than_the_control_period_is_refused_as_by_the_scenario_file() {
+    // Issue 12 item 5: `sweep --substep 0.01` ran at 1 ms; the scenario file's rule now holds.
+    for bad in [0.01, 1e-9] {
+        let mut config = SweepConfig::new().unwrap();
+        config.cases[0].scenario.physics.compliant_substep = bad;
+        let e = config.validate().unwrap_err();
+        let file_rule =
+            quadbal::scenario::file::check_substep(bad, config.cases[0].scenario.control_period())
+                .unwrap_err();
+        assert!(
+            matches!(&e, SweepError::Substep { reason, .. } if *reason == file_rule),
+            "{e:?}"
+        );
+    }
+}

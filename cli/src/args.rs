@@ -32,9 +32,20 @@ pub fn numbers(flag: &'static str, text: &str, n: usize) -> Result<Vec<f64>, Arg
         .collect()
 }
 
-/// Parses a configuration or velocity of `NQ` numbers.
-pub fn vector_q(flag: &'static str, text: &str) -> Result<VectorQ, ArgError> {
-    numbers(flag, text, NQ).map(|v| VectorQ::from_column_slice(&v))
+/// Parses a configuration (or a reference configuration) of `NQ` numbers, each within its
+/// physical bound ([`quadbal::bounds::check_configuration`]).
+pub fn configuration(flag: &'static str, text: &str) -> Result<VectorQ, ArgError> {
+    let q = numbers(flag, text, NQ)?;
+    quadbal::bounds::check_configuration(&q).map_err(|message| ArgError { flag, message })?;
+    Ok(VectorQ::from_column_slice(&q))
+}
+
+/// Parses a velocity (or a reference velocity) of `NQ` numbers, each within its physical
+/// bound ([`quadbal::bounds::check_velocity`]).
+pub fn velocity(flag: &'static str, text: &str) -> Result<VectorQ, ArgError> {
+    let v = numbers(flag, text, NQ)?;
+    quadbal::bounds::check_velocity(&v).map_err(|message| ArgError { flag, message })?;
+    Ok(VectorQ::from_column_slice(&v))
 }
 
 #[cfg(test)]
@@ -53,5 +64,14 @@ mod tests {
         assert_eq!(e.to_string(), "--v: item 2 (`x`) is not a number");
         let e = numbers("v", "1,inf,3", 3).unwrap_err();
         assert_eq!(e.to_string(), "--v: item 2 (`inf`) is not finite");
+        let mut v = vec!["0"; NQ];
+        v[2] = "1e155";
+        let e = velocity("v", &v.join(",")).unwrap_err();
+        assert!(e.to_string().starts_with("--v: item 3 (1e155)"), "{e}");
+        assert!(e.to_string().contains("100 m/s"), "{e}");
+        let mut q = vec!["0"; NQ];
+        q[0] = "1e154";
+        let e = configuration("q-ref", &q.join(",")).unwrap_err();
+        assert!(e.to_string().starts_with("--q-ref: item 1"), "{e}");
     }
 }

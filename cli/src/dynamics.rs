@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use serde::Serialize;
 
-use crate::args::{vector_q, ArgError};
+use crate::args::{configuration, velocity, ArgError};
 use crate::rows::rows;
 use quadbal::dynamics::{independent_velocity, singular_stance_leg, Dynamics, VectorQ};
 use quadbal::{ContactSet, GeneratedDynamics, Model, NumericDynamics};
@@ -118,8 +118,8 @@ pub fn run(args: &DynamicsArgs) -> Result<String, DynamicsCliError> {
         Some(path) => Model::from_file(path)?,
         None => quadbal::builtin::model(),
     };
-    let q = vector_q("q", &args.q)?;
-    let v = vector_q("v", &args.v)?;
+    let q = configuration("q", &args.q)?;
+    let v = velocity("v", &args.v)?;
     let set: ContactSet = args.stance.parse()?;
     let report = if args.numeric {
         report(&NumericDynamics::new(model), "numeric", &q, &v, set)?

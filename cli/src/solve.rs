@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use serde::Serialize;
 
-use crate::args::{vector_q, ArgError};
+use crate::args::{configuration, velocity, ArgError};
 use quadbal::controller::{
     BalanceController, Command, ControlError, PseudoInverseController, QpController, QpStatus,
     Reference, Settings, State,
@@ -101,16 +101,17 @@ pub fn run(args: &SolveArgs) -> Result<String, SolveCliError> {
         None => quadbal::builtin::model(),
     };
     let nominal = model.nominal_configuration();
-    let parse = |flag, text: &Option<String>, default: VectorQ| match text {
-        Some(t) => vector_q(flag, t),
+    type Parse = fn(&'static str, &str) -> Result<VectorQ, ArgError>;
+    let parse = |parse: Parse, flag, text: &Option<String>, default: VectorQ| match text {
+        Some(t) => parse(flag, t),
         None => Ok(default),
     };
     let state = State {
-        q: parse("q", &args.q, nominal)?,
-        v: parse("v", &args.v, VectorQ::zeros())?,
+        q: parse(configuration, "q", &args.q, nominal)?,
+        v: parse(velocity, "v", &args.v, VectorQ::zeros())?,
     };
-    let mut reference = Reference::at_rest(parse("q-ref", &args.q_ref, nominal)?);
-    reference.v = parse("v-ref", &args.v_ref, VectorQ::zeros())?;
+    let mut reference = Reference::at_rest(parse(configuration, "q-ref", &args.q_ref, nominal)?);
+    reference.v = parse(velocity, "v-ref", &args.v_ref, VectorQ::zeros())?;
     let contacts: ContactSet = args.stance.parse()?;
     let settings = Settings::for_model(&model);
     let dynamics = GeneratedDynamics::new(model)?;

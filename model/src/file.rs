@@ -10,6 +10,7 @@ use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Deserializer};
 use sha2::{Digest, Sha256};
 
+use crate::bounds;
 use crate::{BodyModel, Inertial, LegModel, Model, ModelSource, Nominal, NominalError};
 use crate::{JOINTS_PER_LEG, LEG_NAMES};
 
@@ -190,7 +191,47 @@ impl Validator<'_> {
 
     fn vector(&self, field: &str, v: [f64; 3]) -> Result<Vector3<f64>, ModelError> {
         self.finite(field, &v)?;
+        if let Some(x) = v.iter().find(|x| x.abs() > bounds::MAX_LENGTH) {
+            return Err(self.fail(
+                field,
+                format!(
+                    "{x} m is longer than the longest length, {} m",
+                    bounds::MAX_LENGTH
+                ),
+            ));
+        }
         Ok(Vector3::from(v))
+    }
+
+    /// A leg offset: a [`vector`](Self::vector) also within
+    /// [`bounds::MAX_OFFSET_BODY_DIAGONALS`] body diagonals.
+    fn offset(&self, field: &str, v: [f64; 3], diagonal: f64) -> Result<Vector3<f64>, ModelError> {
+        let v = self.vector(field, v)?;
+        let max = bounds::MAX_OFFSET_BODY_DIAGONALS * diagonal;
+        if v.norm() > max {
+            return Err(self.fail(
+                field,
+                format!(
+                    "|{:?}| = {} m is more than {} body diagonals ({max} m)",
+                    v.as_slice(),
+                    v.norm(),
+                    bounds::MAX_OFFSET_BODY_DIAGONALS
+                ),
+            ));
+        }
+        Ok(v)
+    }
+
+    fn at_most(&self, field: &str, x: f64, max: f64, unit: &str) -> Result<f64, ModelError> {
+        if x > max {
+            let u = if unit.is_empty() {
+                String::new()
+            } else {
+                format!(" {unit}")
+            };
+            return Err(self.fail(field, format!("{x}{u} is more than {max}{u}")));
+        }
+        Ok(x)
     }
 
     fn inertia(
@@ -210,6 +251,16 @@ impl Validator<'_> {
                 return Err(self.fail(field, "a massless link must have zero inertia"));
             }
             return Ok(m);
+        }
+        let max_eig = m.symmetric_eigenvalues().max();
+        if max_eig > bounds::MAX_INERTIA {
+            return Err(self.fail(
+                field,
+                format!(
+                    "largest principal moment {max_eig:e} kg m^2 is more than {:e} kg m^2",
+                    bounds::MAX_INERTIA
+                ),
+            ));
         }
         let min_eig = m.symmetric_eigenvalues().min();
         if min_eig <= 0.0 {
@@ -233,7 +284,12 @@ impl Validator<'_> {
         Ok(m)
     }
 
-    fn inertial(&self, field: &str, raw: RawInertial) -> Result<Inertial, ModelError> {
+    fn inertial(
+        &self,
+        field: &str,
+        raw: RawInertial,
+        diagonal: f64,
+    ) -> Result<Inertial, ModelError> {
         let mass_field = format!("{field}.mass");
         self.finite(&mass_field, &[raw.mass])?;
         if raw.mass < 0.0 {
@@ -242,19 +298,20 @@ impl Validator<'_> {
                 format!("must not be negative, got {}", raw.mass),
             ));
         }
+        self.at_most(&mass_field, raw.mass, bounds::MAX_MASS, "kg")?;
         Ok(Inertial {
             mass: raw.mass,
-            com: self.vector(&format!("{field}.com"), raw.com)?,
+            com: self.offset(&format!("{field}.com"), raw.com, diagonal)?,
             inertia: self.inertia(&format!("{field}.inertia"), raw.inertia, raw.mass == 0.0)?,
         })
     }
 
-    fn leg(&self, name: &str, raw: RawLeg) -> Result<LegModel, ModelError> {
+    fn leg(&self, name: &str, raw: RawLeg, diagonal: f64) -> Result<LegModel, ModelError> {
         let f = |k: &str| format!("legs.{name}.{k}");
         let mut origins = [Vector3::zeros(); JOINTS_PER_LEG];
         let mut axes = [Vector3::zeros(); JOINTS_PER_LEG];
         for j in 0..JOINTS_PER_LEG {
-            origins[j] = self.vector(&f("origins"), raw.origins[j])?;
+            origins[j] = self.offset(&f("origins"), raw.origins[j], diagonal)?;
             let axis = self.vector(&f("axes"), raw.axes[j])?;
             if (axis.norm() - 1.0).abs() > 1e-9 {
                 return Err(self.fail(
@@ -275,18 +332,28 @@ impl Validator<'_> {
                     format!("joint {j}: lower limit {lo} is not below upper limit {hi}"),
                 ));
             }
+            if lo.abs().max(hi.abs()) > bounds::MAX_JOINT_ANGLE {
+                return Err(self.fail(
+                    f("position_limits"),
+                    format!(
+                        "joint {j}: limits [{lo}, {hi}] rad go beyond one turn (|limit| <= {} rad)",
+                        bounds::MAX_JOINT_ANGLE
+                    ),
+                ));
+            }
         }
         for t in raw.torque_limits {
             self.positive(&f("torque_limits"), t)?;
+            self.at_most(&f("torque_limits"), t, bounds::MAX_TORQUE, "N m")?;
         }
         Ok(LegModel {
             origins,
             axes,
-            foot: self.vector(&f("foot"), raw.foot)?,
+            foot: self.offset(&f("foot"), raw.foot, diagonal)?,
             links: [
-                self.inertial(&f("hip"), raw.hip)?,
-                self.inertial(&f("thigh"), raw.thigh)?,
-                self.inertial(&f("shank"), raw.shank)?,
+                self.inertial(&f("hip"), raw.hip, diagonal)?,
+                self.inertial(&f("thigh"), raw.thigh, diagonal)?,
+                self.inertial(&f("shank"), raw.shank, diagonal)?,
             ],
             position_limits: raw.position_limits,
             torque_limits: raw.torque_limits,
@@ -307,22 +374,48 @@ impl Validator<'_> {
             return Err(self.fail("name", "must not be empty"));
         }
         let gravity = self.positive("gravity", raw.gravity)?;
+        self.at_most("gravity", gravity, bounds::MAX_GRAVITY, "m/s^2")?;
         let mu = self.positive(
             "contact.friction_coefficient",
             raw.contact.friction_coefficient,
         )?;
+        self.at_most(
+            "contact.friction_coefficient",
+            mu,
+            bounds::MAX_FRICTION_COEFFICIENT,
+            "",
+        )?;
         let base_height = self.positive("nominal.base_height", raw.nominal.base_height)?;
+        self.at_most("nominal.base_height", base_height, bounds::MAX_LENGTH, "m")?;
         if raw.nominal.kfe_sign != 1.0 && raw.nominal.kfe_sign != -1.0 {
             return Err(self.fail("nominal.kfe_sign", "must be 1 or -1"));
         }
         let body_mass = self.positive("body.mass", raw.body.mass)?;
+        let (m_lo, m_hi) = bounds::BODY_MASS;
+        if !(m_lo..=m_hi).contains(&body_mass) {
+            return Err(self.fail(
+                "body.mass",
+                format!("{body_mass} kg is outside [{m_lo}, {m_hi}] kg"),
+            ));
+        }
         for s in raw.body.size {
             self.positive("body.size", s)?;
+            if !(bounds::MIN_BODY_SIZE..=bounds::MAX_LENGTH).contains(&s) {
+                return Err(self.fail(
+                    "body.size",
+                    format!(
+                        "{s} m is outside [{}, {}] m",
+                        bounds::MIN_BODY_SIZE,
+                        bounds::MAX_LENGTH
+                    ),
+                ));
+            }
         }
+        let diagonal = Vector3::from(raw.body.size).norm();
         let body = BodyModel {
             inertial: Inertial {
                 mass: body_mass,
-                com: self.vector("body.com", raw.body.com)?,
+                com: self.offset("body.com", raw.body.com, diagonal)?,
                 inertia: self.inertia("body.inertia", raw.body.inertia, false)?,
             },
             size: Vector3::from(raw.body.size),
@@ -362,7 +455,7 @@ impl Validator<'_> {
                     message: e.into_inner().message().to_owned(),
                 }
             })?;
-            legs.push(self.leg(name, raw_leg)?);
+            legs.push(self.leg(name, raw_leg, diagonal)?);
         }
         let legs: [LegModel; 4] = legs.try_into().unwrap_or_else(|_| unreachable!());
         let joint_angles = crate::nominal::solve(&legs, base_height, raw.nominal.kfe_sign)

@@ -25,13 +25,15 @@
 //! Optional tables `[recovery]` (the criteria of `recovered`), `[controller_settings]` (gains,
 //! margins, the friction coefficient the controller assumes) and `[ground]` (the compliant
 //! ground) override the documented defaults. Unknown keys, values of the wrong type, and values
-//! out of range are errors naming the field.
+//! out of range are errors naming the field; the physical bounds of every value (the longest
+//! run, the shortest substep, the largest push, ...) are the constants of [`crate::bounds`].
 
 use std::path::{Path, PathBuf};
 
 use nalgebra::{Vector2, Vector3};
 use serde::Deserialize;
 
+use crate::bounds;
 use crate::controller::{FrictionModel, Settings};
 use crate::sim::{GroundParams, Push, COMPLIANT_SUBSTEP, RIGID_SUBSTEP};
 use crate::Leg;
@@ -438,6 +440,100 @@ impl Scenario {
     }
 }
 
+/// The number of control ticks of `duration` s at `control_rate` Hz, refused over
+/// [`bounds::MAX_TICKS`] with the size the run would have.
+pub fn check_ticks(duration: f64, control_rate: f64) -> Result<usize, String> {
+    let ticks = (duration * control_rate - 1e-9).ceil().max(0.0);
+    if ticks.is_finite() && ticks <= bounds::MAX_TICKS as f64 {
+        return Ok(ticks as usize);
+    }
+    let (samples, csv) = bounds::run_size_gb(ticks);
+    Err(format!(
+        "{duration} s at {control_rate} Hz is {ticks:e} control ticks, more than the {} a run may \
+         have (its samples, held in memory, would take {samples:.3e} GB and its CSV \
+         {csv:.3e} GB)",
+        bounds::MAX_TICKS
+    ))
+}
+
+/// Checks a plant substep `h` (s) against the control period `period` (s): at least
+/// [`bounds::MIN_SUBSTEP`], at most the period, and at most [`bounds::MAX_SUBSTEPS_PER_TICK`]
+/// substeps per tick. The one rule for the scenario file, `quadbal simulate` and the sweep.
+pub fn check_substep(h: f64, period: f64) -> Result<(), String> {
+    crate::model::toml_file::positive(h)?;
+    if h < bounds::MIN_SUBSTEP {
+        return Err(format!(
+            "{h} s is shorter than the shortest substep, {} s",
+            bounds::MIN_SUBSTEP
+        ));
+    }
+    if h > period * (1.0 + 1e-9) {
+        return Err(format!(
+            "{h} s is longer than the control period ({period} s)"
+        ));
+    }
+    let per_tick = (period / h - 1e-9).ceil();
+    if per_tick > bounds::MAX_SUBSTEPS_PER_TICK as f64 {
+        return Err(format!(
+            "{h} s makes {per_tick} substeps per control period ({period} s), more than {}",
+            bounds::MAX_SUBSTEPS_PER_TICK
+        ));
+    }
+    Ok(())
+}
+
+/// Checks a push force (N) against [`bounds::max_push_force`].
+pub fn check_push_force(force: &Vector3<f64>) -> Result<(), String> {
+    crate::model::toml_file::finite(force.as_slice())?;
+    let max = bounds::max_push_force();
+    if force.norm() > max {
+        return Err(format!(
+            "|force| = {:e} N is more than {} weights of the robot ({max:.0} N)",
+            force.norm(),
+            bounds::MAX_PUSH_WEIGHTS
+        ));
+    }
+    Ok(())
+}
+
+/// Checks a push point (m, body frame) against [`bounds::MAX_PUSH_POINT_DIAGONALS`].
+pub fn check_push_point(point: &Vector3<f64>) -> Result<(), String> {
+    crate::model::toml_file::finite(point.as_slice())?;
+    let max = bounds::MAX_PUSH_POINT_DIAGONALS * bounds::builtin_weight_and_diagonal().1;
+    if point.norm() > max {
+        return Err(format!(
+            "|point| = {:e} m is farther from the body centre than {} body diagonals ({max:.3} m)",
+            point.norm(),
+            bounds::MAX_PUSH_POINT_DIAGONALS
+        ));
+    }
+    Ok(())
+}
+
+impl Scenario {
+    /// Re-checks what a caller may have changed after reading the file (the public fields):
+    /// the tick count, both substeps against the control period, and the push. `quadbal sweep`
+    /// checks its cases (and its `--substep`) with this, so one rule holds everywhere.
+    pub fn check(&self) -> Result<(), ScenarioError> {
+        let fail = |field: &str, message: String| ScenarioError::Invalid {
+            path: self.source.clone(),
+            field: field.to_owned(),
+            message,
+        };
+        check_ticks(self.duration, self.control_rate).map_err(|m| fail("duration", m))?;
+        let period = self.control_period();
+        check_substep(self.physics.rigid_substep, period)
+            .map_err(|m| fail("physics.rigid_substep", m))?;
+        check_substep(self.physics.compliant_substep, period)
+            .map_err(|m| fail("physics.compliant_substep", m))?;
+        if let Some(p) = &self.push {
+            check_push_force(&p.force).map_err(|m| fail("push.force", m))?;
+            check_push_point(&p.point).map_err(|m| fail("push.point", m))?;
+        }
+        Ok(())
+    }
+}
+
 /// The shipped scenarios, compiled in (the files in `scenarios/`).
 pub const BUILTIN: [(&str, &str); 3] = [
     (
@@ -569,6 +665,16 @@ impl Validator<'_> {
         };
         let duration = self.positive("duration", raw.duration)?;
         let control_rate = self.positive("control_rate", raw.control_rate)?;
+        if !(bounds::MIN_CONTROL_RATE..=bounds::MAX_CONTROL_RATE).contains(&control_rate) {
+            return Err(self.fail(
+                "control_rate",
+                format!(
+                    "{control_rate} Hz is outside [{}, {}] Hz",
+                    bounds::MIN_CONTROL_RATE,
+                    bounds::MAX_CONTROL_RATE
+                ),
+            ));
+        }
         let period = 1.0 / control_rate;
         if duration < period {
             return Err(self.fail(
@@ -576,6 +682,7 @@ impl Validator<'_> {
                 format!("{duration} s is shorter than one control period ({period} s)"),
             ));
         }
+        check_ticks(duration, control_rate).map_err(|m| self.fail("duration", m))?;
         let mut physics = Physics::default();
         if let Some(p) = raw.physics {
             for (field, value, slot) in [
@@ -591,13 +698,7 @@ impl Validator<'_> {
                 ),
             ] {
                 if let Some(h) = value {
-                    self.positive(field, h)?;
-                    if h > period * (1.0 + 1e-9) {
-                        return Err(self.fail(
-                            field,
-                            format!("{h} s is longer than the control period ({period} s)"),
-                        ));
-                    }
+                    check_substep(h, period).map_err(|m| self.fail(field, m))?;
                     *slot = h;
                 }
             }
@@ -624,14 +725,32 @@ impl Validator<'_> {
                 ),
                 other => self.fail("controller_settings", other.to_string()),
             })?;
+        self.settings_bounds(&controller_settings)?;
         let ground = raw.ground.unwrap_or_default();
-        for (field, value) in [
-            ("ground.normal_stiffness", ground.normal_stiffness),
-            ("ground.tangential_stiffness", ground.tangential_stiffness),
-            ("ground.friction_coefficient", ground.friction_coefficient),
+        let (k_lo, k_hi) = bounds::GROUND_STIFFNESS;
+        for (field, value, lo, hi) in [
+            (
+                "ground.normal_stiffness",
+                ground.normal_stiffness,
+                k_lo,
+                k_hi,
+            ),
+            (
+                "ground.tangential_stiffness",
+                ground.tangential_stiffness,
+                k_lo,
+                k_hi,
+            ),
+            (
+                "ground.friction_coefficient",
+                ground.friction_coefficient,
+                0.0,
+                bounds::MAX_FRICTION_COEFFICIENT,
+            ),
         ] {
             if let Some(x) = value {
                 self.positive(field, x)?;
+                self.within(field, x, lo, hi)?;
             }
         }
         for (field, value) in [
@@ -640,6 +759,7 @@ impl Validator<'_> {
         ] {
             if let Some(x) = value {
                 self.nonnegative(field, x)?;
+                self.within(field, x, 0.0, bounds::MAX_GROUND_DAMPING)?;
             }
         }
         Ok(Scenario {
@@ -659,10 +779,55 @@ impl Validator<'_> {
         })
     }
 
+    /// `x` within [lo, hi] (`lo` itself allowed; a zero `lo` is checked by the caller).
+    fn within(&self, field: &str, x: f64, lo: f64, hi: f64) -> Result<(), ScenarioError> {
+        if x < lo || x > hi {
+            return Err(self.fail(field, format!("{x} is outside the bounds [{lo}, {hi}]")));
+        }
+        Ok(())
+    }
+
+    fn settings_bounds(&self, s: &SettingsOverrides) -> Result<(), ScenarioError> {
+        let f = |k: &str| format!("controller_settings.{k}");
+        let kp = bounds::MAX_STIFFNESS_GAIN;
+        let kv = bounds::MAX_DAMPING_GAIN;
+        let body = [("kp_body", s.kp_body, kp), ("kv_body", s.kv_body, kv)];
+        for (name, gains, hi) in body {
+            for x in gains.iter().flatten() {
+                self.within(&f(name), *x, 0.0, hi)?;
+            }
+        }
+        for (name, x, hi) in [
+            ("kp_swing", s.kp_swing, kp),
+            ("kv_swing", s.kv_swing, kv),
+            ("kp_foot", s.kp_foot, kp),
+            ("kv_foot", s.kv_foot, kv),
+            ("margin_four_feet", s.margin_four_feet, bounds::MAX_MARGIN),
+            ("margin_three_feet", s.margin_three_feet, bounds::MAX_MARGIN),
+            (
+                "min_normal_force",
+                s.min_normal_force,
+                bounds::max_push_force(),
+            ),
+            (
+                "friction_coefficient",
+                s.friction_coefficient,
+                bounds::MAX_FRICTION_COEFFICIENT,
+            ),
+        ] {
+            if let Some(x) = x {
+                self.within(&f(name), x, f64::NEG_INFINITY, hi)?;
+            }
+        }
+        Ok(())
+    }
+
     fn push(&self, p: RawPush, duration: f64) -> Result<Push, ScenarioError> {
         self.finite("push.force", &p.force)?;
+        check_push_force(&Vector3::from(p.force)).map_err(|m| self.fail("push.force", m))?;
         let point = p.point.unwrap_or([0.0; 3]);
         self.finite("push.point", &point)?;
+        check_push_point(&Vector3::from(point)).map_err(|m| self.fail("push.point", m))?;
         let start = self.nonnegative("push.start", p.start)?;
         let length = self.nonnegative("push.duration", p.duration)?;
         if start >= duration {
@@ -707,8 +872,8 @@ impl Validator<'_> {
         let spec = CrawlSpec {
             sequence,
             start: self.nonnegative("gait.start", c.start)?,
-            shift_duration: self.positive("gait.shift_duration", c.shift_duration)?,
-            swing_duration: self.positive("gait.swing_duration", c.swing_duration)?,
+            shift_duration: self.phase("gait.shift_duration", c.shift_duration)?,
+            swing_duration: self.phase("gait.swing_duration", c.swing_duration)?,
             step: Vector2::from(c.step),
             step_height: self.nonnegative("gait.step_height", c.step_height)?,
             body_margin: self.nonnegative("gait.body_margin", c.body_margin)?,
@@ -753,6 +918,20 @@ impl Validator<'_> {
             ));
         }
         Ok(GaitSpec::Crawl(spec))
+    }
+
+    fn phase(&self, field: &str, x: f64) -> Result<f64, ScenarioError> {
+        self.positive(field, x)?;
+        if x < bounds::MIN_PHASE_DURATION {
+            return Err(self.fail(
+                field,
+                format!(
+                    "{x} s is shorter than the shortest phase, {} s",
+                    bounds::MIN_PHASE_DURATION
+                ),
+            ));
+        }
+        Ok(x)
     }
 
     fn recovery(&self, r: Option<RawRecovery>) -> Result<RecoveryCriteria, ScenarioError> {

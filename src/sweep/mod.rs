@@ -11,6 +11,7 @@ use std::sync::Mutex;
 
 use nalgebra::Vector3;
 
+use crate::bounds;
 use crate::report::Summary;
 use crate::scenario::{self, ControllerKind, PlantKind, RunError, Scenario};
 
@@ -38,7 +39,7 @@ pub struct SweepConfig {
     pub max_force: f64,
     /// Bisection stops when the bracket is this narrow (N). Default 10.
     pub resolution: f64,
-    /// Worker threads. Default: all cores.
+    /// Worker threads. Default: all cores (at most [`bounds::MAX_THREADS`]).
     pub threads: usize,
 }
 
@@ -63,7 +64,9 @@ impl SweepConfig {
             ],
             max_force: 2000.0,
             resolution: 10.0,
-            threads: std::thread::available_parallelism().map_or(1, |n| n.get()),
+            threads: std::thread::available_parallelism()
+                .map_or(1, |n| n.get())
+                .min(bounds::MAX_THREADS),
         })
     }
 
@@ -72,26 +75,43 @@ impl SweepConfig {
         if self.directions == 0 {
             return Err(SweepError::NoDirections);
         }
-        if !(self.max_force.is_finite() && self.max_force > 0.0) {
+        if self.directions > bounds::MAX_DIRECTIONS {
+            return Err(SweepError::TooManyDirections(self.directions));
+        }
+        let max_push = bounds::max_push_force();
+        if !(self.max_force.is_finite() && self.max_force > 0.0 && self.max_force <= max_push) {
             return Err(SweepError::MaxForce(self.max_force));
         }
-        if !(self.resolution.is_finite() && self.resolution > 0.0) {
+        if !(self.resolution.is_finite()
+            && self.resolution >= bounds::MIN_RELATIVE_RESOLUTION * self.max_force)
+        {
             return Err(SweepError::Resolution(self.resolution));
         }
-        if self.threads == 0 {
-            return Err(SweepError::NoThreads);
+        if self.threads == 0 || self.threads > bounds::MAX_THREADS {
+            return Err(SweepError::Threads(self.threads));
         }
         if self.controllers.is_empty() || self.cases.is_empty() {
             return Err(SweepError::Empty);
         }
-        if let Some(c) = self.cases.iter().find(|c| {
-            let h = c.scenario.physics.compliant_substep;
-            !(h.is_finite() && h > 0.0)
-        }) {
-            return Err(SweepError::Substep {
+        let points = self.cases.len() * self.controllers.len() * self.directions;
+        if points > bounds::MAX_SWEEP_POINTS {
+            return Err(SweepError::TooManyPoints(points));
+        }
+        for c in &self.cases {
+            // The scenario file's own rule: a substep within [MIN_SUBSTEP, control period].
+            crate::scenario::file::check_substep(
+                c.scenario.physics.compliant_substep,
+                c.scenario.control_period(),
+            )
+            .map_err(|reason| SweepError::Substep {
                 scenario: c.scenario.name.clone(),
                 substep: c.scenario.physics.compliant_substep,
-            });
+                reason,
+            })?;
+            c.scenario.check().map_err(|e| SweepError::Scenario {
+                scenario: c.scenario.name.clone(),
+                reason: e.to_string(),
+            })?;
         }
         if let Some(c) = self.cases.iter().find(|c| c.scenario.push.is_none()) {
             return Err(SweepError::NoPush {
@@ -109,26 +129,54 @@ pub enum SweepError {
     /// [`SweepConfig::directions`] is 0.
     #[error("directions: must be at least 1")]
     NoDirections,
-    /// [`SweepConfig::max_force`] is not a positive finite force.
-    #[error("max_force: must be positive")]
+    /// [`SweepConfig::directions`] is over [`bounds::MAX_DIRECTIONS`].
+    #[error("directions: {0} is more than {max}", max = bounds::MAX_DIRECTIONS)]
+    TooManyDirections(
+        /// The rejected count.
+        usize,
+    ),
+    /// [`SweepConfig::max_force`] is not a positive finite force up to
+    /// [`bounds::max_push_force`].
+    #[error(
+        "max_force: must be positive and at most {w} weights of the robot ({n:.0} N), got {0}",
+        w = bounds::MAX_PUSH_WEIGHTS,
+        n = bounds::max_push_force()
+    )]
     MaxForce(
         /// The rejected value (N).
         f64,
     ),
-    /// [`SweepConfig::resolution`] is not a positive finite force.
-    #[error("resolution: must be positive")]
+    /// [`SweepConfig::resolution`] is not a finite force of at least
+    /// [`bounds::MIN_RELATIVE_RESOLUTION`] times `max_force`.
+    #[error(
+        "resolution: must be at least {r} times max_force, got {0}",
+        r = bounds::MIN_RELATIVE_RESOLUTION
+    )]
     Resolution(
         /// The rejected value (N).
         f64,
     ),
-    /// [`SweepConfig::threads`] is 0.
-    #[error("threads: must be at least 1")]
-    NoThreads,
+    /// [`SweepConfig::threads`] is 0 or over [`bounds::MAX_THREADS`].
+    #[error("threads: must be between 1 and {max}, got {0}", max = bounds::MAX_THREADS)]
+    Threads(
+        /// The rejected count.
+        usize,
+    ),
     /// [`SweepConfig::controllers`] or [`SweepConfig::cases`] is empty.
     #[error("controllers, cases: need at least one of each")]
     Empty,
-    /// A case's compliant-plant substep is not a positive finite time.
-    #[error("cases: scenario `{scenario}` has compliant_substep {substep} (must be positive)")]
+    /// Cases x controllers x directions is over [`bounds::MAX_SWEEP_POINTS`].
+    #[error(
+        "directions: {0} points (cases x controllers x directions) are more than {max}",
+        max = bounds::MAX_SWEEP_POINTS
+    )]
+    TooManyPoints(
+        /// The rejected count.
+        usize,
+    ),
+    /// A case's compliant-plant substep breaks the scenario file's rule
+    /// ([`check_substep`](crate::scenario::file::check_substep)).
+    #[error("substep: scenario `{scenario}`: compliant_substep {substep} s: {reason}")]
     Substep {
         /// The case's scenario name.
         scenario: String,
@@ -136,6 +184,16 @@ pub enum SweepError {
         ///
         /// [`Physics::compliant_substep`]: crate::scenario::file::Physics::compliant_substep
         substep: f64,
+        /// The rule it breaks.
+        reason: String,
+    },
+    /// A case's scenario fails [`Scenario::check`].
+    #[error("cases: scenario `{scenario}`: {reason}")]
+    Scenario {
+        /// The case's scenario name.
+        scenario: String,
+        /// Why.
+        reason: String,
     },
     /// A case's scenario has no push whose force could be varied.
     #[error("cases: scenario `{scenario}` has no push to vary")]
