@@ -362,3 +362,100 @@ fn the_nominal_stance_is_solved_at_validation() {
         assert_eq!(&q.as_slice()[6 + 3 * leg..9 + 3 * leg], angles.as_slice());
     }
 }
+
+// Issue 15: the physical bounds of quadbal_model::bounds, each named in the error.
+
+#[test]
+fn an_origin_1e300_away_is_refused() {
+    // `legs.LH.origins = [[-0.25, 1e300, 0.0], ...]` gave null in M and chi.
+    let text = edit("[legs.LH]", "[-0.25, 0.185, 0.0]", "[-0.25, 1e300, 0.0]");
+    expect(&text, "legs.LH.origins", "longest length, 10 m");
+}
+
+#[test]
+fn a_foot_1e300_away_is_refused() {
+    let text = edit(
+        "[legs.LH]",
+        "foot = [0.0, 0.0, -0.22]",
+        "foot = [0.0, 1e300, -0.22]",
+    );
+    expect(&text, "legs.LH.foot", "longest length");
+}
+
+#[test]
+fn an_origin_row_1e9_away_is_refused() {
+    let text = edit("[legs.LH]", "[0.0, 0.0, 0.0]", "[0.0, 1e9, 0.0]");
+    expect(&text, "legs.LH.origins", "longest length");
+}
+
+#[test]
+fn a_leg_offset_long_relative_to_the_body_is_refused() {
+    // 9 m is within the absolute bound but 14 body diagonals (0.63 m) away.
+    let text = edit(
+        "[legs.LH]",
+        "foot = [0.0, 0.0, -0.22]",
+        "foot = [0.0, 0.0, -9.0]",
+    );
+    expect(&text, "legs.LH.foot", "body diagonals");
+}
+
+#[test]
+fn masses_inertias_and_sizes_are_bounded() {
+    expect(
+        &edit("[body]", "mass = 40.0", "mass = 1e9"),
+        "body.mass",
+        "outside",
+    );
+    expect(
+        &edit("[body]", "mass = 40.0", "mass = 0.001"),
+        "body.mass",
+        "outside",
+    );
+    expect(
+        &edit("[legs.RF.thigh]", "mass = 2.0", "mass = 1e6"),
+        "legs.RF.thigh.mass",
+        "more than 10000 kg",
+    );
+    expect(
+        &edit(
+            "[legs.RF.shank]",
+            "[[0.0020166666666666666, 0.0, 0.0], [0.0, 0.0020166666666666666, 0.0], [0.0, 0.0, 1.0e-4]]",
+            "[[1e9, 0.0, 0.0], [0.0, 1e9, 0.0], [0.0, 0.0, 1e9]]",
+        ),
+        "legs.RF.shank.inertia",
+        "largest principal moment",
+    );
+    expect(
+        &edit(
+            "[body]",
+            "size = [0.5, 0.37, 0.1]",
+            "size = [0.5, 0.37, 1e-5]",
+        ),
+        "body.size",
+        "outside",
+    );
+}
+
+#[test]
+fn gravity_friction_limits_and_torques_are_bounded() {
+    expect(
+        &edit("gravity", "9.81", "1e300"),
+        "gravity",
+        "more than 100",
+    );
+    expect(
+        &edit("[contact]", "0.25", "1e9"),
+        "contact.friction_coefficient",
+        "more than 10",
+    );
+    expect(
+        &edit("[legs.RH]", "[-0.8, 0.8]", "[-1e300, 0.8]"),
+        "legs.RH.position_limits",
+        "one turn",
+    );
+    expect(
+        &edit("[legs.RH]", "torque_limits = [60.0", "torque_limits = [1e9"),
+        "legs.RH.torque_limits",
+        "more than 100000 N m",
+    );
+}
