@@ -156,7 +156,7 @@ fn check_state(
         }
         if value.abs() > bound {
             return Err(format!(
-                "item {} ({value}) is {what}, bounded by |x| <= {bound} {unit}",
+                "item {} ({value:e}) is {what}, bounded by |x| <= {bound} {unit}",
                 i + 1
             ));
         }
