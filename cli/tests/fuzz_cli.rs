@@ -4,7 +4,7 @@
 //! only finite numbers in the JSON or exit 1 with an error that names the flag or the file,
 //! within a bounded time. And the CLI reproducers, one test each.
 
-#[path = "../../tests/fuzz_support/mutate.rs"]
+#[path = "../../tests/fuzz/mutate.rs"]
 mod mutate;
 
 use std::path::{Path, PathBuf};

@@ -164,7 +164,10 @@ pub struct Simulation<P: Plant = Box<dyn Plant>> {
 
 impl Simulation {
     /// The simulation of `scenario` on its own plant (rigid or compliant), at its first tick.
+    /// A scenario changed in code after it was read is checked again here (its tick count, its
+    /// substeps, its push), before anything is allocated for it.
     pub fn new(scenario: &Scenario) -> Result<Self, RunError> {
+        scenario.check()?;
         let dynamics = crate::builtin::dynamics();
         let model = dynamics.model().clone();
         let settings = settings(scenario, &model);

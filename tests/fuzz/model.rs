@@ -3,9 +3,6 @@
 //! limits and v within the state bounds is finite for every model the validator accepts, and
 //! every refusal names the file and the field. The model reproducers run first.
 
-#[path = "fuzz_support/mutate.rs"]
-mod mutate;
-
 use std::time::Instant;
 
 use proptest::prelude::*;
@@ -129,8 +126,8 @@ fn the_shipped_model_has_finite_terms_at_the_state_bounds() {
 
 #[test]
 fn mutated_models_have_finite_terms_or_are_refused_cleanly() {
-    let cases = mutate::cases(1500);
-    let mut runner = mutate::runner(cases, 2);
+    let cases = crate::mutate::cases(1500);
+    let mut runner = crate::mutate::runner(cases, 2);
     let started = Instant::now();
     let counts = std::cell::RefCell::new((0usize, 0usize));
     let unit = proptest::array::uniform32(-1.0..=1.0f64);
@@ -140,9 +137,12 @@ fn mutated_models_have_finite_terms_or_are_refused_cleanly() {
         u[32..].copy_from_slice(&b);
         u
     });
-    let strategy = (mutate::mutations(), proptest::collection::vec(one_state, 3));
+    let strategy = (
+        crate::mutate::mutations(),
+        proptest::collection::vec(one_state, 3),
+    );
     let result = runner.run(&strategy, |(ms, states)| {
-        let text = mutate::apply_all(MODEL, &ms);
+        let text = crate::mutate::apply_all(MODEL, &ms);
         match exercise(&text, &states) {
             Ok(false) => counts.borrow_mut().0 += 1,
             Ok(true) => counts.borrow_mut().1 += 1,

@@ -3,9 +3,6 @@
 //! non-finite number in a sample, a clean named error or a run, in bounded time per input.
 //! The reproducers are the regression corpus, run first.
 
-#[path = "fuzz_support/mutate.rs"]
-mod mutate;
-
 use std::time::{Duration, Instant};
 
 use proptest::test_runner::TestCaseError;
@@ -101,25 +98,31 @@ fn exercise(text: &str) -> Result<Option<usize>, String> {
 /// The scenario reproducers: each one change to a shipped file.
 fn corpus() -> Vec<(&'static str, String)> {
     let standing = BUILTIN[0].1;
-    let compliant = mutate::set(standing, "plant", "\"compliant\"");
+    let compliant = crate::mutate::set(standing, "plant", "\"compliant\"");
     vec![
         (
             "duration = 1e300",
-            mutate::set(standing, "duration", "1e300"),
+            crate::mutate::set(standing, "duration", "1e300"),
         ),
-        ("duration = 1e7", mutate::set(standing, "duration", "1e7")),
-        ("duration = 1000", mutate::set(standing, "duration", "1000")),
+        (
+            "duration = 1e7",
+            crate::mutate::set(standing, "duration", "1e7"),
+        ),
+        (
+            "duration = 1000",
+            crate::mutate::set(standing, "duration", "1000"),
+        ),
         (
             "rigid_substep = 1e-9",
-            mutate::set(standing, "rigid_substep", "1e-9"),
+            crate::mutate::set(standing, "rigid_substep", "1e-9"),
         ),
         (
             "push.force = 1e300, compliant",
-            mutate::set(&compliant, "force", "[1e300, 0, 0]"),
+            crate::mutate::set(&compliant, "force", "[1e300, 0, 0]"),
         ),
         (
             "compliant_substep = 1e-9, compliant",
-            mutate::set(&compliant, "compliant_substep", "1e-9"),
+            crate::mutate::set(&compliant, "compliant_substep", "1e-9"),
         ),
     ]
 }
@@ -135,13 +138,13 @@ fn the_reproducers_are_refused_cleanly() {
 
 #[test]
 fn mutated_scenarios_run_or_are_refused_cleanly() {
-    let cases = mutate::cases(3000);
-    let mut runner = mutate::runner(cases, 1);
+    let cases = crate::mutate::cases(3000);
+    let mut runner = crate::mutate::runner(cases, 1);
     let started = Instant::now();
     let counts = std::cell::RefCell::new((0usize, 0usize));
-    let strategy = (0..BUILTIN.len(), mutate::mutations());
+    let strategy = (0..BUILTIN.len(), crate::mutate::mutations());
     let result = runner.run(&strategy, |(file, ms)| {
-        let text = mutate::apply_all(BUILTIN[file].1, &ms);
+        let text = crate::mutate::apply_all(BUILTIN[file].1, &ms);
         match exercise(&text) {
             Ok(None) => counts.borrow_mut().0 += 1,
             Ok(Some(_)) => counts.borrow_mut().1 += 1,
