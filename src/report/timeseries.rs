@@ -17,6 +17,14 @@
 //!   `tip_acc_des_<leg>_*`, `tip_acc_adm_<leg>_*`: desired and admissible swing-foot
 //!   accelerations;
 //! - `qp_status`, `qp_iterations`, `qp_solve_us`.
+//!
+//! Numbers are written in the shortest form that parses back to the same `f64`: Rust's
+//! shortest round-trip digits, as a plain decimal (`0.0322865`) or with an exponent
+//! (`-2.835872876655282e-20`), whichever is shorter (a tie goes to the plain decimal). `inf` and
+//! `-inf` are written as such. The time `t` is written from whole nanoseconds (`0.815`, not
+//! `0.8150000000000001`, the product of the tick index and a period of 0.001 s that is not exact
+//! in binary): at any control rate whose period is a whole number of nanoseconds it is the
+//! exact decimal tick time.
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -88,12 +96,46 @@ fn header() -> String {
     h.join(",")
 }
 
-fn num(out: &mut String, x: f64) {
-    out.push(',');
+/// Appends `x` in the shortest text that parses back to it (nothing for NaN).
+fn push_number(out: &mut String, x: f64) {
     if x.is_finite() {
+        // Both forms carry the same shortest round-trip digits; they differ in how the
+        // exponent is spelled, plain decimals growing with leading or trailing zeros.
+        let start = out.len();
         let _ = write!(out, "{x}");
+        let plain = out.len() - start;
+        let _ = write!(out, "{x:e}");
+        let exp = out.len() - start - plain;
+        if exp < plain {
+            out.replace_range(start..start + plain, "");
+        } else {
+            out.truncate(start + plain);
+        }
     } else if x.is_infinite() {
         out.push_str(if x > 0.0 { "inf" } else { "-inf" });
+    }
+}
+
+fn num(out: &mut String, x: f64) {
+    out.push(',');
+    push_number(out, x);
+}
+
+/// Appends the time `t` (s) rounded to whole nanoseconds, with no trailing zeros: the tick
+/// index times the period, without the binary rounding error of that product.
+fn push_time(out: &mut String, t: f64) {
+    if !(t.is_finite() && t.abs() < 9e9) {
+        push_number(out, t);
+        return;
+    }
+    let ns = (t * 1e9).round() as i64;
+    let (sign, ns) = (if ns < 0 { "-" } else { "" }, ns.unsigned_abs());
+    let (whole, frac) = (ns / 1_000_000_000, ns % 1_000_000_000);
+    if frac == 0 {
+        let _ = write!(out, "{sign}{whole}");
+    } else {
+        let digits = format!("{frac:09}");
+        let _ = write!(out, "{sign}{whole}.{}", digits.trim_end_matches('0'));
     }
 }
 
@@ -103,7 +145,7 @@ pub fn to_csv(samples: &[Sample]) -> String {
     out.push_str(&header());
     out.push('\n');
     for s in samples {
-        let _ = write!(out, "{}", s.t);
+        push_time(&mut out, s.t);
         s.q.iter().for_each(|&x| num(&mut out, x));
         s.v.iter().for_each(|&x| num(&mut out, x));
         s.q_des.iter().take(6).for_each(|&x| num(&mut out, x));
@@ -146,4 +188,83 @@ pub fn to_csv(samples: &[Sample]) -> String {
 /// Writes `timeseries.csv` for `samples` at `path`, atomically.
 pub fn write(path: &Path, samples: &[Sample]) -> std::io::Result<()> {
     super::write_atomic(path, to_csv(samples).as_bytes())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn number(x: f64) -> String {
+        let mut s = String::new();
+        push_number(&mut s, x);
+        s
+    }
+
+    fn time(t: f64) -> String {
+        let mut s = String::new();
+        push_time(&mut s, t);
+        s
+    }
+
+    #[test]
+    fn numbers_are_shortest_and_round_trip() {
+        for (x, text) in [
+            (0.0, "0"),
+            (-0.0, "-0"),
+            (1.0, "1"),
+            (0.815, "0.815"),
+            (0.032286548177816315, "0.032286548177816315"),
+            (-2.835872876655282e-20, "-2.835872876655282e-20"),
+            (0.001, "1e-3"),
+            (0.01, "0.01"),
+            (1.5e-5, "1.5e-5"),
+            (120.0, "120"),
+            (1e16, "1e16"),
+            (123456.0, "123456"),
+            (f64::MAX, "1.7976931348623157e308"),
+            (f64::MIN_POSITIVE, "2.2250738585072014e-308"),
+            (5e-324, "5e-324"),
+        ] {
+            assert_eq!(number(x), text, "{x:?}");
+        }
+        assert_eq!(number(f64::INFINITY), "inf");
+        assert_eq!(number(f64::NEG_INFINITY), "-inf");
+        assert_eq!(number(f64::NAN), "");
+        // A spread of magnitudes and digit counts, from a fixed generator.
+        let mut bits: u64 = 0x9E37_79B9_7F4A_7C15;
+        for _ in 0..20_000 {
+            bits ^= bits << 13;
+            bits ^= bits >> 7;
+            bits ^= bits << 17;
+            let x = f64::from_bits(bits);
+            if !x.is_finite() {
+                continue;
+            }
+            let text = number(x);
+            let back: f64 = text.parse().unwrap();
+            assert_eq!(back.to_bits(), x.to_bits(), "{x:?} written as {text}");
+            assert!(text.len() <= 24, "{x:?} written as {text}");
+            assert!(
+                text.len() <= format!("{x}").len(),
+                "{x:?} written as {text}"
+            );
+        }
+    }
+
+    #[test]
+    fn tick_times_are_exact_decimals() {
+        for (k, text) in [
+            (0, "0"),
+            (1, "0.001"),
+            (815, "0.815"),
+            (1000, "1"),
+            (2999, "2.999"),
+        ] {
+            assert_eq!(time(k as f64 * 0.001), text);
+        }
+        assert_eq!(time(0.8150000000000001), "0.815");
+        assert_eq!(time(3.0 * 0.1), "0.3");
+        assert_eq!(time(7.0 * 0.0025), "0.0175");
+        assert_eq!(time(1.0 / 3.0), "0.333333333");
+    }
 }
