@@ -121,8 +121,17 @@ fn a_minimal_file_takes_the_documented_defaults() {
 
 #[test]
 fn not_toml() {
-    let (_, m) = error("duration = = 3");
-    assert!(m.contains("line 1"), "{m}");
+    let (field, m) = error("duration = = 3");
+    assert_eq!(field, "");
+    assert!(
+        m.contains("TOML syntax error at line 1, column 12: "),
+        "{m}"
+    );
+    let (_, m) = error(&edited("[gait]\n", "[gait]\n  = 1\n"));
+    assert!(
+        m.contains("TOML syntax error at line 14, column 3: invalid key"),
+        "{m}"
+    );
 }
 
 #[test]

@@ -28,18 +28,20 @@ pub enum ModelError {
         #[source]
         source: std::io::Error,
     },
-    /// Not TOML, a missing or unknown key, or a value of the wrong type.
-    #[error("{path}: field `{field}`: {message}")]
+    /// Not TOML, a missing or unknown key, or a value of the wrong type. Shown as the path,
+    /// the field and the message, or the path and the message for an error of the whole file
+    /// (`models/x.toml: TOML syntax error at line 2, column 5: invalid key`).
+    #[error("{path}: {}", crate::toml_file::with_field(.field, .message))]
     Syntax {
         /// The file.
         path: PathBuf,
-        /// Dotted path of the field.
+        /// Dotted path of the field; empty for the whole file.
         field: String,
         /// Why, with the line where TOML gives one.
         message: String,
     },
     /// Well-formed TOML whose values are not a valid robot.
-    #[error("{path}: field `{field}`: {message}")]
+    #[error("{path}: {}", crate::toml_file::with_field(.field, .message))]
     Invalid {
         /// The file.
         path: PathBuf,

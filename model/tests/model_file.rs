@@ -24,7 +24,14 @@ fn expect(text: &str, field: &str, message_part: &str) {
     let err = load(text).expect_err("the model must be rejected");
     assert_eq!(err.field(), field, "{err}");
     let shown = err.to_string();
-    assert!(shown.starts_with("models/broken.toml: field `"), "{shown}");
+    if field.is_empty() {
+        // An error of the whole file names no field (no empty quotes).
+        assert!(shown.starts_with("models/broken.toml: "), "{shown}");
+        assert!(!shown.contains("field ``"), "{shown}");
+    } else {
+        let prefix = format!("models/broken.toml: field `{field}`: ");
+        assert!(shown.starts_with(&prefix), "{shown}");
+    }
     assert!(
         shown.contains(message_part),
         "`{shown}` lacks `{message_part}`"
@@ -271,10 +278,60 @@ fn not_toml() {
     let err = load("this is [ not toml").unwrap_err();
     assert!(matches!(err, ModelError::Syntax { .. }), "{err}");
     assert_eq!(err.field(), "");
+    assert_eq!(
+        err.to_string(),
+        "models/broken.toml: TOML syntax error at line 1, column 6: expected `.`, `=`"
+    );
+}
+
+#[test]
+fn a_syntax_error_names_its_line_and_column_and_no_field() {
+    for (text, shown) in [
+        (
+            "format_version = 1\n  = 3\n",
+            "TOML syntax error at line 2, column 3: invalid key",
+        ),
+        (
+            "format_version = 1\nname = \"a\" b\n",
+            "TOML syntax error at line 2, column 12: expected newline, `#`",
+        ),
+        // An unclosed array ends on its own line (the column is toml's, past the newline).
+        (
+            "gravity = [1.0, 2.0\n",
+            "TOML syntax error at line 1, column 21: invalid array: expected `]`",
+        ),
+        (
+            "[body]\nmass = 1\n[body]\n",
+            "TOML syntax error at line 3, column 1: invalid table header: duplicate key `body` in document root",
+        ),
+    ] {
+        let err = load(text).unwrap_err();
+        assert!(matches!(err, ModelError::Syntax { .. }), "{err}");
+        assert_eq!(err.field(), "");
+        assert_eq!(err.to_string(), format!("models/broken.toml: {shown}"));
+    }
+    // A syntax error deep in a valid model is still one of the whole file, at its line.
+    let text = edit("[legs.RF.thigh]", "mass = 2.0", "mass = = 2.0");
+    let line = text[..text.find("= = 2.0").unwrap()].lines().count();
+    let err = load(&text).unwrap_err();
+    assert_eq!(err.field(), "");
+    let shown = err.to_string();
     assert!(
-        err.to_string()
-            .starts_with("models/broken.toml: field ``: "),
-        "{err}"
+        shown.starts_with(&format!(
+            "models/broken.toml: TOML syntax error at line {line}, column 8: "
+        )),
+        "{shown}"
+    );
+}
+
+#[test]
+fn field_errors_keep_their_field_and_line() {
+    let text = edit("[body]", "mass = 40.0", "mas = 40.0");
+    let line = text[..text.find("mas = 40.0").unwrap()].lines().count() + 1;
+    let err = load(&text).unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        format!("models/broken.toml: field `body.mas`: unknown field `mas`, expected one of `mass`, `size`, `com`, `inertia` (line {line})")
     );
 }
 
