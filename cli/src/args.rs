@@ -1,7 +1,60 @@
-//! Parsing of the numeric command-line arguments, with errors that say which flag and item.
+//! Parsing of the command-line arguments: numbers, with errors that say which flag and item,
+//! and the plant and controller names, whose possible values `--help` lists.
 
+use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use quadbal::dynamics::VectorQ;
+use quadbal::scenario::{ControllerKind, PlantKind};
 use quadbal::NQ;
+
+/// The values of `--controller`, each with what it is.
+const CONTROLLERS: [(&str, &str); 2] = [
+    (
+        "qp",
+        "the QP controller (contact forces on Clarabel, eq. 37)",
+    ),
+    (
+        "pseudo-inverse",
+        "the paper's pseudo-inverse baseline (eq. 20-21)",
+    ),
+];
+
+/// The values of `--plant`, each with what it is.
+const PLANTS: [(&str, &str); 2] = [
+    (
+        "rigid",
+        "stance feet pinned to the ground (the paper's plant)",
+    ),
+    (
+        "compliant",
+        "full dynamics on a compliant ground where feet slip and lift off",
+    ),
+];
+
+fn possible_values(values: &[(&'static str, &'static str)]) -> PossibleValuesParser {
+    PossibleValuesParser::new(
+        values
+            .iter()
+            .map(|&(name, help)| PossibleValue::new(name).help(help)),
+    )
+}
+
+/// `--controller`: one of [`CONTROLLERS`] (listed by `--help`), as a [`ControllerKind`].
+pub fn controller_parser() -> impl TypedValueParser<Value = ControllerKind> {
+    possible_values(&CONTROLLERS).map(|name| {
+        name.parse::<ControllerKind>()
+            .expect("every listed controller parses (tested)")
+    })
+}
+
+/// `--plant`: one of [`PLANTS`] (listed by `--help`), as a [`PlantKind`].
+// For `simulate --plant` (cli/src/simulate.rs), which does not use it yet.
+#[allow(dead_code)]
+pub fn plant_parser() -> impl TypedValueParser<Value = PlantKind> {
+    possible_values(&PLANTS).map(|name| {
+        name.parse::<PlantKind>()
+            .expect("every listed plant parses (tested)")
+    })
+}
 
 /// A command-line value that could not be used.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -40,6 +93,31 @@ pub fn vector_q(flag: &'static str, text: &str) -> Result<VectorQ, ArgError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_listed_plants_and_controllers_are_the_kinds() {
+        for (name, _) in CONTROLLERS {
+            assert_eq!(name.parse::<ControllerKind>().unwrap().name(), name);
+        }
+        for (name, _) in PLANTS {
+            assert_eq!(name.parse::<PlantKind>().unwrap().name(), name);
+        }
+        // Every kind is listed (a new variant must be added to the list).
+        for c in [ControllerKind::Qp, ControllerKind::PseudoInverse] {
+            match c {
+                ControllerKind::Qp | ControllerKind::PseudoInverse => {
+                    assert!(CONTROLLERS.iter().any(|(n, _)| *n == c.name()))
+                }
+            }
+        }
+        for p in [PlantKind::Rigid, PlantKind::Compliant] {
+            match p {
+                PlantKind::Rigid | PlantKind::Compliant => {
+                    assert!(PLANTS.iter().any(|(n, _)| *n == p.name()))
+                }
+            }
+        }
+    }
 
     #[test]
     fn counts_and_items_are_checked() {

@@ -34,8 +34,8 @@ pub struct SolveArgs {
     /// Desired v; default: zero.
     #[arg(long, allow_hyphen_values = true)]
     pub v_ref: Option<String>,
-    /// `qp` (eq. 37 on Clarabel) or `pseudo-inverse` (the baseline of eq. 20-21).
-    #[arg(long, default_value = "qp")]
+    /// The controller.
+    #[arg(long, default_value = "qp", value_parser = crate::args::controller_parser())]
     pub controller: ControllerKind,
 }
 

@@ -14,7 +14,7 @@ pub struct SweepArgs {
     #[arg(long, default_value_t = 16)]
     pub directions: usize,
     /// Only this controller (default: both, to compare them).
-    #[arg(long)]
+    #[arg(long, value_parser = crate::args::controller_parser())]
     pub controller: Option<ControllerKind>,
     /// Upper end of the force bisection (N).
     #[arg(long, default_value_t = 2000.0)]
