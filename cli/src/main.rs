@@ -7,6 +7,7 @@ use clap::{Parser, Subcommand};
 
 mod args;
 mod dynamics;
+mod indexed_png;
 mod plots;
 mod polar;
 mod rows;

@@ -14,12 +14,14 @@
 //! | `swing_accelerations.png` | Fig. 12 | swing-foot accelerations: desired vs admissible (walking) |
 //!
 //! Drawn with `plotters`' bitmap backend and an embedded font (DejaVu Sans, `assets/fonts`), so
-//! no system library or font is needed. Each file is written to a temporary name and renamed.
+//! no system library or font is needed. Each figure is rendered into memory and written as a
+//! palette PNG ([`crate::indexed_png`]), to a temporary name and renamed.
 
 use std::path::{Path, PathBuf};
 use std::sync::Once;
 
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::FontStyle;
 
 use quadbal::report::{RunInfo, Sample};
@@ -27,7 +29,7 @@ use quadbal::{ContactSet, Leg, N_LEGS};
 
 /// The embedded font (DejaVu Sans; licence in `assets/fonts/LICENSE-DejaVu.txt`).
 pub const FONT: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
-const FAMILY: &str = "sans-serif";
+pub(crate) const FAMILY: &str = "sans-serif";
 
 static REGISTER: Once = Once::new();
 
@@ -145,40 +147,214 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
 /// A tick label with as many decimals as a tenth of `span` needs.
 fn tick_label(v: f64, span: f64) -> String {
     let decimals = (-(span / 10.0).log10()).ceil().clamp(0.0, 9.0) as usize;
-    let v = if v.abs() < span * 1e-9 { 0.0 } else { v };
-    format!("{v:.decimals$}")
+    no_negative_zero(format!("{v:.decimals$}"))
+}
+
+/// `text` without the sign of a number that rounded to zero (`-0.0` is `0.0`).
+pub(crate) fn no_negative_zero(text: String) -> String {
+    match text.strip_prefix('-') {
+        Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_owned(),
+        _ => text,
+    }
 }
 
 fn err<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> PlotError + '_ {
     move |e| (path.to_owned(), e.to_string())
 }
 
-/// Renders to a temporary file beside `path` (the encoder needs the `.png` name), then
-/// renames it.
+/// Renders into an RGB buffer and writes it to `path` as a palette PNG
+/// ([`crate::indexed_png`]), atomically.
 pub(crate) fn render(
     path: &Path,
     size: (u32, u32),
     draw: impl FnOnce(&DrawingArea<BitMapBackend, plotters::coord::Shift>) -> Result<(), String>,
 ) -> Result<(), PlotError> {
     register_font();
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let tmp = path.with_file_name(format!(".tmp{}-{name}", std::process::id()));
-    let result = (|| {
-        let root = BitMapBackend::new(&tmp, size).into_drawing_area();
+    let mut rgb = vec![0u8; size.0 as usize * size.1 as usize * 3];
+    (|| {
+        let root = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
         root.fill(&WHITE).map_err(|e| e.to_string())?;
         draw(&root)?;
         root.present().map_err(|e| e.to_string())
-    })();
-    let result = result
-        .map_err(err(path))
-        .and_then(|_| std::fs::rename(&tmp, path).map_err(err(path)));
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
+    })()
+    .map_err(err(path))?;
+    let bytes = crate::indexed_png::encode(&rgb, size.0, size.1).map_err(err(path))?;
+    quadbal::report::write_atomic(path, &bytes).map_err(err(path))
+}
+
+/// What a legend entry's key looks like.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Key {
+    /// A filled band (the push window).
+    Band(RGBColor),
+    /// A line, solid or dashed as the series is drawn.
+    Line {
+        color: RGBColor,
+        width: u32,
+        dashed: bool,
+    },
+    /// A foot marker, filled or hollow.
+    Dot { filled: bool },
+}
+
+/// One entry of a legend.
+pub(crate) struct Entry {
+    label: String,
+    key: Key,
+}
+
+impl Entry {
+    pub(crate) fn new(label: impl Into<String>, key: Key) -> Self {
+        Entry {
+            label: label.into(),
+            key,
+        }
     }
-    result
+}
+
+pub(crate) type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
+
+const CAPTION_SIZE: u32 = 17;
+const LEGEND_FONT: u32 = 12;
+const KEY_WIDTH: i32 = 24;
+/// Space around each panel and to the right of its plotting area (room for the last x label).
+const MARGIN: i32 = 10;
+const MARGIN_RIGHT: i32 = 22;
+const Y_LABEL_AREA: i32 = 64;
+const X_LABEL_AREA: i32 = 36;
+
+/// Where each entry of a legend in `font_size` goes (x, row), flowing left to right from 0 and
+/// wrapping at `width`; and the number of rows.
+fn legend_layout(
+    area: &Area,
+    entries: &[Entry],
+    font_size: u32,
+    width: i32,
+) -> (Vec<(i32, i32)>, i32) {
+    let font = TextStyle::from((FAMILY, font_size).into_font());
+    let (mut x, mut row) = (0, 0);
+    let mut at = Vec::with_capacity(entries.len());
+    for e in entries {
+        let text = area
+            .estimate_text_size(&e.label, &font)
+            .map(|(w, _)| w as i32)
+            .unwrap_or(7 * e.label.chars().count() as i32);
+        let w = KEY_WIDTH + 5 + text;
+        if x > 0 && x + w > width {
+            (x, row) = (0, row + 1);
+        }
+        at.push((x, row));
+        x += w + 16;
+    }
+    let rows = if entries.is_empty() { 0 } else { row + 1 };
+    (at, rows)
+}
+
+/// Draws the legend key `key` with its left end at (x, y), y its middle.
+fn draw_key(area: &Area, key: Key, (x, y): (i32, i32)) -> Result<(), String> {
+    let e = |e: DrawingAreaErrorKind<_>| e.to_string();
+    match key {
+        Key::Band(c) => area
+            .draw(&Rectangle::new(
+                [(x, y - 5), (x + KEY_WIDTH, y + 5)],
+                c.filled(),
+            ))
+            .map_err(e),
+        Key::Line {
+            color,
+            width,
+            dashed: false,
+        } => area
+            .draw(&PathElement::new(
+                [(x, y), (x + KEY_WIDTH, y)],
+                color.stroke_width(width),
+            ))
+            .map_err(e),
+        Key::Line {
+            color,
+            width,
+            dashed: true,
+        } => {
+            // Dashes of 6 with gaps of 3, as the series' (at the series' 6 on, 4 off, the
+            // key would show only two).
+            for d in [0, 9, 18] {
+                area.draw(&PathElement::new(
+                    [(x + d, y), (x + (d + 6).min(KEY_WIDTH), y)],
+                    color.stroke_width(width),
+                ))
+                .map_err(e)?;
+            }
+            Ok(())
+        }
+        Key::Dot { filled: true } => area
+            .draw(&Circle::new((x + KEY_WIDTH / 2, y), 4, BLACK.filled()))
+            .map_err(e),
+        Key::Dot { filled: false } => area
+            .draw(&Circle::new(
+                (x + KEY_WIDTH / 2, y),
+                5,
+                BLACK.stroke_width(1),
+            ))
+            .map_err(e),
+    }
+}
+
+/// Draws a panel's caption and, below it and above the plotting area (so that it covers no
+/// data), its legend; returns the area left for the chart.
+fn panel_head<'a>(area: &Area<'a>, title: &str, entries: &[Entry]) -> Result<Area<'a>, String> {
+    let left = MARGIN + Y_LABEL_AREA;
+    head(
+        area,
+        (title, CAPTION_SIZE),
+        (entries, LEGEND_FONT),
+        (left, MARGIN_RIGHT),
+    )
+}
+
+/// Draws a caption (text, font size) and, below it, a legend (entries, font size) whose rows
+/// run from `left` pixels to `right` pixels short of the right edge; returns the area below.
+pub(crate) fn head<'a>(
+    area: &Area<'a>,
+    (title, caption_size): (&str, u32),
+    (entries, font_size): (&[Entry], u32),
+    (left, right): (i32, i32),
+) -> Result<Area<'a>, String> {
+    let (w, _) = area.dim_in_pixel();
+    let (at, rows) = legend_layout(area, entries, font_size, w as i32 - left - right);
+    let caption = caption_size as i32 + 11;
+    let row_height = font_size as i32 + 5;
+    let height = caption + rows * row_height + if rows > 0 { 4 } else { 0 };
+    let (top, body) = area.split_vertically(height);
+    top.draw(&Text::new(
+        title.to_owned(),
+        (w as i32 / 2, 8),
+        TextStyle::from((FAMILY, caption_size).into_font()).pos(Pos::new(HPos::Center, VPos::Top)),
+    ))
+    .map_err(|e| e.to_string())?;
+    let font =
+        TextStyle::from((FAMILY, font_size).into_font()).pos(Pos::new(HPos::Left, VPos::Center));
+    for (e, &(x, row)) in entries.iter().zip(&at) {
+        let (x, y) = (left + x, caption + row * row_height + row_height / 2);
+        draw_key(&top, e.key, (x, y))?;
+        top.draw(&Text::new(
+            e.label.clone(),
+            (x + KEY_WIDTH + 5, y),
+            font.clone(),
+        ))
+        .map_err(|e| e.to_string())?;
+    }
+    Ok(body)
+}
+
+/// A chart builder on `body` with the panels' margins and label areas.
+fn chart_on<'a, 'b>(body: &'a Area<'b>) -> ChartBuilder<'a, 'b, BitMapBackend<'b>> {
+    let mut b = ChartBuilder::on(body);
+    b.margin(MARGIN)
+        .margin_top(4)
+        .margin_right(MARGIN_RIGHT)
+        .x_label_area_size(X_LABEL_AREA)
+        .y_label_area_size(Y_LABEL_AREA);
+    b
 }
 
 /// A figure of time-series panels on a grid of `cols` columns.
@@ -190,7 +366,7 @@ fn figure(
     info: &RunInfo,
 ) -> Result<(), PlotError> {
     let rows = panels.len().div_ceil(cols);
-    let size = (560 * cols as u32, 60 + 300 * rows as u32);
+    let size = (560 * cols as u32, 60 + 320 * rows as u32);
     render(path, size, |root| {
         let root = root
             .titled(title, (FAMILY, 24))
@@ -203,11 +379,7 @@ fn figure(
     })
 }
 
-fn draw_panel(
-    area: &DrawingArea<BitMapBackend, plotters::coord::Shift>,
-    panel: &Panel,
-    info: &RunInfo,
-) -> Result<(), String> {
+fn draw_panel(area: &Area, panel: &Panel, info: &RunInfo) -> Result<(), String> {
     let (x0, x1) = (0.0, info.duration.max(info.control_period));
     let (mut y0, mut y1) = range(
         panel
@@ -221,11 +393,21 @@ fn draw_panel(
     }
     let span = y1 - y0;
     let y_format = move |v: &f64| tick_label(*v, span);
-    let mut chart = ChartBuilder::on(area)
-        .caption(&panel.title, (FAMILY, 17))
-        .margin(10)
-        .x_label_area_size(36)
-        .y_label_area_size(64)
+    let mut entries = Vec::new();
+    if info.push.is_some() {
+        entries.push(Entry::new("push", Key::Band(PUSH_BAND)));
+    }
+    // Unlabelled series (the lower limits) carry no legend entry.
+    for s in panel.series.iter().filter(|s| !s.label.is_empty()) {
+        let key = Key::Line {
+            color: s.color,
+            width: 2,
+            dashed: s.dashed,
+        };
+        entries.push(Entry::new(s.label.as_str(), key));
+    }
+    let body = panel_head(area, &panel.title, &entries)?;
+    let mut chart = chart_on(&body)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(|e| e.to_string())?;
     chart
@@ -244,41 +426,22 @@ fn draw_panel(
                 [(ps, y0), (pe, y1)],
                 PUSH_BAND.filled(),
             )))
-            .map_err(|e| e.to_string())?
-            .label("push")
-            .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 20, y + 5)], PUSH_BAND.filled()));
+            .map_err(|e| e.to_string())?;
     }
     for s in &panel.series {
         let style = s.color.stroke_width(2);
-        let mut labelled = false;
         for seg in segments(&s.points, (x1 - x0, span), 0.03) {
-            let anno = if s.dashed {
+            if s.dashed {
                 chart
                     .draw_series(DashedLineSeries::new(seg, 6, 4, style))
-                    .map_err(|e| e.to_string())?
+                    .map_err(|e| e.to_string())?;
             } else {
                 chart
                     .draw_series(LineSeries::new(seg, style))
-                    .map_err(|e| e.to_string())?
-            };
-            // Unlabelled series (the lower limits) carry no legend entry.
-            if !labelled && !s.label.is_empty() {
-                let c = s.color;
-                anno.label(s.label.as_str()).legend(move |(x, y)| {
-                    PathElement::new([(x, y), (x + 20, y)], c.stroke_width(2))
-                });
-                labelled = true;
+                    .map_err(|e| e.to_string())?;
             }
         }
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(RGBColor(180, 180, 180))
-        .label_font((FAMILY, 12))
-        .draw()
-        .map_err(|e| e.to_string())?;
     Ok(())
 }
 
@@ -487,6 +650,44 @@ fn swing_accelerations(samples: &[Sample]) -> Vec<Panel> {
     panels
 }
 
+/// The colours of the support polygons, in order of their stance sets.
+const POLYGON_COLORS: [RGBColor; 5] = [GREY_, GREEN_, PURPLE_, RED_, ORANGE_];
+
+/// The top view's legend: each support polygon (stance set, since when, vertices, the shrunk
+/// vertices), one entry for the shrunk copies, the feet and the COP.
+fn cop_legend(polygons: &[(ContactSet, f64, Polyline, Polyline)]) -> Vec<Entry> {
+    let mut entries: Vec<Entry> = polygons
+        .iter()
+        .enumerate()
+        .filter(|(_, p)| p.2.len() >= 2)
+        .map(|(k, (set, since, _, _))| {
+            let key = Key::Line {
+                color: POLYGON_COLORS[k % POLYGON_COLORS.len()],
+                width: 2,
+                dashed: false,
+            };
+            Entry::new(format!("support {set} from {since:.2} s"), key)
+        })
+        .collect();
+    if polygons.iter().any(|p| p.3.len() >= 3) {
+        let key = Key::Line {
+            color: GREY_,
+            width: 1,
+            dashed: true,
+        };
+        entries.push(Entry::new("each shrunk by the controller's margin", key));
+    }
+    entries.push(Entry::new("feet (start)", Key::Dot { filled: true }));
+    entries.push(Entry::new("feet (end)", Key::Dot { filled: false }));
+    let cop = Key::Line {
+        color: BLUE_,
+        width: 2,
+        dashed: false,
+    };
+    entries.push(Entry::new("COP", cop));
+    entries
+}
+
 /// The COP figure: left, the x-y plane with the feet, each distinct support polygon and the COP
 /// path; right, the COP's margin inside the polygon over time.
 fn cop_figure(
@@ -509,55 +710,56 @@ fn cop_figure(
         .iter()
         .flat_map(|s| (0..N_LEGS).map(move |j| (s.feet[(0, j)], s.feet[(1, j)])))
         .collect();
-    let (mut x0, mut x1) = range(feet.iter().chain(cop.iter()).map(|p| p.0));
-    let (mut y0, mut y1) = range(feet.iter().chain(cop.iter()).map(|p| p.1));
-    // Equal scales on both axes.
-    let (w, h) = (x1 - x0, y1 - y0);
-    let side = w.max(h) * 1.1;
-    let (cx, cy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
-    (x0, x1, y0, y1) = (
-        cx - side / 2.0,
-        cx + side / 2.0,
-        cy - side / 2.0,
-        cy + side / 2.0,
-    );
-    render(path, (1200, 640), |root| {
+    let (x0, x1) = range(feet.iter().chain(cop.iter()).map(|p| p.0));
+    let (y0, y1) = range(feet.iter().chain(cop.iter()).map(|p| p.1));
+    let entries = cop_legend(&polygons);
+    render(path, (1200, 680), |root| {
         let root = root
             .titled(title, (FAMILY, 24))
             .map_err(|e| e.to_string())?;
         let (left, right) = root.split_horizontally(620);
-        let mut chart = ChartBuilder::on(&left)
-            .caption(
-                "centre of pressure in the support polygon (top view)",
-                (FAMILY, 17),
-            )
-            .margin(10)
-            .x_label_area_size(36)
-            .y_label_area_size(64)
+        let body = panel_head(
+            &left,
+            "centre of pressure in the support polygon (top view)",
+            &entries,
+        )?;
+        // Equal scales on both axes: the ranges cover the data and have the shape of the
+        // plotting area (measured on a chart with the same layout; building draws nothing).
+        let (pw, ph) = chart_on(&body)
+            .build_cartesian_2d(0.0..1.0, 0.0..1.0)
+            .map_err(|e| e.to_string())?
+            .plotting_area()
+            .dim_in_pixel();
+        let (pw, ph) = (f64::from(pw.max(1)), f64::from(ph.max(1)));
+        let scale = ((x1 - x0) / pw).max((y1 - y0) / ph) * 1.05;
+        let (cx, cy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
+        let (x0, x1) = (cx - scale * pw / 2.0, cx + scale * pw / 2.0);
+        let (y0, y1) = (cy - scale * ph / 2.0, cy + scale * ph / 2.0);
+        let mut chart = chart_on(&body)
             .build_cartesian_2d(x0..x1, y0..y1)
             .map_err(|e| e.to_string())?;
+        let (xs, ys) = (x1 - x0, y1 - y0);
+        let x_format = move |v: &f64| tick_label(*v, xs);
+        let y_format = move |v: &f64| tick_label(*v, ys);
         chart
             .configure_mesh()
             .x_desc("x (m)")
             .y_desc("y (m)")
+            .x_label_formatter(&x_format)
+            .y_label_formatter(&y_format)
             .label_style((FAMILY, 12))
             .axis_desc_style((FAMILY, 13))
             .light_line_style(RGBColor(235, 235, 235))
             .draw()
             .map_err(|e| e.to_string())?;
-        let colors = [GREY_, GREEN_, PURPLE_, RED_, ORANGE_];
-        for (k, (set, since, verts, shrunk)) in polygons.iter().enumerate() {
-            let c = colors[k % colors.len()];
+        for (k, (_, _, verts, shrunk)) in polygons.iter().enumerate() {
+            let c = POLYGON_COLORS[k % POLYGON_COLORS.len()];
             if verts.len() >= 2 {
                 let mut closed = verts.clone();
                 closed.push(verts[0]);
                 chart
                     .draw_series(LineSeries::new(closed, c.stroke_width(2)))
-                    .map_err(|e| e.to_string())?
-                    .label(format!("support {set} from {since:.2} s"))
-                    .legend(move |(x, y)| {
-                        PathElement::new([(x, y), (x + 20, y)], c.stroke_width(2))
-                    });
+                    .map_err(|e| e.to_string())?;
             }
             if shrunk.len() >= 3 {
                 let mut closed = shrunk.clone();
@@ -567,47 +769,31 @@ fn cop_figure(
                     .map_err(|e| e.to_string())?;
             }
         }
-        let first = samples.first();
-        if let Some(s) = first {
+        if let Some(s) = samples.first() {
             chart
                 .draw_series(
                     (0..N_LEGS)
                         .map(|j| Circle::new((s.feet[(0, j)], s.feet[(1, j)]), 5, BLACK.filled())),
                 )
-                .map_err(|e| e.to_string())?
-                .label("feet (start)")
-                .legend(|(x, y)| Circle::new((x + 10, y), 4, BLACK.filled()));
+                .map_err(|e| e.to_string())?;
         }
         if let Some(s) = samples.last() {
             chart
                 .draw_series((0..N_LEGS).map(|j| {
                     Circle::new((s.feet[(0, j)], s.feet[(1, j)]), 7, BLACK.stroke_width(1))
                 }))
-                .map_err(|e| e.to_string())?
-                .label("feet (end)")
-                .legend(|(x, y)| Circle::new((x + 10, y), 5, BLACK.stroke_width(1)));
-        }
-        let mut labelled = false;
-        for seg in segments(&cop, (x1 - x0, y1 - y0), 0.02) {
-            let a = chart
-                // One pixel: the steps of the COP are tiny, and thick paths of them render badly.
-                .draw_series(LineSeries::new(seg, BLUE_.stroke_width(1)))
                 .map_err(|e| e.to_string())?;
-            if !labelled {
-                a.label("COP").legend(|(x, y)| {
-                    PathElement::new([(x, y), (x + 20, y)], BLUE_.stroke_width(2))
-                });
-                labelled = true;
+        }
+        // Two pixels wide, drawn as four one-pixel paths a pixel apart: plotters' thick paths
+        // of the COP's many short, turning steps render as hollow outlines.
+        for seg in segments(&cop, (x1 - x0, y1 - y0), 0.02) {
+            for (dx, dy) in [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)] {
+                let shifted = seg.iter().map(|&(x, y)| (x + dx * scale, y - dy * scale));
+                chart
+                    .draw_series(LineSeries::new(shifted, BLUE_))
+                    .map_err(|e| e.to_string())?;
             }
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .background_style(WHITE.mix(0.85))
-            .border_style(RGBColor(180, 180, 180))
-            .label_font((FAMILY, 12))
-            .draw()
-            .map_err(|e| e.to_string())?;
 
         let margin = Panel {
             title: "COP distance inside the support polygon".into(),
@@ -722,4 +908,89 @@ pub fn write_all(dir: &Path, info: &RunInfo, samples: &[Sample]) -> Result<Vec<S
         )?;
     }
     Ok(written)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Draws with `f` on a white `w` x `h` image; returns its RGB bytes.
+    fn drawn(w: u32, h: u32, f: impl FnOnce(&Area) -> Result<(), String>) -> Vec<u8> {
+        register_font();
+        let mut rgb = vec![0u8; (w * h * 3) as usize];
+        {
+            let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
+            root.fill(&WHITE).unwrap();
+            f(&root).unwrap();
+            root.present().unwrap();
+        }
+        rgb
+    }
+
+    #[test]
+    fn tick_labels_have_no_negative_zero() {
+        assert_eq!(tick_label(-0.00001, 1.0), "0.0");
+        assert_eq!(tick_label(-0.0, 0.5), "0.00");
+        assert_eq!(tick_label(-0.004, 0.5), "0.00");
+        assert_eq!(tick_label(-0.04, 0.5), "-0.04");
+        assert_eq!(tick_label(0.2, 1.0), "0.2");
+        assert_eq!(no_negative_zero("-0".into()), "0");
+        assert_eq!(no_negative_zero("-10".into()), "-10");
+    }
+
+    #[test]
+    fn a_dashed_series_has_a_dashed_legend_key() {
+        let white_runs = |dashed: bool| {
+            let key = Key::Line {
+                color: RED_,
+                width: 2,
+                dashed,
+            };
+            let rgb = drawn(40, 12, |a| draw_key(a, key, (8, 6)));
+            let row: Vec<bool> = (8..8 + KEY_WIDTH as usize)
+                .map(|x| rgb[3 * (6 * 40 + x)..][..3] == [255, 255, 255])
+                .collect();
+            assert!(!row[0] && !row[row.len() - 3], "{row:?}");
+            row.windows(2).filter(|w| !w[0] && w[1]).count()
+        };
+        assert_eq!(white_runs(false), 0);
+        assert_eq!(white_runs(true), 2);
+    }
+
+    #[test]
+    fn the_legend_wraps_and_stays_above_the_plotting_area() {
+        let key = Key::Band(PUSH_BAND);
+        let entries: Vec<Entry> = (0..4)
+            .map(|k| Entry::new(format!("a rather long label {k}"), key))
+            .collect();
+        let mut body_top = 0;
+        drawn(400, 300, |a| {
+            let (_, rows) = legend_layout(a, &entries, LEGEND_FONT, 400 - 74 - 22);
+            assert_eq!(rows, 2);
+            let body = panel_head(a, "title", &entries)?;
+            body_top = body.get_base_pixel().1;
+            Ok(())
+        });
+        // The caption, then two legend rows, then the chart.
+        let row = LEGEND_FONT as i32 + 5;
+        assert!(body_top >= CAPTION_SIZE as i32 + 11 + 2 * row, "{body_top}");
+    }
+
+    #[test]
+    fn the_shrunk_support_polygon_has_a_legend_entry() {
+        let square = vec![(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)];
+        let small = vec![(0.1, 0.1), (0.9, 0.1), (0.9, 0.9), (0.1, 0.9)];
+        let polygons = vec![(ContactSet::ALL, 0.0, square, small)];
+        let labels: Vec<String> = cop_legend(&polygons).into_iter().map(|e| e.label).collect();
+        assert_eq!(
+            labels,
+            [
+                "support LF,RF,LH,RH from 0.00 s",
+                "each shrunk by the controller's margin",
+                "feet (start)",
+                "feet (end)",
+                "COP"
+            ]
+        );
+    }
 }

@@ -19,13 +19,34 @@ fn quadbal(args: &[&str]) -> std::process::Output {
         .expect("the binary runs")
 }
 
+/// A palette PNG of a plot (not blank, not bloated); its size in pixels.
 fn is_png(path: &std::path::Path) -> (u32, u32) {
     let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{}", path.display());
-    let w = u32::from_be_bytes(bytes[16..20].try_into().unwrap());
-    let h = u32::from_be_bytes(bytes[20..24].try_into().unwrap());
+    let mut reader = png::Decoder::new(bytes.as_slice())
+        .read_info()
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let info = reader.info();
+    let (w, h) = (info.width, info.height);
+    assert_eq!(
+        (info.color_type, info.bit_depth),
+        (png::ColorType::Indexed, png::BitDepth::Eight),
+        "{}",
+        path.display()
+    );
+    let colours = info.palette.as_ref().map_or(0, |p| p.len() / 3);
+    let mut pixels = vec![0; reader.output_buffer_size()];
+    reader.next_frame(&mut pixels).unwrap();
+    // Drawn on: most pixels are the background, many are not.
+    let background = pixels.iter().filter(|&&i| i == pixels[0]).count();
+    let drawn = pixels.len() - background;
     assert!(
-        bytes.len() > 20_000,
+        colours > 16 && drawn > pixels.len() / 20,
+        "{}: {colours} colours, {drawn} of {} pixels drawn",
+        path.display(),
+        pixels.len()
+    );
+    assert!(
+        bytes.len() < 150_000,
         "{}: {} bytes",
         path.display(),
         bytes.len()
