@@ -94,7 +94,10 @@ fn bad_input_gets_a_clear_error() {
             vec!["--v", "0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,nan"],
             "--v: item 18 (`nan`) is not finite",
         ),
-        (vec!["--controller", "lqr"], "unknown controller `lqr`"),
+        (
+            vec!["--controller", "lqr"],
+            "invalid value 'lqr' for '--controller <CONTROLLER>'\n  [possible values: qp, pseudo-inverse]",
+        ),
         (vec!["--stance", "LF,XX"], "unknown leg `XX`"),
         (vec!["--q", straight], "stance leg LF is singular"),
     ] {
