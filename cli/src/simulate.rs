@@ -11,10 +11,10 @@ pub struct SimulateArgs {
     /// walking-push) or the path of a scenario file.
     pub scenario: String,
     /// The plant, instead of the scenario's.
-    #[arg(long)]
+    #[arg(long, value_parser = crate::args::plant_parser())]
     pub plant: Option<PlantKind>,
     /// The controller, instead of the scenario's.
-    #[arg(long)]
+    #[arg(long, value_parser = crate::args::controller_parser())]
     pub controller: Option<ControllerKind>,
     /// Output directory (created if missing). The files of a previous run there
     /// (timeseries.csv, summary.json, the plots) are removed first; other files are kept.

@@ -59,7 +59,7 @@ pub enum ScenarioError {
         known: String,
     },
     /// Not TOML, a missing or unknown key, or a value of the wrong type.
-    #[error("{path}: field `{field}`: {message}")]
+    #[error("{path}: {}", crate::model::toml_file::with_field(.field, .message))]
     Syntax {
         /// The file, or `<builtin>/NAME.toml` for a shipped scenario.
         path: PathBuf,
@@ -70,7 +70,7 @@ pub enum ScenarioError {
         message: String,
     },
     /// Well-formed TOML whose values do not make a scenario.
-    #[error("{path}: field `{field}`: {message}")]
+    #[error("{path}: {}", crate::model::toml_file::with_field(.field, .message))]
     Invalid {
         /// The file, or `<builtin>/NAME.toml` for a shipped scenario.
         path: PathBuf,

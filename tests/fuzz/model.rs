@@ -85,7 +85,7 @@ fn exercise(text: &str, states: &[[f64; 2 * NQ]]) -> Result<bool, String> {
         Ok(m) => m,
         Err(e) => {
             let m = e.to_string();
-            return if m.starts_with("fuzz.toml: field `") {
+            return if crate::mutate::names_file_and_place(&m, "fuzz.toml") {
                 Ok(false)
             } else {
                 Err(format!("error does not name the file and field: {m}"))

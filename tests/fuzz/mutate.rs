@@ -250,3 +250,18 @@ pub fn runner(cases: u32, salt: u8) -> TestRunner {
     };
     TestRunner::new_with_rng(config, TestRng::from_seed(RngAlgorithm::ChaCha, &bytes))
 }
+
+/// Whether an error message names the file and where in it the input is wrong: a field
+/// (`<path>: field `...``, `<path>: missing field `...``) or, for a file that is not TOML, the
+/// line (`<path>: TOML syntax error at line N, column M: ...`).
+pub fn names_file_and_place(message: &str, path: &str) -> bool {
+    let Some(rest) = message
+        .strip_prefix(path)
+        .and_then(|r| r.strip_prefix(": "))
+    else {
+        return false;
+    };
+    rest.starts_with("field `")
+        || rest.starts_with("missing field `")
+        || rest.starts_with("TOML syntax error at line ")
+}

@@ -44,7 +44,7 @@ fn exercise(text: &str) -> Result<Option<usize>, String> {
         Ok(s) => s,
         Err(e) => {
             let m = e.to_string();
-            if !m.starts_with("fuzz.toml: field `") {
+            if !crate::mutate::names_file_and_place(&m, "fuzz.toml") {
                 return Err(format!("error does not name the file and field: {m}"));
             }
             return Ok(None);

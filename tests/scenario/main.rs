@@ -10,5 +10,6 @@ mod friction_margin;
 mod recovery;
 mod stepping;
 mod sweep;
+mod timeseries;
 mod unloaded_foot;
 mod verdict;

@@ -191,27 +191,24 @@ fn a_non_finite_initial_state_is_named() {
     );
 }
 
-/// Through the simulation: the standing push of 1e308 N on the compliant plant stops at the
-/// plant's step that overflowed, named as such (not as a singular leg or a controller error).
+/// Through the simulation: the standing push of 1e308 N (issue 12: it overflowed the compliant
+/// plant's state and the stop was blamed on a singular leg) is refused before the run, also
+/// when it was set in code after the file was read, naming the field and the bound. (An overflow
+/// that gets past the bounds is caught by the plants themselves: the tests above.)
 #[test]
-fn the_simulation_blames_the_overflowing_step() {
-    use quadbal::scenario::{PlantKind, Scenario, Simulation, Stop};
+fn the_simulation_refuses_an_overflowing_push_up_front() {
+    use quadbal::scenario::{PlantKind, RunError, Scenario, ScenarioError, Simulation};
     for plant in [PlantKind::Compliant, PlantKind::Rigid] {
         let mut s = Scenario::resolve("standing-push").unwrap();
         s.plant = plant;
         s.push.as_mut().unwrap().force = Vector3::new(1e308, 0.0, 0.0);
-        let mut sim = Simulation::new(&s).unwrap();
-        let mut samples = Vec::new();
-        let stop = sim.run_to_end(&mut samples).unwrap();
-        match &stop {
-            Stop::Plant {
-                t,
-                source: SimError::NonFiniteState { .. },
-            } => assert!((0.498..0.501).contains(t), "{plant:?}: {stop}"),
-            _ => panic!("{plant:?}: {stop}"),
-        }
-        for x in &samples {
-            assert!(x.q.iter().chain(x.force.iter()).all(|v| v.is_finite()));
+        match Simulation::new(&s) {
+            Err(RunError::Scenario(ScenarioError::Invalid { field, message, .. })) => {
+                assert_eq!(field, "push.force", "{plant:?}");
+                assert!(message.contains("weights of the robot"), "{message}");
+            }
+            Err(e) => panic!("{plant:?}: {e}"),
+            Ok(_) => panic!("{plant:?}: a push of 1e308 N was accepted"),
         }
     }
 }
