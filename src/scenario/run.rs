@@ -6,7 +6,7 @@ use super::simulation::Simulation;
 use crate::report::record::{RunInfo, Sample};
 
 pub use super::simulation::{
-    ground, settings, RunError, TOUCHDOWN_SEARCH_SPEED, TOUCHDOWN_SEARCH_TIME,
+    ground, settings, RunError, TOUCHDOWN_SEARCH_SPEED, TOUCHDOWN_TOLERANCE,
 };
 
 /// A finished run: the facts, the samples (one per tick done).

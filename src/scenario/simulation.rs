@@ -138,11 +138,11 @@ pub fn initial_configuration(scenario: &Scenario, model: &Model) -> VectorQ {
 /// A scenario being simulated, one control tick per [`step`](Self::step): the controller,
 /// the plant `P` (by default the scenario's, boxed), the gait and the tick counter.
 ///
-/// Each tick, in order: the gait's contact set and reference at the tick's start (on a
-/// compliant scenario a foot due down that the plant does not have on the ground yet keeps
-/// moving down, see [`tick_inputs`](Self::tick_inputs)); the plant told the new stance if it
-/// changed ([`Plant::set_stance`]); the controller on the plant's state; the plant stepped by
-/// the control period under the torques and the push.
+/// Each tick, in order: the gait's contact set and reference at the tick's start (a foot due
+/// down that is not on the ground yet keeps moving down, see
+/// [`tick_inputs`](Self::tick_inputs) and [`feet_down`](Self::feet_down)); the plant told the
+/// new stance if it changed ([`Plant::set_stance`]); the controller on the plant's state; the
+/// plant stepped by the control period under the torques and the push.
 pub struct Simulation<P: Plant = Box<dyn Plant>> {
     /// The built-in model's dynamics: the controller's, and the recording's.
     dynamics: GeneratedDynamics,
@@ -156,8 +156,12 @@ pub struct Simulation<P: Plant = Box<dyn Plant>> {
     tick: usize,
     /// The contact set last given to the plant.
     stance: ContactSet,
-    /// Touch-downs wait for the plant to feel the ground (compliant scenarios).
+    /// Touch-downs wait for the plant to feel the ground (compliant scenarios); otherwise for
+    /// the foot to come within [`TOUCHDOWN_TOLERANCE`] of `ground_height` (rigid).
     waits_for_ground: bool,
+    /// The ground plane's height (m): the compliant ground's, or the initial feet's on a
+    /// rigid scenario.
+    ground_height: f64,
     info: RunInfo,
     stopped: Option<Stop>,
 }
@@ -180,6 +184,10 @@ impl Simulation {
             source,
         })?;
         let first = gait.sample(0.0);
+        let ground_height = match scenario.plant {
+            PlantKind::Rigid => (0..N_LEGS).map(|j| feet0[(2, j)]).sum::<f64>() / N_LEGS as f64,
+            PlantKind::Compliant => ground.height,
+        };
 
         let controller: Box<dyn BalanceController> = match scenario.controller {
             ControllerKind::Qp => Box::new(QpController::new(dynamics.clone(), settings.clone())?),
@@ -191,7 +199,8 @@ impl Simulation {
         let plant: Box<dyn Plant> = match scenario.plant {
             PlantKind::Rigid => Box::new(
                 RigidPlant::new(dynamics.clone(), q0, VectorQ::zeros(), first.contacts)?
-                    .with_substep(scenario.physics.rigid_substep)?,
+                    .with_substep(scenario.physics.rigid_substep)?
+                    .with_ground(ground_height)?,
             ),
             PlantKind::Compliant => Box::new(
                 CompliantPlant::new(dynamics.clone(), q0, VectorQ::zeros(), ground)?
@@ -238,6 +247,7 @@ impl Simulation {
             tick: 0,
             stance: first.contacts,
             waits_for_ground: scenario.plant == PlantKind::Compliant,
+            ground_height,
             info,
             stopped: None,
         })
@@ -251,8 +261,10 @@ impl<P: Plant> Simulation<P> {
     /// [`stance`](Self::stance) on the ground, and it reproduces the scenario's own plant if it
     /// integrates the same way.
     ///
-    /// Whether touch-downs wait for the ground stays the scenario's choice (its
-    /// [`PlantKind::Compliant`]): set the scenario's `plant` to the kind yours behaves like.
+    /// How touch-downs are detected stays the scenario's choice (see
+    /// [`feet_down`](Self::feet_down)): set the scenario's `plant` to the kind yours behaves
+    /// like. A rigid plant of your own puts a foot down where it is unless you give it the
+    /// ground ([`RigidPlant::with_ground`] at [`ground_height`](Self::ground_height)).
     ///
     /// ```
     /// use quadbal::scenario::{Scenario, Simulation};
@@ -263,7 +275,8 @@ impl<P: Plant> Simulation<P> {
     /// // A rigid plant of your own, with a finer substep than the scenario's.
     /// let start = sim.state();
     /// let mine = RigidPlant::new(quadbal::builtin::dynamics(), start.q, start.v, sim.stance())?
-    ///     .with_substep(0.25e-3)?;
+    ///     .with_substep(0.25e-3)?
+    ///     .with_ground(sim.ground_height())?;
     /// let mut sim = sim.with_plant(mine);
     /// for _ in 0..50 {
     ///     let sample = sim.step()?;
@@ -284,6 +297,7 @@ impl<P: Plant> Simulation<P> {
             tick: self.tick,
             stance: self.stance,
             waits_for_ground: self.waits_for_ground,
+            ground_height: self.ground_height,
             info: self.info,
             stopped: self.stopped,
         }
@@ -327,20 +341,42 @@ impl<P: Plant> Simulation<P> {
         }
     }
 
-    /// The contact set and reference the controller gets at the next tick if the plant then
-    /// has the feet of `plant_contacts` on the ground: the gait's at [`time`](Self::time),
-    /// except, on a compliant scenario, for a foot the gait puts down that was not in
-    /// [`stance`](Self::stance) and is not in `plant_contacts`: it keeps swinging, its target
-    /// moving down from its planned touch-down point at [`TOUCHDOWN_SEARCH_SPEED`], until the
-    /// plant feels the ground or [`TOUCHDOWN_SEARCH_TIME`] has passed. `plant_contacts` is not
-    /// read on a rigid scenario (the plant's feet are down when it is told so).
+    /// The contact set and reference the controller gets at the next tick if the feet of
+    /// `plant_contacts` are then on the ground (what [`feet_down`](Self::feet_down) says):
+    /// the gait's at [`time`](Self::time), except for a foot the gait puts down that was not
+    /// in [`stance`](Self::stance) and is not in `plant_contacts`: it keeps swinging, its
+    /// target moving down from its planned touch-down point at [`TOUCHDOWN_SEARCH_SPEED`],
+    /// for as long as it takes to reach the ground. A foot is never put down in the air.
     pub fn tick_inputs(&self, plant_contacts: ContactSet) -> GaitSample {
         let t = self.time();
         let mut g = self.gait.sample(t);
-        if self.waits_for_ground {
-            late_touchdown(&self.gait, &mut g, self.stance, plant_contacts, t);
-        }
+        late_touchdown(&self.gait, &mut g, self.stance, plant_contacts, t);
         g
+    }
+
+    /// The feet on the ground now, as the next tick sees them: on a compliant scenario the
+    /// plant's ([`Plant::contacts`]); on a rigid one the [`stance`](Self::stance) and every
+    /// other foot within [`TOUCHDOWN_TOLERANCE`] above [`ground_height`](Self::ground_height)
+    /// (or anywhere below it), which the rigid plant then puts exactly on the ground.
+    pub fn feet_down(&self) -> ContactSet {
+        if self.waits_for_ground {
+            return self.plant.contacts();
+        }
+        let mut feet = FootPositions::zeros();
+        self.dynamics.foot_positions(self.plant.q(), &mut feet);
+        Leg::ALL
+            .into_iter()
+            .filter(|&leg| {
+                self.stance.contains(leg)
+                    || feet[(2, leg.index())] <= self.ground_height + TOUCHDOWN_TOLERANCE
+            })
+            .fold(ContactSet::NONE, |s, leg| s.with(leg))
+    }
+
+    /// The ground plane's height (m, world z): the compliant ground's, or on a rigid scenario
+    /// the mean height of the initial feet.
+    pub fn ground_height(&self) -> f64 {
+        self.ground_height
     }
 
     /// Time at the start of the next tick (s): the ticks done times the control period (the
@@ -440,12 +476,7 @@ impl<P: Plant> Simulation<P> {
     /// The tick itself: gait, stance, controller, plant.
     fn tick_unrecorded(&mut self) -> Result<Tick, Stop> {
         let t = self.time();
-        let plant_contacts = if self.waits_for_ground {
-            self.plant.contacts()
-        } else {
-            self.stance
-        };
-        let g = self.tick_inputs(plant_contacts);
+        let g = self.tick_inputs(self.feet_down());
         if g.contacts != self.stance {
             if let Err(source) = self.plant.set_stance(g.contacts) {
                 return Err(self.fail(Stop::Plant { t, source }));
@@ -476,13 +507,14 @@ impl<P: Plant> Simulation<P> {
 /// Speed (m/s) at which a swing foot that has not reached the ground at its planned
 /// touch-down time keeps moving down.
 pub const TOUCHDOWN_SEARCH_SPEED: f64 = 0.02;
-/// Longest wait (s) for a late touch-down, after which the foot counts as down anyway.
-pub const TOUCHDOWN_SEARCH_TIME: f64 = 0.1;
+/// On a rigid scenario, a swinging foot this close above the ground (m) or below it is on
+/// the ground: it is put down, projected onto the ground exactly.
+pub const TOUCHDOWN_TOLERANCE: f64 = 1e-4;
 
-/// Late touch-down on the compliant plant: a foot that the gait puts down at `t` but that the
-/// plant does not have on the ground yet (it was swinging in the previous tick, `previous`)
-/// keeps swinging, its target moving down from the planned touch-down point at
-/// [`TOUCHDOWN_SEARCH_SPEED`], until the ground is felt (or [`TOUCHDOWN_SEARCH_TIME`] passed).
+/// Late touch-down: a foot that the gait puts down at `t` but that is not on the ground yet
+/// (not in `down`; it was swinging in the previous tick, `previous`) keeps swinging, its
+/// target moving down from the planned touch-down point at [`TOUCHDOWN_SEARCH_SPEED`], until
+/// it is on the ground.
 fn late_touchdown(gait: &Gait, g: &mut GaitSample, previous: ContactSet, down: ContactSet, t: f64) {
     for leg in Leg::ALL {
         if !g.contacts.contains(leg) || previous.contains(leg) || down.contains(leg) {
@@ -492,9 +524,6 @@ fn late_touchdown(gait: &Gait, g: &mut GaitSample, previous: ContactSet, down: C
             continue;
         };
         let waited = t - at;
-        if waited > TOUCHDOWN_SEARCH_TIME {
-            continue;
-        }
         g.contacts = g.contacts.without(leg);
         let target = FootTarget {
             position: point - Vector3::z() * (TOUCHDOWN_SEARCH_SPEED * waited),

@@ -17,6 +17,12 @@
 //! (F_z < 0) stays pinned; the step report says it would have slipped or lifted off. A force
 //! no larger than the rounding of its reconstruction ([`force_roundoff`] of the weight: a foot
 //! the controller unloaded) counts as zero: no slip, no lift-off, a friction ratio of 0.
+//!
+//! A foot put down ([`Plant::set_stance`]) is pinned where it is; on a plant with a ground
+//! ([`RigidPlant::with_ground`]) it is first put on the ground exactly: its anchor is its
+//! vertical projection onto the ground plane, and its leg's joints are moved onto it (Newton
+//! steps, the body untouched), so a foot a fraction of a millimetre above or below the plane
+//! neither stays pinned in the air nor in the ground.
 
 use nalgebra::{Matrix3, Vector3};
 
@@ -50,6 +56,8 @@ pub struct RigidPlant<D: Dynamics> {
     anchors: FootPositions,
     substep: f64,
     mu: f64,
+    /// The ground plane's height onto which touch-downs are projected, if any.
+    ground: Option<f64>,
     /// Forces up to this magnitude are rounding ([`force_roundoff`] of the weight, N).
     roundoff: f64,
     /// Workspace: the dynamics terms of the current substep.
@@ -87,6 +95,7 @@ impl<D: Dynamics> RigidPlant<D> {
             anchors: FootPositions::zeros(),
             substep: RIGID_SUBSTEP,
             mu,
+            ground: None,
             roundoff,
             terms: AllTerms::default(),
         };
@@ -105,6 +114,26 @@ impl<D: Dynamics> RigidPlant<D> {
         }
         self.substep = substep;
         Ok(self)
+    }
+
+    /// The same plant with a ground plane at height `height` (m, world z): a foot put down
+    /// from then on is projected onto it ([`Plant::set_stance`]). The feet already down stay
+    /// where they are.
+    pub fn with_ground(mut self, height: f64) -> Result<Self, SimError> {
+        if !height.is_finite() {
+            return Err(SimError::InvalidParameter {
+                name: "ground height",
+                value: height,
+                reason: "must be finite",
+            });
+        }
+        self.ground = Some(height);
+        Ok(self)
+    }
+
+    /// The ground plane's height onto which touch-downs are projected, if any.
+    pub fn ground(&self) -> Option<f64> {
+        self.ground
     }
 
     /// The dynamics the plant integrates.
@@ -291,8 +320,28 @@ impl<D: Dynamics> Plant for RigidPlant<D> {
         }
         let mut p = FootPositions::zeros();
         self.dynamics.foot_positions(&self.q, &mut p);
+        let (old_anchors, old_q) = (self.anchors, self.q);
         for leg in set.stance_legs().filter(|&l| !old.contains(l)) {
-            self.anchors.set_column(leg.index(), &p.column(leg.index()));
+            let mut anchor: Vector3<f64> = p.column(leg.index()).into_owned();
+            if let Some(height) = self.ground {
+                anchor.z = height;
+            }
+            self.anchors.set_column(leg.index(), &anchor);
+        }
+        if self.ground.is_some() {
+            let mut q = self.q;
+            let projected = self.project(&mut q).and_then(|()| {
+                self.check_regular(&q)?;
+                Ok(q)
+            });
+            match projected {
+                Ok(q) => self.q = q,
+                Err(e) => {
+                    self.stance = old;
+                    self.anchors = old_anchors;
+                    return Err(e);
+                }
+            }
         }
         // Plastic impact: v+ = chi (chi^T M chi)^-1 chi^T M v-, the velocity of the new
         // constraint closest to v- in the kinetic-energy metric (no change for a release).
@@ -305,7 +354,7 @@ impl<D: Dynamics> Plant for RigidPlant<D> {
             m_ind[(i, i)] = 1.0;
         }
         let Some(chol) = m_ind.cholesky() else {
-            self.stance = old;
+            (self.stance, self.anchors, self.q) = (old, old_anchors, old_q);
             return Err(SimError::Cholesky {
                 which: "reduced",
                 time: self.time,

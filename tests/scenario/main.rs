@@ -10,5 +10,6 @@ mod friction_margin;
 mod recovery;
 mod stepping;
 mod sweep;
+mod touchdown;
 mod unloaded_foot;
 mod verdict;

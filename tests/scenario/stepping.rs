@@ -167,6 +167,8 @@ fn own_plant(s: &Scenario, sim: &Simulation) -> Box<dyn Plant> {
             RigidPlant::new(d, start.q, start.v, sim.stance())
                 .unwrap()
                 .with_substep(s.physics.rigid_substep)
+                .unwrap()
+                .with_ground(sim.ground_height())
                 .unwrap(),
         ),
         PlantKind::Compliant => {
@@ -196,8 +198,8 @@ fn a_plant_of_ones_own_reproduces_the_built_in_run() {
         let mut samples = Vec::new();
         let mut changes = 0;
         loop {
-            // What the controller will be told, given what the plant has on the ground.
-            let inputs = sim.tick_inputs(sim.plant().contacts());
+            // What the controller will be told, given the feet on the ground.
+            let inputs = sim.tick_inputs(sim.feet_down());
             let before = sim.stance();
             match sim.step() {
                 Ok(sample) => {

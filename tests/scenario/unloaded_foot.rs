@@ -3,7 +3,9 @@
 //! to `FORCE_ROUNDOFF_ULPS` ulps of the weight. Walking pushes of 200 N along -y, during the
 //! crawl's body shift (t = 0.1 s) and during the swing (0.8 s, 0.9 s), unload a foot; before
 //! the fix their summaries said `lift_off`, `min_normal_force_n` ~ -1e-15 and a friction ratio
-//! of inf.
+//! of inf. Since LF no longer touches down in the air (issue 12 defect 6, `touchdown.rs`) the
+//! pushes during the swing unload no foot any more; only the one during the shift still does,
+//! and the swing's pushes are kept for the rest of the checks.
 
 use nalgebra::Vector3;
 use quadbal::report::Summary;
@@ -28,7 +30,9 @@ fn an_unloaded_stance_foot_is_not_a_lift_off_on_the_rigid_plant() {
                 .stance_legs()
                 .any(|l| x.force.column(l.index()).norm() == 0.0)
         });
-        assert!(unloaded, "{tag}: no stance foot was unloaded");
+        if start < 0.4 {
+            assert!(unloaded, "{tag}: no stance foot was unloaded");
+        }
         assert!(sum.recovered, "{tag}: {:?}", sum.not_recovered_because);
         assert!(!sum.lift_off, "{tag}");
         assert_eq!(sum.lift_off_ticks, 0, "{tag}");

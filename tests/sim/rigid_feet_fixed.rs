@@ -93,3 +93,69 @@ fn stance_feet_stay_on_their_anchors() {
         "unactuated rows off by {worst_eq} of the weight"
     );
 }
+
+/// On a plant with a ground, a foot put down is projected onto it exactly (its leg's joints
+/// moved, the body and the other feet untouched) and stays there; without one it is pinned
+/// where it is. A ground that is not a number is refused.
+#[test]
+fn a_touchdown_is_projected_onto_the_ground() {
+    let d = dynamics();
+    let q0 = nominal();
+    let three = ContactSet::ALL.without(Leg::LF);
+    let mut p0 = FootPositions::zeros();
+    d.foot_positions(&q0, &mut p0);
+    // The ground 0.5 mm above LF (the foot short of it) and 0.3 mm below it (the foot in it).
+    for offset in [5e-4, -3e-4] {
+        let ground = p0[(2, Leg::LF.index())] + offset;
+        let mut plant = RigidPlant::new(d.clone(), q0, VectorQ::zeros(), three)
+            .unwrap()
+            .with_ground(ground)
+            .unwrap();
+        assert_eq!(plant.ground(), Some(ground));
+        plant.set_stance(ContactSet::ALL).unwrap();
+        let mut p = FootPositions::zeros();
+        d.foot_positions(plant.q(), &mut p);
+        let lf = Leg::LF.index();
+        assert!(
+            (p[(2, lf)] - ground).abs() <= 1e-12,
+            "{offset}: {}",
+            p[(2, lf)]
+        );
+        assert!(
+            (p.column(lf).xy() - p0.column(lf).xy()).norm() <= 1e-12,
+            "{offset}"
+        );
+        for leg in three.stance_legs() {
+            let j = leg.index();
+            assert!((p.column(j) - p0.column(j)).norm() <= 1e-12, "{leg}");
+        }
+        assert_eq!(
+            plant.q().fixed_rows::<N_BASE>(0),
+            q0.fixed_rows::<N_BASE>(0)
+        );
+        assert_eq!(
+            plant.anchors()[lf].unwrap(),
+            Vector3::new(p0[(0, lf)], p0[(1, lf)], ground)
+        );
+        let pd = JointPd::standing(&d, 150.0, 3.0);
+        for _ in 0..50 {
+            let tau: JointTorques = pd.torque(plant.q(), plant.v());
+            plant.step(&tau, &Push::NONE, DT).unwrap();
+        }
+        d.foot_positions(plant.q(), &mut p);
+        assert!(
+            (p[(2, lf)] - ground).abs() <= 1e-9,
+            "{offset}: {}",
+            p[(2, lf)]
+        );
+    }
+    // Without a ground the foot stays where it is.
+    let mut plant = RigidPlant::new(d.clone(), q0, VectorQ::zeros(), three).unwrap();
+    assert_eq!(plant.ground(), None);
+    plant.set_stance(ContactSet::ALL).unwrap();
+    assert_eq!(plant.q(), &q0);
+    assert!(RigidPlant::new(d.clone(), q0, VectorQ::zeros(), three)
+        .unwrap()
+        .with_ground(f64::NAN)
+        .is_err());
+}
