@@ -11,5 +11,6 @@ mod recovery;
 mod stepping;
 mod sweep;
 mod timeseries;
+mod touchdown;
 mod unloaded_foot;
 mod verdict;
