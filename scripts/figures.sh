@@ -16,9 +16,11 @@ for s in standing-push oblique-push walking-push; do
   done
 done
 "$bin" sweep --out "$runs/capability" 2>/dev/null
-# The README shows the compliant-plant runs (feet can slip there) and the capability map.
+# The README shows the standing push on the rigid plant (what its first command runs), the other
+# scenarios on the compliant plant (feet can slip there) and the capability map.
 keep() { cp "$runs/$1/$2.png" "docs/figures/$1-$2.png"; }
-for f in body_pose accelerations joint_torques contact_forces cop; do keep standing-push-compliant-qp "$f"; done
+rm -f docs/figures/*.png
+for f in body_pose accelerations joint_torques contact_forces cop; do keep standing-push-rigid-qp "$f"; done
 for f in body_pose contact_forces cop; do keep oblique-push-compliant-qp "$f"; done
 for f in body_pose swing_tip swing_accelerations contact_forces cop; do keep walking-push-compliant-qp "$f"; done
 keep standing-push-compliant-pseudo-inverse contact_forces

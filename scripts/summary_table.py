@@ -18,7 +18,8 @@ def main():
         qp = s["qp_solve_us"]
 
         def num(x, scale=1.0, fmt=".1f"):
-            return "-" if x is None else format(scale * x, fmt)
+            # Rounded first, then + 0.0: a value that rounds to zero prints "0.0", not "-0.0".
+            return "-" if x is None else format(round(scale * x, int(fmt[1:-1])) + 0.0, fmt)
 
         print(f"| {s['scenario']} | {s['plant']} | {s['controller']} | "
               f"{'yes' if s['recovered'] else '**no**'} | "
