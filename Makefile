@@ -19,7 +19,7 @@ PYPATH := PYTHONPATH=codegen/python
 # model-json: the model file's one validator (quadbal-model); render: the IR into Rust.
 CODEGEN := cargo run --quiet --release -p quadbal-codegen --
 
-.PHONY: venv codegen codegen-check test test-rust test-dependant test-python lint bench bench-build clean-venv
+.PHONY: venv codegen codegen-check test test-rust test-dependant test-outside test-python lint bench bench-build clean-venv
 
 $(VENV)/.stamp: codegen/python/requirements.txt
 	$(PYTHON) -m venv $(VENV)
@@ -55,6 +55,15 @@ test-dependant:
 	cargo test --release --manifest-path examples/dependant/Cargo.toml --target-dir target
 	cargo fmt --manifest-path examples/dependant/Cargo.toml -- --check
 
+# The command line away from the repository: built-in model and scenarios, no files needed.
+test-outside:
+	cargo build --release --quiet -p quadbal-cli
+	@d=$$(mktemp -d) && bin=$(CURDIR)/target/release/quadbal && cd $$d && \
+	  $$bin simulate standing-push --out out/standing-push >/dev/null && test -s out/standing-push/summary.json && \
+	  $$bin solve --v 0,1,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0 >/dev/null && \
+	  $$bin dynamics --q 0,0,0.35,0,0,0,0,0.6,-1.2,0,0.6,-1.2,0,0.6,-1.2,0,0.6,-1.2 --v 0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0 >/dev/null && \
+	  rm -rf $$d && echo "quadbal simulate, solve, dynamics run outside the repository"
+
 test-python: venv
 	cargo build --release --quiet
 	cargo build --release --quiet -p quadbal-codegen
@@ -64,7 +73,7 @@ lint:
 	cargo fmt --all -- --check
 	cargo clippy --workspace --all-targets -- -D warnings
 
-test: codegen-check lint test-rust test-dependant test-python
+test: codegen-check lint test-rust test-dependant test-outside test-python
 
 bench:
 	cargo bench -p quadbal --bench dynamics --bench controller --bench simulation
