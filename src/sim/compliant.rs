@@ -26,7 +26,7 @@
 use nalgebra::{Matrix4, Vector2, Vector3, Vector4};
 
 use super::arrowhead::{Arrowhead, ArrowheadFactor};
-use super::error::first_non_finite;
+use super::error::check_initial;
 use super::ground::{FootContact, GroundParams};
 use super::plant::{
     applied_force, check_state, checked_substeps, FootReport, JointTorques, Plant, StepReport,
@@ -75,20 +75,7 @@ impl<D: Dynamics> CompliantPlant<D> {
         ground: GroundParams,
     ) -> Result<Self, SimError> {
         ground.validate()?;
-        if let Some((coordinate, value)) = first_non_finite(q.iter()) {
-            return Err(SimError::NonFiniteInitial {
-                which: "q",
-                coordinate,
-                value,
-            });
-        }
-        if let Some((coordinate, value)) = first_non_finite(v.iter()) {
-            return Err(SimError::NonFiniteInitial {
-                which: "v",
-                coordinate,
-                value,
-            });
-        }
+        check_initial(&q, &v)?;
         let mut p = FootPositions::zeros();
         dynamics.foot_positions(&q, &mut p);
         let feet =

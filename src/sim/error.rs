@@ -1,5 +1,6 @@
 //! Why a plant step failed. A failed step leaves the plant's state as it was before the step.
 
+use crate::dynamics::VectorQ;
 use crate::{Joint, Leg};
 
 /// A simulation failure.
@@ -121,4 +122,18 @@ pub(crate) fn first_non_finite<'a>(
         .enumerate()
         .find(|(_, x)| !x.is_finite())
         .map(|(i, x)| (i, *x))
+}
+
+/// A plant's initial state: every element of q and v finite, or the first one that is not.
+pub(crate) fn check_initial(q: &VectorQ, v: &VectorQ) -> Result<(), SimError> {
+    for (which, x) in [("q", q), ("v", v)] {
+        if let Some((coordinate, value)) = first_non_finite(x.iter()) {
+            return Err(SimError::NonFiniteInitial {
+                which,
+                coordinate,
+                value,
+            });
+        }
+    }
+    Ok(())
 }

@@ -26,7 +26,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::error::first_non_finite;
+use super::error::check_initial;
 use super::plant::{
     applied_force, check_state, checked_substeps, force_roundoff, without_roundoff, FootReport,
     JointTorques, Plant, StepReport,
@@ -69,20 +69,7 @@ impl<D: Dynamics> RigidPlant<D> {
     /// `v` is made consistent with the pinned feet: v = chi v_ind with v_ind taken from `v`
     /// (the body rates and the swing-leg joint rates).
     pub fn new(dynamics: D, q: VectorQ, v: VectorQ, stance: ContactSet) -> Result<Self, SimError> {
-        if let Some((coordinate, value)) = first_non_finite(q.iter()) {
-            return Err(SimError::NonFiniteInitial {
-                which: "q",
-                coordinate,
-                value,
-            });
-        }
-        if let Some((coordinate, value)) = first_non_finite(v.iter()) {
-            return Err(SimError::NonFiniteInitial {
-                which: "v",
-                coordinate,
-                value,
-            });
-        }
+        check_initial(&q, &v)?;
         let model = dynamics.model();
         let mu = model.friction_coefficient;
         let roundoff = force_roundoff(model.total_mass() * model.gravity);
