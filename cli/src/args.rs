@@ -38,6 +38,15 @@ fn possible_values(values: &[(&'static str, &'static str)]) -> PossibleValuesPar
     )
 }
 
+/// `--model`: the file given, or the built-in model without one (so the command works outside
+/// the repository).
+pub fn model(path: Option<&std::path::Path>) -> Result<quadbal::Model, quadbal::ModelError> {
+    match path {
+        Some(path) => quadbal::Model::from_file(path),
+        None => Ok(quadbal::builtin::model()),
+    }
+}
+
 /// `--controller`: one of [`CONTROLLERS`] (listed by `--help`), as a [`ControllerKind`].
 pub fn controller_parser() -> impl TypedValueParser<Value = ControllerKind> {
     possible_values(&CONTROLLERS).map(|name| {

@@ -7,7 +7,7 @@ use serde::Serialize;
 use crate::args::{configuration, velocity, ArgError};
 use crate::rows::rows;
 use quadbal::dynamics::{independent_velocity, singular_stance_leg, Dynamics, VectorQ};
-use quadbal::{ContactSet, GeneratedDynamics, Model, NumericDynamics};
+use quadbal::{ContactSet, GeneratedDynamics, NumericDynamics};
 
 #[derive(Debug, clap::Args)]
 pub struct DynamicsArgs {
@@ -114,10 +114,7 @@ pub fn report(
 }
 
 pub fn run(args: &DynamicsArgs) -> Result<String, DynamicsCliError> {
-    let model = match &args.model {
-        Some(path) => Model::from_file(path)?,
-        None => quadbal::builtin::model(),
-    };
+    let model = crate::args::model(args.model.as_deref())?;
     let q = configuration("q", &args.q)?;
     let v = velocity("v", &args.v)?;
     let set: ContactSet = args.stance.parse()?;

@@ -12,7 +12,7 @@ use quadbal::controller::{
 };
 use quadbal::dynamics::VectorQ;
 use quadbal::scenario::ControllerKind;
-use quadbal::{ContactSet, GeneratedDynamics, Model};
+use quadbal::{ContactSet, GeneratedDynamics};
 
 #[derive(Debug, clap::Args)]
 pub struct SolveArgs {
@@ -96,10 +96,7 @@ fn report(name: &'static str, c: &Command) -> SolveReport {
 }
 
 pub fn run(args: &SolveArgs) -> Result<String, SolveCliError> {
-    let model = match &args.model {
-        Some(path) => Model::from_file(path)?,
-        None => quadbal::builtin::model(),
-    };
+    let model = crate::args::model(args.model.as_deref())?;
     let nominal = model.nominal_configuration();
     type Parse = fn(&'static str, &str) -> Result<VectorQ, ArgError>;
     let parse = |parse: Parse, flag, text: &Option<String>, default: VectorQ| match text {
