@@ -1,8 +1,9 @@
 # quadbal: build-time code generation, tests and benchmarks.
 #
-#   make codegen        model file -> Rust validator -> model JSON -> CasADi (Python) -> IR JSON
-#                       -> Rust emitter -> generated/src (stops, writing nothing, on a bad model)
-#   make codegen-check  regenerate into target/ and fail if generated/src differs (CI)
+#   make codegen        per model file: Rust validator -> model JSON -> CasADi (Python) -> IR JSON
+#                       -> Rust emitter -> generated/src/<robot>/; then the crate's index (stops,
+#                       writing nothing, on a bad model); ROBOT=go1 for one robot
+#   make codegen-check  regenerate into target/ and fail if generated/ differs (CI)
 #   make test           everything CI checks: freshness, Rust tests, Python tests vs Pinocchio
 #   make bench          criterion benchmarks
 #
@@ -11,9 +12,11 @@
 PYTHON ?= python3
 VENV   := .venv
 PY     := $(VENV)/bin/python
-MODEL  ?= models/starleth.toml
-MODEL_JSON := target/codegen/model.json
-IR     := target/codegen/ir.json
+# Every model file is a robot with its module in the generated crate; `make codegen ROBOT=go1`
+# regenerates one (the index, generated/src/lib.rs, always covers all).
+MODELS := $(sort $(wildcard models/*.toml))
+ROBOTS := $(patsubst models/%.toml,%,$(MODELS))
+ROBOT  ?= $(ROBOTS)
 CHECK  := target/codegen-check
 PYPATH := PYTHONPATH=codegen/python
 # model-json: the model file's one validator (quadbal-model); render: the IR into Rust.
@@ -29,22 +32,30 @@ $(VENV)/.stamp: codegen/python/requirements.txt
 
 venv: $(VENV)/.stamp
 
+# One robot: model file -> validated JSON -> CasADi -> IR -> its module in $(2)/src/$(1).
+define derive_robot
+	@mkdir -p target/codegen/$(1)
+	$(CODEGEN) model-json --model models/$(1).toml --out target/codegen/$(1)/model.json
+	$(PYPATH) $(PY) -m quadbal_codegen derive --model-json target/codegen/$(1)/model.json --out target/codegen/$(1)/ir.json
+	$(CODEGEN) render --ir target/codegen/$(1)/ir.json --out $(2)/src/$(1)
+
+endef
+
 codegen: venv
-	@mkdir -p $(dir $(IR))
-	$(CODEGEN) model-json --model $(MODEL) --out $(MODEL_JSON)
-	$(PYPATH) $(PY) -m quadbal_codegen derive --model-json $(MODEL_JSON) --out $(IR)
-	$(CODEGEN) render --ir $(IR) --out generated/src
+	cargo build --quiet --release -p quadbal-codegen
+	$(foreach r,$(ROBOT),$(call derive_robot,$(r),generated))
+	$(CODEGEN) index --out generated $(MODELS)
 
 codegen-check: venv
-	@mkdir -p $(CHECK)
-	$(CODEGEN) model-json --model $(MODEL) --out $(CHECK)/model.json
-	$(PYPATH) $(PY) -m quadbal_codegen derive --model-json $(CHECK)/model.json --out $(CHECK)/ir.json
-	$(CODEGEN) render --ir $(CHECK)/ir.json --out $(CHECK)/src
-	@diff -r -q generated/src $(CHECK)/src >/dev/null || { \
-	  diff -r generated/src $(CHECK)/src | head -40; \
+	cargo build --quiet --release -p quadbal-codegen
+	@rm -rf $(CHECK) && mkdir -p $(CHECK)/src
+	$(foreach r,$(ROBOTS),$(call derive_robot,$(r),$(CHECK)))
+	$(CODEGEN) index --out $(CHECK) $(MODELS)
+	@diff -r -q generated $(CHECK) >/dev/null || { \
+	  diff -r generated $(CHECK) | head -40; \
 	  echo "generated/ is stale: run 'make codegen' and commit the result"; exit 1; }
 	rustfmt --edition 2021 --check $$(find generated/src -name '*.rs')
-	@echo "generated/ is up to date with $(MODEL)"
+	@echo "generated/ is up to date with $(MODELS)"
 
 test-rust:
 	cargo test --workspace --release

@@ -7,7 +7,7 @@ use crate::{GeneratedDynamics, Model};
 /// The text of the built-in model file.
 pub const MODEL_TEXT: &str = include_str!("../models/starleth.toml");
 /// The path the generated code records for it (used in messages).
-pub const MODEL_PATH: &str = quadbal_generated::MODEL_PATH;
+pub const MODEL_PATH: &str = quadbal_generated::starleth::MODEL_PATH;
 
 /// The built-in model, validated (its nominal stance solved).
 pub fn model() -> Model {
@@ -30,7 +30,10 @@ mod tests {
     fn the_builtin_model_is_valid_and_is_the_generated_code_s() {
         let model = super::model();
         assert_eq!(model.name, "starleth");
-        assert_eq!(model.source.sha256, quadbal_generated::MODEL_SHA256);
+        assert_eq!(
+            model.source.sha256,
+            quadbal_generated::starleth::MODEL_SHA256
+        );
         assert_eq!(super::dynamics().model(), &model);
     }
 }

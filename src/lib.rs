@@ -60,8 +60,7 @@ pub mod sweep;
 pub use dynamics::generated::{GeneratedDynamics, ModelMismatch};
 pub use dynamics::numeric::NumericDynamics;
 pub use dynamics::{Dynamics, MatrixV, VectorQ};
-pub use model::{Model, ModelError};
-pub use quadbal_generated::{
-    ContactSet, Joint, Leg, UnknownLeg, JOINTS_PER_LEG, NQ, NV, N_BASE, N_LEGS,
+pub use model::{
+    ContactSet, Joint, Leg, Model, ModelError, UnknownLeg, JOINTS_PER_LEG, NQ, NV, N_BASE, N_LEGS,
 };
 pub use quadbal_model as model;

@@ -15,6 +15,8 @@ pub enum EmitError {
         #[source]
         source: std::io::Error,
     },
+    #[error("generated crate index: {0}")]
+    Index(String),
     #[error("malformed IR JSON: {0}")]
     Json(#[source] serde_json::Error),
     #[error("IR is `{found}`, this emitter reads `{expected}`")]

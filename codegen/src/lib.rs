@@ -9,10 +9,12 @@
 //! derivation reads (`quadbal_model::json`).
 
 mod error;
+pub mod index;
 pub mod ir;
 pub mod lower;
 pub mod render;
 
 pub use error::EmitError;
+pub use index::{render_index, IndexedRobot};
 pub use ir::Ir;
 pub use render::{render, write_atomically, write_file_atomically, RenderedFile};

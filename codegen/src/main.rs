@@ -3,9 +3,13 @@
 //! * `quadbal-codegen model-json --model models/starleth.toml --out target/codegen/model.json`
 //!   reads and validates the model file with `quadbal-model` (the one validator) and writes the
 //!   validated model as the JSON the derivation reads (`quadbal_model::json`);
-//! * `quadbal-codegen render --ir target/codegen/ir.json --out generated/src` renders the
+//! * `quadbal-codegen render --ir target/codegen/ir.json --out generated/starleth` renders the
 //!   derivation's IR into the generated crate (`--ir .. --out ..` without the subcommand is
-//!   the same).
+//!   the same);
+//! * `quadbal-codegen index --out generated models/*.toml` writes the crate around the robots'
+//!   modules: `Cargo.toml` (a feature per robot), `src/lib.rs` (the modules and `Robot`, which
+//!   dispatches to them) and `src/types.rs`, after checking that each model's module exists and
+//!   was generated from that very file.
 //!
 //! On any error: the message on stderr (for a model, naming the file and the field), exit code
 //! 1, and nothing written. Exit code 2 for a malformed command line.
@@ -14,11 +18,14 @@ use std::error::Error;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use quadbal_codegen::{render, write_atomically, write_file_atomically, EmitError, Ir};
+use quadbal_codegen::{
+    render, render_index, write_atomically, write_file_atomically, EmitError, IndexedRobot, Ir,
+};
 use quadbal_model::Model;
 
 const USAGE: &str = "usage: quadbal-codegen model-json --model MODEL.toml --out MODEL.json
-       quadbal-codegen render --ir IR.json --out DIR";
+       quadbal-codegen render --ir IR.json --out DIR
+       quadbal-codegen index --out CRATE_DIR MODEL.toml...";
 
 fn model_json(model_path: &Path, out: &Path) -> Result<(), Box<dyn Error>> {
     // The path is recorded as given: the generated code's banner shows it.
@@ -60,6 +67,49 @@ fn render_ir(ir_path: &Path, out: &Path) -> Result<(), Box<dyn Error>> {
     Ok(())
 }
 
+fn index(out: &Path, models: &[PathBuf]) -> Result<(), Box<dyn Error>> {
+    let robots = models
+        .iter()
+        .map(|m| IndexedRobot::from_model_file(m))
+        .collect::<Result<Vec<_>, _>>()?;
+    // Rendered (and every module checked) before anything is written.
+    let files = render_index(out, &robots)?;
+    for f in &files {
+        write_file_atomically(&out.join(&f.path), &f.text)?;
+    }
+    let names: Vec<&str> = robots.iter().map(|r| r.name.as_str()).collect();
+    eprintln!(
+        "wrote the index of {} robots ({}) to {}",
+        names.len(),
+        names.join(", "),
+        out.display()
+    );
+    Ok(())
+}
+
+/// `--out DIR` and at least one model path, in any order.
+fn index_args(args: &[String]) -> Result<(PathBuf, Vec<PathBuf>), String> {
+    let (mut out, mut models) = (None, Vec::new());
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        if a == "--out" {
+            let v = it.next().ok_or("`--out` needs a value")?;
+            if out.replace(PathBuf::from(v)).is_some() {
+                return Err("`--out` given twice".to_owned());
+            }
+        } else if a.starts_with("--") {
+            return Err(format!("unknown argument `{a}`"));
+        } else {
+            models.push(PathBuf::from(a));
+        }
+    }
+    let out = out.ok_or("missing `--out`")?;
+    if models.is_empty() {
+        return Err("no model files".to_owned());
+    }
+    Ok((out, models))
+}
+
 /// The values of exactly the flags `names`, each given once, in the order of `names`.
 fn flags<const N: usize>(args: &[String], names: [&str; N]) -> Result<[PathBuf; N], String> {
     let mut values: [Option<PathBuf>; N] = std::array::from_fn(|_| None);
@@ -90,6 +140,7 @@ fn main() -> ExitCode {
         Some("render") => {
             flags(&args[1..], ["--ir", "--out"]).map(|[ir, out]| render_ir(&ir, &out))
         }
+        Some("index") => index_args(&args[1..]).map(|(out, models)| index(&out, &models)),
         // The form from before the subcommands.
         Some(a) if a.starts_with("--") => {
             flags(&args, ["--ir", "--out"]).map(|[ir, out]| render_ir(&ir, &out))

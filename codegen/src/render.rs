@@ -10,7 +10,8 @@ use crate::ir::{Function, Ir, Kind};
 use crate::lower::{lower, Body};
 use crate::EmitError;
 
-/// One file of the generated crate, relative to its `src/`.
+/// One generated file, relative to the directory it is written to (a robot's module, or the
+/// crate for the index).
 #[derive(Debug, Clone, PartialEq)]
 pub struct RenderedFile {
     pub path: PathBuf,
@@ -45,38 +46,20 @@ struct ModuleTemplate<'a> {
     functions: Vec<FunctionView>,
 }
 
-struct NamedView {
-    name: String,
-    doc: String,
-    index: usize,
-}
-
-#[derive(Template)]
-#[template(path = "types.rs", escape = "none")]
-struct TypesTemplate<'a> {
-    banner: &'a str,
-    legs: Vec<NamedView>,
-    joints: Vec<NamedView>,
-    leg_list: String,
-    joint_list: String,
-    leg_names: String,
-}
-
 struct ReexportView {
     module: String,
     names: String,
 }
 
 #[derive(Template)]
-#[template(path = "lib.rs", escape = "none")]
-struct LibTemplate<'a> {
+#[template(path = "robot.rs", escape = "none")]
+struct RobotTemplate<'a> {
     banner: &'a str,
     model_name: &'a str,
     model_path: &'a str,
     model_sha256: &'a str,
     generator: String,
     ir_version: u32,
-    dims: Vec<(String, usize, String)>,
     reexports: Vec<ReexportView>,
     table: Vec<String>,
 }
@@ -272,7 +255,7 @@ const ARM_INDENT: usize = 8;
 /// `head(items)tail` on one line if it fits in [`MAX_WIDTH`] at `indent` and the items in
 /// `items_width`; otherwise rustfmt's vertical layout, one item per line with a trailing comma,
 /// indented by four more spaces (lines relative to `indent`).
-fn wrapped(
+pub(crate) fn wrapped(
     indent: usize,
     head: &str,
     items: &[String],
@@ -364,7 +347,7 @@ fn banner(ir: &Ir, template: &str) -> String {
     )
 }
 
-fn rendered(
+pub(crate) fn rendered(
     path: impl Into<PathBuf>,
     template: &'static str,
     t: &impl Template,
@@ -394,7 +377,9 @@ const TOP_MODULES: [(&str, &str); 2] = [
 
 const PER_SET: [Kind; 4] = [Kind::Chi, Kind::ChidotV, Kind::Chidot, Kind::ContactTerms];
 
-/// Renders the whole generated crate; also returns the per-function cost report.
+/// Renders one robot's module of the generated crate (`mod.rs`, `dynamics.rs`, `kinematics.rs`,
+/// `contact/`); also returns the per-function cost report. [`crate::index`] writes the crate
+/// around the modules.
 pub fn render(ir: &Ir) -> Result<(Vec<RenderedFile>, Vec<FunctionReport>), EmitError> {
     let mut files = Vec::new();
     let mut report = Vec::new();
@@ -518,55 +503,15 @@ pub fn render(ir: &Ir) -> Result<(Vec<RenderedFile>, Vec<FunctionReport>), EmitE
         },
     )?);
 
-    let b = banner(ir, "types.rs");
-    let named = |v: &[crate::ir::Named]| -> Vec<NamedView> {
-        v.iter()
-            .enumerate()
-            .map(|(index, n)| NamedView {
-                name: n.name.clone(),
-                doc: n.doc.clone(),
-                index,
-            })
-            .collect()
-    };
-    files.push(rendered(
-        "types.rs",
-        "types.rs",
-        &TypesTemplate {
-            banner: &b,
-            legs: named(&ir.legs),
-            joints: named(&ir.joints),
-            leg_list: ir
-                .legs
-                .iter()
-                .map(|l| format!("Leg::{}", l.name))
-                .collect::<Vec<_>>()
-                .join(", "),
-            joint_list: ir
-                .joints
-                .iter()
-                .map(|j| format!("Joint::{}", j.name))
-                .collect::<Vec<_>>()
-                .join(", "),
-            leg_names: ir
-                .legs
-                .iter()
-                .map(|l| l.name.as_str())
-                .collect::<Vec<_>>()
-                .join(", "),
-        },
-    )?);
-
-    let b = banner(ir, "lib.rs");
-    let d = ir.dims;
+    let b = banner(ir, "robot.rs");
     let table = report
         .iter()
         .map(|r| format!("//! | `{}` | {} | {} |", r.path, r.n_instructions, r.n_ops))
         .collect();
     files.push(rendered(
-        "lib.rs",
-        "lib.rs",
-        &LibTemplate {
+        "mod.rs",
+        "robot.rs",
+        &RobotTemplate {
             banner: &b,
             model_name: &ir.model.name,
             model_path: &ir.model.path,
@@ -578,21 +523,6 @@ pub fn render(ir: &Ir) -> Result<(Vec<RenderedFile>, Vec<FunctionReport>), EmitE
                 .collect::<Vec<_>>()
                 .join(", "),
             ir_version: ir.version,
-            dims: vec![
-                ("NQ".into(), d.nq, "Size of the configuration q.".into()),
-                ("NV".into(), d.nv, "Size of the velocity v = dq/dt.".into()),
-                (
-                    "N_BASE".into(),
-                    d.n_base,
-                    "Coordinates of the floating body: x, y, z, yaw, pitch, roll.".into(),
-                ),
-                ("N_LEGS".into(), d.n_legs, "Number of legs.".into()),
-                (
-                    "JOINTS_PER_LEG".into(),
-                    d.joints_per_leg,
-                    "Joints per leg.".into(),
-                ),
-            ],
             reexports,
             table,
         },

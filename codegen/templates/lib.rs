@@ -1,14 +1,16 @@
 {{ banner }}
-//! Rigid-body dynamics of the `{{ model_name }}` quadruped, generated from `{{ model_path }}`.
+//! Rigid-body dynamics of the quadbal robots, generated from their model files: one module per
+//! robot, each behind a Cargo feature of its name (all on by default), and [`Robot`], which
+//! names them at run time and dispatches to their functions.
 //!
 //! Flat, allocation-free functions of fixed-size arrays, column-major, in the coordinates of
 //! the quadbal SPEC: q = [x, y, z, yaw, pitch, roll, then per leg HAA, HFE, KFE], v = dq/dt.
 //! Every Jacobian is in the world frame.
 //!
-//! | function | CasADi instructions | operations emitted |
-//! |---|---|---|
-{%- for row in table %}
-{{ row }}
+//! | robot | feature | model file | sha256 |
+//! |---|---|---|---|
+{%- for r in robots %}
+//! | [`{{ r.module }}`] | `{{ r.module }}` | `{{ r.model_path }}` | `{{ r.sha256_short }}...` |
 {%- endfor %}
 #![forbid(unsafe_code)]
 #![allow(
@@ -19,28 +21,74 @@
     clippy::similar_names,
     clippy::many_single_char_names
 )]
-
-pub mod contact;
-pub mod dynamics;
-pub mod kinematics;
-mod types;
-{%- for r in reexports %}
-
-pub use {{ r.module }}::{ {{- r.names -}} };
+{% for r in robots %}
+#[cfg(feature = "{{ r.module }}")]
+pub mod {{ r.module }};
 {%- endfor %}
-pub use types::{ContactSet, Joint, Leg, UnknownLeg};
+mod types;
 
-/// Name of the model the code was generated from.
-pub const MODEL_NAME: &str = "{{ model_name }}";
-/// Path of the model file, relative to the quadbal repository.
-pub const MODEL_PATH: &str = "{{ model_path }}";
-/// SHA-256 of the model file's bytes: the runtime refuses a model file that differs.
-pub const MODEL_SHA256: &str = "{{ model_sha256 }}";
-/// Version of the IR the emitter read.
-pub const IR_VERSION: u32 = {{ ir_version }};
-/// Tools of the symbolic derivation.
-pub const GENERATOR: &[&str] = &[{{ generator }}];
+pub use types::{ContactSet, Joint, Leg, UnknownLeg};
 {%- for (name, value, doc) in dims %}
 /// {{ doc }}
 pub const {{ name }}: usize = {{ value }};
 {%- endfor %}
+
+/// A robot whose generated code this build contains (its feature is on).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Robot {
+{%- for r in robots %}
+    /// `{{ r.model_path }}`
+    #[cfg(feature = "{{ r.module }}")]
+    {{ r.variant }},
+{%- endfor %}
+}
+
+impl Robot {
+    /// Every robot of this build, in the order of their names.
+    pub const ALL: &'static [Robot] = &[
+{%- for r in robots %}
+        #[cfg(feature = "{{ r.module }}")]
+        Robot::{{ r.variant }},
+{%- endfor %}
+    ];
+
+    /// The robot whose model file has this SHA-256 (lowercase hex), if its code is in this build.
+    pub fn from_model_sha256(sha256: &str) -> Option<Robot> {
+        Robot::ALL
+            .iter()
+            .copied()
+            .find(|r| r.model_sha256() == sha256)
+    }
+
+    /// The robot of this name (the model's `name`), if its code is in this build.
+    pub fn from_name(name: &str) -> Option<Robot> {
+        Robot::ALL.iter().copied().find(|r| r.name() == name)
+    }
+{%- for m in metadata %}
+
+    /// {{ m.doc }}
+    pub fn {{ m.name }}(self) -> {{ m.ty }} {
+        match self {
+{%- for r in robots %}
+            #[cfg(feature = "{{ r.module }}")]
+            Robot::{{ r.variant }} => {{ r.module }}::{{ m.constant }},
+{%- endfor %}
+        }
+    }
+{%- endfor %}
+{%- for d in dispatch %}
+
+    /// {{ d.doc }}
+    #[inline]
+{%- for line in d.signature %}
+    {{ line }}
+{%- endfor %}
+        match self {
+{%- for r in robots %}
+            #[cfg(feature = "{{ r.module }}")]
+            Robot::{{ r.variant }} => {{ r.module }}::{{ d.path }}({{ d.args }}),
+{%- endfor %}
+        }
+    }
+{%- endfor %}
+}

@@ -29,3 +29,5 @@ pub const MAX_FRICTION_COEFFICIENT: f64 = 10.0;
 pub const MAX_JOINT_ANGLE: f64 = std::f64::consts::TAU;
 /// Largest joint torque limit (N m).
 pub const MAX_TORQUE: f64 = 1e5;
+/// Largest joint velocity limit (rad/s): about 1,000 rpm, beyond any leg joint's output.
+pub const MAX_JOINT_VELOCITY: f64 = 100.0;

@@ -1,4 +1,4 @@
-//! The model file format (TOML, `format_version = 1`) and its validation.
+//! The model file format (TOML, `format_version = 2`) and its validation.
 //!
 //! Parsing is strict: unknown keys are errors (a typo must not silently fall back to a default)
 //! and every error carries the dotted path of the field, e.g. `legs.LF.thigh.mass`.
@@ -11,11 +11,15 @@ use serde::{Deserialize, Deserializer};
 use sha2::{Digest, Sha256};
 
 use crate::bounds;
-use crate::{BodyModel, Inertial, LegModel, Model, ModelSource, Nominal, NominalError};
+use crate::{
+    BodyModel, ImportSource, Inertial, LegModel, Model, ModelSource, Nominal, NominalError,
+};
 use crate::{JOINTS_PER_LEG, LEG_NAMES};
 
-/// The only file format this runtime reads.
-pub const FORMAT_VERSION: u32 = 1;
+/// The only file format this runtime reads. Format 1 had one knee sign (`nominal.kfe_sign`) for
+/// a stance with the feet below the hips; format 2 gives each leg its standing angles
+/// (`nominal_angles`), a foot radius and velocity limits, and may record its URDF (`[source]`).
+pub const FORMAT_VERSION: u32 = 2;
 
 /// Why a model file was rejected.
 #[derive(Debug, thiserror::Error)]
@@ -69,6 +73,7 @@ struct RawModel {
     format_version: u32,
     name: String,
     gravity: f64,
+    source: Option<RawSource>,
     contact: RawContact,
     nominal: RawNominal,
     body: RawBody,
@@ -84,9 +89,18 @@ struct RawContact {
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
+struct RawSource {
+    urdf: String,
+    urdf_sha256: String,
+    srdf: Option<String>,
+    srdf_sha256: Option<String>,
+    importer: String,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
 struct RawNominal {
     base_height: f64,
-    kfe_sign: f64,
 }
 
 #[derive(Deserialize)]
@@ -120,10 +134,15 @@ struct RawLeg {
     axes: [[f64; 3]; JOINTS_PER_LEG],
     #[serde(deserialize_with = "exact")]
     foot: [f64; 3],
+    foot_radius: f64,
     #[serde(deserialize_with = "exact2")]
     position_limits: [[f64; 2]; JOINTS_PER_LEG],
     #[serde(deserialize_with = "exact")]
+    velocity_limits: [f64; JOINTS_PER_LEG],
+    #[serde(deserialize_with = "exact")]
     torque_limits: [f64; JOINTS_PER_LEG],
+    #[serde(deserialize_with = "exact")]
+    nominal_angles: [f64; JOINTS_PER_LEG],
     hip: RawInertial,
     thigh: RawInertial,
     shank: RawInertial,
@@ -344,21 +363,91 @@ impl Validator<'_> {
                 ));
             }
         }
+        for v in raw.velocity_limits {
+            self.positive(&f("velocity_limits"), v)?;
+            self.at_most(
+                &f("velocity_limits"),
+                v,
+                bounds::MAX_JOINT_VELOCITY,
+                "rad/s",
+            )?;
+        }
         for t in raw.torque_limits {
             self.positive(&f("torque_limits"), t)?;
             self.at_most(&f("torque_limits"), t, bounds::MAX_TORQUE, "N m")?;
         }
+        self.finite(&f("nominal_angles"), &raw.nominal_angles)?;
+        for (j, (angle, [lo, hi])) in raw
+            .nominal_angles
+            .iter()
+            .zip(raw.position_limits)
+            .enumerate()
+        {
+            if !(lo..=hi).contains(angle) {
+                return Err(self.fail(
+                    f("nominal_angles"),
+                    format!("joint {j}: {angle} rad is outside its position limits [{lo}, {hi}]"),
+                ));
+            }
+        }
+        let foot = self.offset(&f("foot"), raw.foot, diagonal)?;
+        self.finite(&f("foot_radius"), &[raw.foot_radius])?;
+        if raw.foot_radius < 0.0 {
+            return Err(self.fail(
+                f("foot_radius"),
+                format!("must not be negative, got {}", raw.foot_radius),
+            ));
+        }
+        self.at_most(
+            &f("foot_radius"),
+            raw.foot_radius,
+            foot.norm(),
+            "m (the distance from the knee to the foot centre)",
+        )?;
         Ok(LegModel {
             origins,
             axes,
-            foot: self.offset(&f("foot"), raw.foot, diagonal)?,
+            foot,
+            foot_radius: raw.foot_radius,
             links: [
                 self.inertial(&f("hip"), raw.hip, diagonal)?,
                 self.inertial(&f("thigh"), raw.thigh, diagonal)?,
                 self.inertial(&f("shank"), raw.shank, diagonal)?,
             ],
             position_limits: raw.position_limits,
+            velocity_limits: raw.velocity_limits,
             torque_limits: raw.torque_limits,
+            nominal_angles: raw.nominal_angles,
+        })
+    }
+
+    fn sha256(&self, field: &str, hex: String) -> Result<String, ModelError> {
+        if hex.len() != 64
+            || !hex
+                .bytes()
+                .all(|b| b.is_ascii_digit() || (b'a'..=b'f').contains(&b))
+        {
+            return Err(self.fail(field, "must be 64 lowercase hexadecimal digits (a SHA-256)"));
+        }
+        Ok(hex)
+    }
+
+    fn source(&self, raw: RawSource) -> Result<ImportSource, ModelError> {
+        let srdf = match (raw.srdf, raw.srdf_sha256) {
+            (Some(srdf), Some(hash)) => Some((srdf, self.sha256("source.srdf_sha256", hash)?)),
+            (None, None) => None,
+            (Some(_), None) => {
+                return Err(self.fail("source.srdf_sha256", "missing (an srdf needs its hash)"))
+            }
+            (None, Some(_)) => {
+                return Err(self.fail("source.srdf", "missing (a hash without its srdf)"))
+            }
+        };
+        Ok(ImportSource {
+            urdf: raw.urdf,
+            urdf_sha256: self.sha256("source.urdf_sha256", raw.urdf_sha256)?,
+            srdf,
+            importer: raw.importer,
         })
     }
 
@@ -375,6 +464,20 @@ impl Validator<'_> {
         if raw.name.trim().is_empty() {
             return Err(self.fail("name", "must not be empty"));
         }
+        // The name is the robot's module and feature in the generated crate, and its name on
+        // the command line.
+        let mut chars = raw.name.chars();
+        let valid = chars.next().is_some_and(|c| c.is_ascii_lowercase())
+            && chars.all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_');
+        if !valid {
+            return Err(self.fail(
+                "name",
+                format!(
+                    "`{}` must be lowercase letters, digits and `_`, starting with a letter (it names the robot's generated module)",
+                    raw.name
+                ),
+            ));
+        }
         let gravity = self.positive("gravity", raw.gravity)?;
         self.at_most("gravity", gravity, bounds::MAX_GRAVITY, "m/s^2")?;
         let mu = self.positive(
@@ -389,9 +492,7 @@ impl Validator<'_> {
         )?;
         let base_height = self.positive("nominal.base_height", raw.nominal.base_height)?;
         self.at_most("nominal.base_height", base_height, bounds::MAX_LENGTH, "m")?;
-        if raw.nominal.kfe_sign != 1.0 && raw.nominal.kfe_sign != -1.0 {
-            return Err(self.fail("nominal.kfe_sign", "must be 1 or -1"));
-        }
+        let imported_from = raw.source.map(|s| self.source(s)).transpose()?;
         let body_mass = self.positive("body.mass", raw.body.mass)?;
         let (m_lo, m_hi) = bounds::BODY_MASS;
         if !(m_lo..=m_hi).contains(&body_mass) {
@@ -460,15 +561,14 @@ impl Validator<'_> {
             legs.push(self.leg(name, raw_leg, diagonal)?);
         }
         let legs: [LegModel; 4] = legs.try_into().unwrap_or_else(|_| unreachable!());
-        let joint_angles = crate::nominal::solve(&legs, base_height, raw.nominal.kfe_sign)
-            .map_err(|e| {
-                let field = match &e {
-                    NominalError::Unreachable { .. } => "nominal.base_height".to_owned(),
-                    NominalError::KneeSign { .. } => "nominal.kfe_sign".to_owned(),
-                    NominalError::OutOfLimits { leg, .. } => format!("legs.{leg}.position_limits"),
-                };
-                self.fail(field, format!("nominal stance: {e}"))
-            })?;
+        let joint_angles = crate::nominal::solve(&legs, base_height).map_err(|e| {
+            let field = match &e {
+                NominalError::Unreachable { .. } => "nominal.base_height".to_owned(),
+                NominalError::FarFromNominal { leg, .. } => format!("legs.{leg}.nominal_angles"),
+                NominalError::OutOfLimits { leg, .. } => format!("legs.{leg}.position_limits"),
+            };
+            self.fail(field, format!("nominal stance: {e}"))
+        })?;
 
         Ok(Model {
             name: raw.name,
@@ -478,9 +578,9 @@ impl Validator<'_> {
             legs,
             nominal: Nominal {
                 base_height,
-                kfe_sign: raw.nominal.kfe_sign,
                 joint_angles,
             },
+            imported_from,
             source: ModelSource {
                 path: self.path.to_owned(),
                 sha256,

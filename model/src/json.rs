@@ -7,13 +7,14 @@
 //! never accept different files. The layout (version [`JSON_VERSION`]):
 //!
 //! ```text
-//! { "format": "quadbal-model", "version": 1,
+//! { "format": "quadbal-model", "version": 2,
 //!   "source": { "path": "models/starleth.toml", "sha256": "<hex>" },
 //!   "name": "starleth", "gravity": 9.81, "friction_coefficient": 0.25,
-//!   "nominal": { "base_height": 0.35, "kfe_sign": -1.0, "joint_angles": [[haa, hfe, kfe] x 4] },
+//!   "nominal": { "base_height": 0.35, "joint_angles": [[haa, hfe, kfe] x 4] },
 //!   "body": { "mass": 40.0, "com": [x, y, z], "inertia": [[3] x 3], "size": [l, w, h] },
 //!   "legs": [ { "name": "LF", "origins": [[3] x 3], "axes": [[3] x 3], "foot": [3],
-//!               "position_limits": [[lo, hi] x 3], "torque_limits": [3],
+//!               "foot_radius": r, "position_limits": [[lo, hi] x 3],
+//!               "velocity_limits": [3], "torque_limits": [3], "nominal_angles": [3],
 //!               "links": [ { "name": "hip", "mass": m, "com": [3], "inertia": [[3] x 3] } x 3 ] }
 //!             x 4, in the order LF, RF, LH, RH ] }
 //! ```
@@ -28,7 +29,7 @@ use crate::{Inertial, Model, LEG_NAMES, LINK_NAMES};
 /// The `format` field of the file.
 pub const JSON_FORMAT: &str = "quadbal-model";
 /// The `version` field of the file; bumped on any change of the layout.
-pub const JSON_VERSION: u32 = 1;
+pub const JSON_VERSION: u32 = 2;
 
 #[derive(Serialize)]
 struct Doc<'a> {
@@ -52,7 +53,6 @@ struct Source<'a> {
 #[derive(Serialize)]
 struct NominalDoc {
     base_height: f64,
-    kfe_sign: f64,
     joint_angles: [[f64; 3]; 4],
 }
 
@@ -78,8 +78,11 @@ struct LegDoc {
     origins: [[f64; 3]; 3],
     axes: [[f64; 3]; 3],
     foot: [f64; 3],
+    foot_radius: f64,
     position_limits: [[f64; 2]; 3],
+    velocity_limits: [f64; 3],
     torque_limits: [f64; 3],
+    nominal_angles: [f64; 3],
     links: Vec<LinkDoc>,
 }
 
@@ -111,7 +114,6 @@ pub fn to_json(model: &Model) -> String {
         friction_coefficient: model.friction_coefficient,
         nominal: NominalDoc {
             base_height: model.nominal.base_height,
-            kfe_sign: model.nominal.kfe_sign,
             joint_angles: model.nominal.joint_angles,
         },
         body: BodyDoc {
@@ -129,8 +131,11 @@ pub fn to_json(model: &Model) -> String {
                 origins: leg.origins.map(Into::into),
                 axes: leg.axes.map(Into::into),
                 foot: leg.foot.into(),
+                foot_radius: leg.foot_radius,
                 position_limits: leg.position_limits,
+                velocity_limits: leg.velocity_limits,
                 torque_limits: leg.torque_limits,
+                nominal_angles: leg.nominal_angles,
                 links: leg
                     .links
                     .iter()

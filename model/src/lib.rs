@@ -17,12 +17,14 @@ mod file;
 pub mod json;
 mod nominal;
 pub mod toml_file;
+mod topology;
 
 use nalgebra::{Matrix3, Vector3};
 use std::path::{Path, PathBuf};
 
 pub use file::{ModelError, FORMAT_VERSION};
-pub use nominal::{NominalError, IK_TOLERANCE};
+pub use nominal::{NominalError, IK_TOLERANCE, MAX_NOMINAL_CORRECTION};
+pub use topology::{ContactSet, Joint, Leg, UnknownLeg};
 
 /// Number of legs.
 pub const N_LEGS: usize = 4;
@@ -38,6 +40,8 @@ pub const LINK_NAMES: [&str; JOINTS_PER_LEG] = ["hip", "thigh", "shank"];
 pub const N_BASE: usize = 6;
 /// Configuration size: the body's 6 coordinates and the 12 joint angles.
 pub const NQ: usize = N_BASE + N_LEGS * JOINTS_PER_LEG;
+/// Velocity size: v = dq/dt has one entry per coordinate.
+pub const NV: usize = NQ;
 
 /// Mass properties of one rigid body, in its own frame.
 #[derive(Debug, Clone, PartialEq)]
@@ -59,34 +63,57 @@ pub struct BodyModel {
     pub size: Vector3<f64>,
 }
 
-/// One leg: three revolute joints (HAA, HFE, KFE) and a point foot.
+/// One leg: three revolute joints (HAA, HFE, KFE) and a foot, a sphere fixed on the shank.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LegModel {
     /// Origin of each joint frame in its parent frame (HAA: in the body frame).
     pub origins: [Vector3<f64>; JOINTS_PER_LEG],
     /// Unit rotation axis of each joint, in its own frame.
     pub axes: [Vector3<f64>; JOINTS_PER_LEG],
-    /// Foot point in the KFE (shank) frame.
+    /// Centre of the foot's contact sphere in the KFE (shank) frame: the point whose position
+    /// and Jacobian the dynamics give.
     pub foot: Vector3<f64>,
+    /// Radius of the foot's contact sphere (m), 0 for a point foot: the ground contact is this
+    /// far below [`foot`](Self::foot) along the world's z.
+    pub foot_radius: f64,
     /// Links moved by HAA, HFE, KFE (hip, thigh, shank).
     pub links: [Inertial; JOINTS_PER_LEG],
     /// Joint position limits (lower, upper) in rad.
     pub position_limits: [[f64; 2]; JOINTS_PER_LEG],
+    /// Symmetric joint velocity limits (rad/s).
+    pub velocity_limits: [f64; JOINTS_PER_LEG],
     /// Symmetric joint torque limits (N m).
     pub torque_limits: [f64; JOINTS_PER_LEG],
+    /// The standing pose's joint angles as the file gives them (rad); the stance actually used,
+    /// [`Nominal::joint_angles`], is these moved (by at most [`MAX_NOMINAL_CORRECTION`]) to put
+    /// the foot on the ground.
+    pub nominal_angles: [f64; JOINTS_PER_LEG],
 }
 
 /// The nominal standing pose the model file asks for, and its solution.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Nominal {
-    /// Height of the body centre above the ground (m), body level, feet below the hips.
+    /// Height of the body frame's origin above the ground (m), body level.
     pub base_height: f64,
-    /// Sign of the knee angle (KFE) in the nominal stance, +1 or -1, the same for all legs.
-    pub kfe_sign: f64,
-    /// The joint angles (rad) that put each foot on the ground below its hip, legs in the order
-    /// of [`LEG_NAMES`], joints HAA, HFE, KFE; solved when the file was validated, foot error
-    /// at most [`IK_TOLERANCE`].
+    /// The joint angles (rad) that put each foot's contact point on the ground where the leg's
+    /// [`LegModel::nominal_angles`] put it horizontally; legs in the order of [`LEG_NAMES`],
+    /// joints HAA, HFE, KFE. Solved when the file was validated, foot error at most
+    /// [`IK_TOLERANCE`].
     pub joint_angles: [[f64; JOINTS_PER_LEG]; N_LEGS],
+}
+
+/// Where an imported model came from (the file's optional `[source]` table, written by the
+/// URDF importer): descriptions of the files and the SHA-256 of their bytes.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ImportSource {
+    /// The URDF the model was imported from, as the importer recorded it.
+    pub urdf: String,
+    /// SHA-256 of the URDF's bytes (lowercase hex).
+    pub urdf_sha256: String,
+    /// The SRDF the standing pose came from, and the SHA-256 of its bytes, if any.
+    pub srdf: Option<(String, String)>,
+    /// The importer and the options it ran with.
+    pub importer: String,
 }
 
 /// Where a model came from: its path and the SHA-256 of the file's bytes, which the generated
@@ -114,6 +141,8 @@ pub struct Model {
     pub legs: [LegModel; N_LEGS],
     /// The nominal standing pose.
     pub nominal: Nominal,
+    /// The URDF the model was imported from, if it was.
+    pub imported_from: Option<ImportSource>,
     /// The file the model came from.
     pub source: ModelSource,
 }

@@ -1,6 +1,11 @@
-//! The nominal standing pose (SPEC section 1): body at (0, 0, base_height), level, each foot on
-//! the ground (z = 0) directly below its hip (the HAA joint), every knee bent with the sign
-//! `nominal.kfe_sign`.
+//! The nominal standing pose (SPEC section 1 and 7): body frame at (0, 0, base_height), level,
+//! each leg at the joint angles that put its foot's contact point (the bottom of the foot
+//! sphere) on the ground (z = 0) where the file's `nominal_angles` put it horizontally.
+//!
+//! The file's angles come from a robot's standing pose (an SRDF, or the paper's stance), so they
+//! put the four feet on the ground only to the precision they were written with; the solve moves
+//! each leg by the little that makes its foot touch exactly, and refuses a correction larger
+//! than [`MAX_NOMINAL_CORRECTION`], which means the height and the angles disagree.
 //!
 //! It is solved once, when a model file is validated, so that a model whose stance cannot be
 //! reached is rejected with the field to change, and every user of a [`Model`](crate::Model)
@@ -15,8 +20,8 @@ use crate::{LegModel, JOINTS_PER_LEG, JOINT_NAMES, LEG_NAMES};
 /// Why the nominal stance of a model could not be found.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum NominalError {
-    /// The foot cannot be brought below the hip at the nominal height.
-    #[error("leg {leg}: the foot cannot reach the ground below the hip at this height (inverse kinematics left a foot error of {residual:e} m after {iterations} iterations)")]
+    /// The foot cannot be brought to the ground at the nominal height.
+    #[error("leg {leg}: the foot cannot reach the ground at this height (inverse kinematics left a foot error of {residual:e} m after {iterations} iterations)")]
     Unreachable {
         /// Leg name (`LF`, ...).
         leg: &'static str,
@@ -25,17 +30,19 @@ pub enum NominalError {
         /// Newton iterations done.
         iterations: usize,
     },
-    /// The solution bends the knee the other way.
+    /// Reaching the ground needs joint angles far from the file's nominal angles.
     #[error(
-        "leg {leg}: the nominal knee angle {kfe} rad does not have the model's sign {kfe_sign}"
+        "leg {leg}: putting the foot on the ground at the nominal height moves the {joint} angle by {correction} rad from nominal_angles (at most {max} rad): the base height and the nominal angles disagree"
     )]
-    KneeSign {
+    FarFromNominal {
         /// Leg name.
         leg: &'static str,
-        /// The knee angle found (rad).
-        kfe: f64,
-        /// The sign the model asks for.
-        kfe_sign: f64,
+        /// Joint name (`HAA`, `HFE`, `KFE`) moved the most.
+        joint: &'static str,
+        /// How far it moved (rad).
+        correction: f64,
+        /// [`MAX_NOMINAL_CORRECTION`].
+        max: f64,
     },
     /// A joint angle of the solution is outside the joint's limits.
     #[error(
@@ -60,22 +67,22 @@ impl NominalError {
     pub fn leg_index(&self) -> usize {
         let leg = match self {
             NominalError::Unreachable { leg, .. }
-            | NominalError::KneeSign { leg, .. }
+            | NominalError::FarFromNominal { leg, .. }
             | NominalError::OutOfLimits { leg, .. } => *leg,
         };
         LEG_NAMES.iter().position(|l| *l == leg).unwrap_or(0)
     }
 }
 
+/// Largest change of a joint angle (rad) from the file's `nominal_angles` that the stance solve
+/// accepts: enough for angles written to a few digits, far less than a different posture.
+pub const MAX_NOMINAL_CORRECTION: f64 = 0.1;
 /// Largest foot position error (m) accepted as converged.
 pub const IK_TOLERANCE: f64 = 1e-13;
 const MAX_ITERATIONS: usize = 100;
 /// Levenberg-Marquardt damping (m^2): keeps steps bounded near a singular leg; negligible at a
 /// regular solution (convergence stays practically quadratic).
 const DAMPING: f64 = 1e-12;
-/// The initial knee bend (rad), with the model's sign; the hip flexes by minus half of it (about
-/// the knee's axis) so the first guess has the foot roughly below the hip.
-const INITIAL_KNEE: f64 = 1.0;
 
 /// Foot position in the body frame and the 3x3 leg Jacobian (body frame) at joint angles `q`.
 fn leg_chain(leg: &LegModel, q: &[f64; JOINTS_PER_LEG]) -> (Vector3<f64>, Matrix3<f64>) {
@@ -97,35 +104,26 @@ fn leg_chain(leg: &LegModel, q: &[f64; JOINTS_PER_LEG]) -> (Vector3<f64>, Matrix
 pub(crate) fn solve(
     legs: &[LegModel; crate::N_LEGS],
     base_height: f64,
-    kfe_sign: f64,
 ) -> Result<[[f64; JOINTS_PER_LEG]; crate::N_LEGS], NominalError> {
     let mut angles = [[0.0; JOINTS_PER_LEG]; crate::N_LEGS];
     for (i, leg) in legs.iter().enumerate() {
         let name = LEG_NAMES[i];
-        let hip = leg.origins[0];
-        // The ground, z = 0 in the world, is z = -base_height in the (level) body frame.
-        let target = Vector3::new(hip.x, hip.y, -base_height);
-        // The first guess flexes the hip back by half the knee bend, measured about the knee's
-        // axis: for an HFE axis opposite to the KFE axis (compared at zero angles, where the
-        // joint frames are only translated) that is the opposite HFE angle. Otherwise Newton
-        // starts on, and ends in, the knee's other branch.
-        let hip_sense = if leg.axes[1].dot(&leg.axes[2]) < 0.0 {
-            -1.0
-        } else {
-            1.0
-        };
-        let mut q = [
-            0.0,
-            -0.5 * hip_sense * kfe_sign * INITIAL_KNEE,
-            kfe_sign * INITIAL_KNEE,
-        ];
+        let start = leg.nominal_angles;
+        // The ground, z = 0 in the world, is z = -base_height in the (level) body frame; the
+        // sphere's centre is its radius above the ground.
+        let (foot, _) = leg_chain(leg, &start);
+        let target = Vector3::new(foot.x, foot.y, -base_height + leg.foot_radius);
+        let mut q = start;
         solve_leg(leg, name, &target, &mut q)?;
-        let kfe = q[2];
-        if kfe.is_nan() || kfe * kfe_sign <= 0.0 {
-            return Err(NominalError::KneeSign {
+        let (joint, correction) = (0..JOINTS_PER_LEG)
+            .map(|j| (j, (q[j] - start[j]).abs()))
+            .fold((0, 0.0), |a, b| if b.1 > a.1 { b } else { a });
+        if correction > MAX_NOMINAL_CORRECTION {
+            return Err(NominalError::FarFromNominal {
                 leg: name,
-                kfe,
-                kfe_sign,
+                joint: JOINT_NAMES[joint],
+                correction,
+                max: MAX_NOMINAL_CORRECTION,
             });
         }
         for (j, &angle) in q.iter().enumerate() {

@@ -48,7 +48,10 @@ fn the_shipped_model_loads() {
     assert_eq!(m.name, "starleth");
     assert!((m.total_mass() - 50.0).abs() < 1e-12);
     assert_eq!(m.source.sha256.len(), 64);
-    assert_eq!(m.nominal.kfe_sign, -1.0);
+    assert_eq!(m.imported_from, None);
+    for leg in &m.legs {
+        assert_eq!(leg.foot_radius, 0.0);
+    }
 }
 
 #[test]
@@ -156,11 +159,82 @@ fn non_positive_gravity() {
 }
 
 #[test]
-fn kfe_sign() {
+fn format_1_is_refused_with_the_version_it_needs() {
     expect(
-        &GOOD.replace("kfe_sign = -1", "kfe_sign = 0.5"),
-        "nominal.kfe_sign",
-        "must be 1 or -1",
+        &GOOD.replace("format_version = 2", "format_version = 1"),
+        "format_version",
+        "this runtime reads format 2, the file has 1",
+    );
+}
+
+#[test]
+fn a_nominal_angle_outside_its_limits() {
+    let text = edit(
+        "[legs.RH]",
+        "nominal_angles = [0.0,",
+        "nominal_angles = [0.9,",
+    );
+    expect(
+        &text,
+        "legs.RH.nominal_angles",
+        "joint 0: 0.9 rad is outside its position limits [-0.8, 0.8]",
+    );
+}
+
+#[test]
+fn a_negative_or_too_large_foot_radius() {
+    let text = edit("[legs.LF]", "foot_radius = 0.0", "foot_radius = -0.01");
+    expect(&text, "legs.LF.foot_radius", "must not be negative");
+    let text = edit("[legs.LF]", "foot_radius = 0.0", "foot_radius = 0.3");
+    expect(&text, "legs.LF.foot_radius", "0.3 m");
+}
+
+#[test]
+fn a_velocity_limit_not_positive_or_too_large() {
+    let text = edit(
+        "[legs.LH]",
+        "velocity_limits = [20.0,",
+        "velocity_limits = [0.0,",
+    );
+    expect(&text, "legs.LH.velocity_limits", "must be positive");
+    let text = edit(
+        "[legs.LH]",
+        "velocity_limits = [20.0,",
+        "velocity_limits = [1000.0,",
+    );
+    expect(&text, "legs.LH.velocity_limits", "more than 100 rad/s");
+}
+
+#[test]
+fn a_base_height_that_the_nominal_angles_do_not_fit() {
+    // 5 cm lower than the angles stand: the knee must bend about 0.3 rad more.
+    expect(
+        &edit("[nominal]", "base_height = 0.35", "base_height = 0.30"),
+        "legs.LF.nominal_angles",
+        "the base height and the nominal angles disagree",
+    );
+}
+
+#[test]
+fn the_source_table_of_an_import_is_read_and_checked() {
+    let hash = "ab".repeat(32);
+    let table = format!(
+        "[source]\nurdf = \"robots/x.urdf\"\nurdf_sha256 = \"{hash}\"\nimporter = \"test\"\n\n[contact]"
+    );
+    let m = load(&GOOD.replace("[contact]", &table)).unwrap();
+    let source = m.imported_from.unwrap();
+    assert_eq!((source.urdf.as_str(), source.srdf), ("robots/x.urdf", None));
+    let bad = table.replace(&hash, "AB");
+    expect(
+        &GOOD.replace("[contact]", &bad),
+        "source.urdf_sha256",
+        "64 lowercase hexadecimal digits",
+    );
+    let half = table.replace("importer", "srdf = \"x.srdf\"\nimporter");
+    expect(
+        &GOOD.replace("[contact]", &half),
+        "source.srdf_sha256",
+        "missing",
     );
 }
 
@@ -258,16 +332,16 @@ fn torque_limit_not_positive() {
 #[test]
 fn unsupported_format_version() {
     expect(
-        &GOOD.replace("format_version = 1", "format_version = 7"),
+        &GOOD.replace("format_version = 2", "format_version = 7"),
         "format_version",
-        "reads format 1",
+        "reads format 2",
     );
 }
 
 #[test]
 fn format_version_must_be_an_integer() {
     expect(
-        &GOOD.replace("format_version = 1", "format_version = 1.0"),
+        &GOOD.replace("format_version = 2", "format_version = 2.0"),
         "format_version",
         "expected u32",
     );
@@ -373,20 +447,21 @@ fn an_unreachable_nominal_height_names_the_field() {
 
 #[test]
 fn a_nominal_stance_outside_the_joint_limits_names_the_leg_and_field() {
-    // the knee needs about -1.6 rad at 0.35 m; a limit of -1 rad forbids it
+    // 1 mm higher, the knee straightens from -1.1729 rad to about -1.168 rad: past a limit at
+    // -1.17 rad that the file's angle is within.
+    let text = edit("[legs.LH]", "[-2.6, -0.15]]", "[-2.6, -1.17]]");
     expect(
-        &edit("[legs.LH]", "[-2.6, -0.15]]", "[-1.0, -0.15]]"),
+        &text.replace("base_height = 0.35", "base_height = 0.351"),
         "legs.LH.position_limits",
         "nominal KFE angle",
     );
 }
 
 #[test]
-fn a_reversed_hip_axis_still_finds_the_stance_with_the_knee_sign() {
-    // RF's HAA and HFE turn about -x and -y, its joints and foot are offset a little (the
-    // general model of codegen/python/tests/conftest.py): the same stance as LF's, up to the
-    // offsets, with the opposite HFE angle. A first guess that ignores the reversed axis ends
-    // on the knee's other branch.
+fn a_reversed_hip_axis_stands_with_the_opposite_hip_angle() {
+    // RF's HAA and HFE turn about -x and -y: the same stance as LF's with HAA and HFE negated,
+    // which the solve finds from the file's angles. The joints and foot are offset a little (the
+    // general model of codegen/python/tests/conftest.py), so the file's angles are only close.
     let mut text = GOOD.to_owned();
     for (from, to) in [
         (
@@ -398,6 +473,10 @@ fn a_reversed_hip_axis_still_finds_the_stance_with_the_knee_sign() {
             "axes = [[-1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 1.0, 0.0]]",
         ),
         ("foot = [0.0, 0.0, -0.22]", "foot = [0.01, 0.02, -0.22]"),
+        (
+            "nominal_angles = [0.0, 0.618",
+            "nominal_angles = [0.0, -0.618",
+        ),
     ] {
         let at = text.find("[legs.RF]").unwrap();
         let at = at + text[at..].find(from).unwrap();
@@ -407,6 +486,10 @@ fn a_reversed_hip_axis_still_finds_the_stance_with_the_knee_sign() {
     let [lf, rf, ..] = m.nominal.joint_angles;
     assert!(rf[2] < 0.0 && (rf[2] - lf[2]).abs() < 0.1, "{lf:?} {rf:?}");
     assert!(lf[1] > 0.0 && (rf[1] + lf[1]).abs() < 0.1, "{lf:?} {rf:?}");
+    assert!(
+        (0..3).any(|j| rf[j] != m.legs[1].nominal_angles[j]),
+        "the offsets move the stance"
+    );
 }
 
 #[test]
@@ -415,7 +498,8 @@ fn the_nominal_stance_is_solved_at_validation() {
     let q = m.nominal_configuration();
     assert_eq!(q[2], 0.35);
     for (leg, angles) in m.nominal.joint_angles.iter().enumerate() {
-        assert_eq!(angles[2].signum(), -1.0, "leg {leg}");
+        // the paper's angles are written as the solve finds them: nothing to correct
+        assert_eq!(angles, &m.legs[leg].nominal_angles, "leg {leg}");
         assert_eq!(&q.as_slice()[6 + 3 * leg..9 + 3 * leg], angles.as_slice());
     }
 }
@@ -515,4 +599,15 @@ fn gravity_friction_limits_and_torques_are_bounded() {
         "legs.RH.torque_limits",
         "more than 100000 N m",
     );
+}
+
+#[test]
+fn a_name_that_cannot_name_a_module_is_refused() {
+    for name in ["Go1", "1go", "go-1", "go 1"] {
+        expect(
+            &GOOD.replace("name = \"starleth\"", &format!("name = \"{name}\"")),
+            "name",
+            "lowercase letters, digits and `_`",
+        );
+    }
 }

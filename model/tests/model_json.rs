@@ -27,7 +27,11 @@ fn the_json_round_trips_the_validated_model() {
         doc["friction_coefficient"].as_f64(),
         Some(m.friction_coefficient)
     );
-    assert_eq!(doc["nominal"]["kfe_sign"].as_f64(), Some(-1.0));
+    assert_eq!(doc["legs"][0]["foot_radius"].as_f64(), Some(0.0));
+    assert_eq!(
+        doc["legs"][3]["nominal_angles"][1].as_f64(),
+        Some(m.legs[3].nominal_angles[1])
+    );
     assert_eq!(
         doc["nominal"]["base_height"].as_f64(),
         Some(m.nominal.base_height)

@@ -1,47 +1,56 @@
-//! [`Dynamics`] on the generated code of the `quadbal-generated` crate.
+//! [`Dynamics`] on the generated code of the `quadbal-generated` crate, which holds one module
+//! per robot; a model is bound to its robot's module by the SHA-256 of its file.
 
-use quadbal_generated as gen;
+use quadbal_generated::{self as gen, Robot};
 
 use crate::dynamics::{
     AllTerms, Dynamics, FootJacobians, FootPositions, FootVector, MatrixV, VectorQ,
 };
 use crate::{ContactSet, Model, N_LEGS};
 
-/// The model file differs from the one the generated code was derived from.
+/// No robot's generated code was derived from this model file.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error(
-    "{path}: this model file (sha256 {file}) is not the one the generated code was built from \
-     ({generated_path}, sha256 {generated}); run `make codegen` after changing a model"
+    "{path}: no generated code was built from this model file (sha256 {file}); this build has \
+     code for {known}. Run `make codegen` after changing or adding a model"
 )]
 pub struct ModelMismatch {
     /// Where the offered model was read from.
     pub path: String,
     /// SHA-256 of the offered file's bytes (hex).
     pub file: String,
-    /// The model file the code was generated from ([`quadbal_generated::MODEL_PATH`]).
-    pub generated_path: &'static str,
-    /// SHA-256 of that file's bytes (hex), [`quadbal_generated::MODEL_SHA256`].
-    pub generated: &'static str,
+    /// The model files this build has code for, each with the start of its SHA-256.
+    pub known: String,
 }
 
 /// The generated dynamics, bound to the model they were derived from.
 #[derive(Debug, Clone)]
 pub struct GeneratedDynamics {
     model: Model,
+    robot: Robot,
 }
 
 impl GeneratedDynamics {
-    /// Binds the generated code to `model`, which must be the very file it was generated from.
+    /// Binds the generated code to `model`, which must be the very file one robot's code was
+    /// generated from.
     pub fn new(model: Model) -> Result<Self, ModelMismatch> {
-        if model.source.sha256 != gen::MODEL_SHA256 {
-            return Err(ModelMismatch {
+        match Robot::from_model_sha256(&model.source.sha256) {
+            Some(robot) => Ok(Self { model, robot }),
+            None => Err(ModelMismatch {
                 path: model.source.path.display().to_string(),
                 file: model.source.sha256.clone(),
-                generated_path: gen::MODEL_PATH,
-                generated: gen::MODEL_SHA256,
-            });
+                known: Robot::ALL
+                    .iter()
+                    .map(|r| format!("{} (sha256 {}...)", r.model_path(), &r.model_sha256()[..12]))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            }),
         }
-        Ok(Self { model })
+    }
+
+    /// The robot whose generated code this is.
+    pub fn robot(&self) -> Robot {
+        self.robot
     }
 }
 
@@ -55,53 +64,69 @@ fn flat_mut<const R: usize, const C: usize, const N: usize>(
         .expect("a matrix of R x C elements is an array of R * C")
 }
 
+/// The generated crate's own copy of the contact set (the two are the same 4-bit set).
+fn gen_set(set: ContactSet) -> gen::ContactSet {
+    gen::ContactSet::from_bits(set.bits()).expect("a ContactSet has only the 4 legs' bits")
+}
+
 impl Dynamics for GeneratedDynamics {
     fn model(&self) -> &Model {
         &self.model
     }
 
     fn mass_matrix(&self, q: &VectorQ, m: &mut MatrixV) {
-        gen::mass_matrix(&q.data.0[0], flat_mut(&mut m.data.0));
+        self.robot
+            .mass_matrix(&q.data.0[0], flat_mut(&mut m.data.0));
     }
 
     fn nonlinear_effects(&self, q: &VectorQ, v: &VectorQ, h: &mut VectorQ) {
-        gen::nonlinear_effects(&q.data.0[0], &v.data.0[0], &mut h.data.0[0]);
+        self.robot
+            .nonlinear_effects(&q.data.0[0], &v.data.0[0], &mut h.data.0[0]);
     }
 
     fn gravity(&self, q: &VectorQ, g: &mut VectorQ) {
-        gen::gravity(&q.data.0[0], &mut g.data.0[0]);
+        self.robot.gravity(&q.data.0[0], &mut g.data.0[0]);
     }
 
     fn foot_positions(&self, q: &VectorQ, p: &mut FootPositions) {
-        gen::foot_positions(&q.data.0[0], flat_mut(&mut p.data.0));
+        self.robot
+            .foot_positions(&q.data.0[0], flat_mut(&mut p.data.0));
     }
 
     fn foot_jacobians(&self, q: &VectorQ, j: &mut FootJacobians) {
-        gen::foot_jacobians(&q.data.0[0], flat_mut(&mut j.data.0));
+        self.robot
+            .foot_jacobians(&q.data.0[0], flat_mut(&mut j.data.0));
     }
 
     fn foot_jdot_v(&self, q: &VectorQ, v: &VectorQ, a: &mut FootVector) {
-        gen::foot_jdot_v(&q.data.0[0], &v.data.0[0], &mut a.data.0[0]);
+        self.robot
+            .foot_jdot_v(&q.data.0[0], &v.data.0[0], &mut a.data.0[0]);
     }
 
     fn leg_jacobian_determinants(&self, q: &VectorQ) -> [f64; N_LEGS] {
         let mut det = [0.0; N_LEGS];
-        gen::leg_jacobian_determinants(&q.data.0[0], &mut det);
+        self.robot.leg_jacobian_determinants(&q.data.0[0], &mut det);
         det
     }
 
     fn chi(&self, set: ContactSet, q: &VectorQ, chi: &mut MatrixV) {
-        gen::contact::chi(set, &q.data.0[0], flat_mut(&mut chi.data.0));
+        self.robot
+            .chi(gen_set(set), &q.data.0[0], flat_mut(&mut chi.data.0));
     }
 
     fn chidot_v(&self, set: ContactSet, q: &VectorQ, v_ind: &VectorQ, out: &mut VectorQ) {
-        gen::contact::chidot_v(set, &q.data.0[0], &v_ind.data.0[0], &mut out.data.0[0]);
+        self.robot.chidot_v(
+            gen_set(set),
+            &q.data.0[0],
+            &v_ind.data.0[0],
+            &mut out.data.0[0],
+        );
     }
 
     /// One generated function (`all_terms`): the five terms share each joint's sine and
     /// cosine and the link rotations.
     fn all_terms(&self, q: &VectorQ, v: &VectorQ, out: &mut AllTerms) {
-        gen::all_terms(
+        self.robot.all_terms(
             &q.data.0[0],
             &v.data.0[0],
             flat_mut(&mut out.mass_matrix.data.0),
@@ -122,8 +147,8 @@ impl Dynamics for GeneratedDynamics {
         chi: &mut MatrixV,
         chidot_v: &mut VectorQ,
     ) {
-        gen::contact::contact_terms(
-            set,
+        self.robot.contact_terms(
+            gen_set(set),
             &q.data.0[0],
             &v_ind.data.0[0],
             flat_mut(&mut chi.data.0),

@@ -480,7 +480,7 @@ fn nominal_configuration_stands_on_the_ground_below_the_hips() {
             "{leg}: {foot}"
         );
         let kfe = q[leg.first_coordinate() + Joint::KFE.index()];
-        assert_eq!(kfe.signum(), model.nominal.kfe_sign, "{leg} knee {kfe}");
+        assert!(kfe < 0.0, "{leg} knee {kfe} bends back, as the paper's");
         for joint in Joint::ALL {
             let [lo, hi] = model.legs[leg.index()].position_limits[joint.index()];
             let a = q[leg.first_coordinate() + joint.index()];

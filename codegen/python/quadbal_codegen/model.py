@@ -2,7 +2,7 @@
 
 The model file (TOML) is read and validated in one place only, the Rust crate ``quadbal-model``
 (``model/src/file.rs``); ``quadbal-codegen model-json --model MODEL.toml --out MODEL.json``
-writes the validated model in the format ``"quadbal-model"`` version 1, whose layout is
+writes the validated model in the format ``"quadbal-model"`` version 2, whose layout is
 documented in ``model/src/json.rs``. This module trusts that file: it checks the format name and
 version and nothing else, so there is no second set of rules that could accept a different file.
 
@@ -18,7 +18,7 @@ from pathlib import Path
 
 #: The ``format`` and ``version`` of the model JSON this reader understands.
 JSON_FORMAT = "quadbal-model"
-JSON_VERSION = 1
+JSON_VERSION = 2
 
 #: Leg names in coordinate order (SPEC section 1).
 LEG_NAMES = ("LF", "RF", "LH", "RH")
@@ -36,7 +36,7 @@ JOINTS_PER_LEG = 3
 
 
 class ModelJsonError(Exception):
-    """The model JSON could not be read, or is not ``quadbal-model`` version 1."""
+    """The model JSON could not be read, or is not ``quadbal-model`` version 2."""
 
 
 # ------------------------------------------------------------------------------------------ data
@@ -65,18 +65,22 @@ class LegModel:
     origins: tuple[tuple[float, float, float], ...]
     #: unit rotation axis of each joint, in its own frame
     axes: tuple[tuple[float, float, float], ...]
-    #: foot point in the KFE frame
+    #: centre of the foot's contact sphere in the KFE frame (the point the kinematics give)
     foot: tuple[float, float, float]
+    #: the sphere's radius (0 for a point foot): the contact is this far below ``foot``
+    foot_radius: float
     #: links moved by HAA, HFE, KFE (hip, thigh, shank)
     links: tuple[Inertial, Inertial, Inertial]
     position_limits: tuple[tuple[float, float], ...]
+    velocity_limits: tuple[float, float, float]
     torque_limits: tuple[float, float, float]
+    #: the standing pose's angles as the file gives them (``Nominal.joint_angles`` is solved)
+    nominal_angles: tuple[float, float, float]
 
 
 @dataclass(frozen=True)
 class Nominal:
     base_height: float
-    kfe_sign: float
     #: the nominal stance's joint angles (HAA, HFE, KFE) per leg, solved by the Rust validator
     joint_angles: tuple[tuple[float, float, float], ...]
 
@@ -121,9 +125,12 @@ def _leg(d: dict) -> LegModel:
         origins=_rows(d["origins"]),
         axes=_rows(d["axes"]),
         foot=_vec(d["foot"]),
+        foot_radius=float(d["foot_radius"]),
         links=tuple(_inertial(link) for link in d["links"]),
         position_limits=_rows(d["position_limits"]),
+        velocity_limits=_vec(d["velocity_limits"]),
         torque_limits=_vec(d["torque_limits"]),
+        nominal_angles=_vec(d["nominal_angles"]),
     )
 
 
@@ -151,7 +158,6 @@ def parse_model_json(text: str, origin: str | Path = "<model JSON>") -> Model:
             legs=tuple(_leg(leg) for leg in doc["legs"]),
             nominal=Nominal(
                 base_height=float(n["base_height"]),
-                kfe_sign=float(n["kfe_sign"]),
                 joint_angles=_rows(n["joint_angles"]),
             ),
             path=doc["source"]["path"],

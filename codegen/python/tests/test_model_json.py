@@ -20,14 +20,14 @@ def test_the_model_is_the_one_rust_validated(model):
     assert model.sha256 == hashlib.sha256(MODEL_PATH.read_bytes()).hexdigest()
     assert abs(model.total_mass - 50.0) < 1e-12
     assert [leg.name for leg in model.legs] == ["LF", "RF", "LH", "RH"]
-    assert model.nominal.kfe_sign == -1.0 and isinstance(model.nominal.kfe_sign, float)
+    assert all(leg.foot_radius == 0.0 and isinstance(leg.foot_radius, float) for leg in model.legs)
     assert all(angles[2] < 0 for angles in model.nominal.joint_angles)
 
 
 @pytest.mark.parametrize(
     "change, shown",
     [
-        ({"format": "quadbal-ir"}, "has format `quadbal-ir` version 1"),
+        ({"format": "quadbal-ir"}, f"has format `quadbal-ir` version {JSON_VERSION}"),
         ({"version": JSON_VERSION + 1}, f"has format `{JSON_FORMAT}` version {JSON_VERSION + 1}"),
         ({"format": None}, "has format `None`"),
     ],
@@ -37,7 +37,7 @@ def test_another_format_or_version_is_refused(model_json, change, shown):
     doc.update(change)
     with pytest.raises(ModelJsonError) as info:
         parse_model_json(json.dumps(doc), "m.json")
-    assert str(info.value).startswith("m.json: this reader takes format `quadbal-model` version 1")
+    assert str(info.value).startswith("m.json: this reader takes format `quadbal-model` version 2")
     assert shown in str(info.value)
 
 
