@@ -1,7 +1,9 @@
-"""Command line: ``python -m quadbal_codegen derive --model-json MODEL_JSON --out IR_JSON``.
+"""Command line: ``python -m quadbal_codegen derive --model-json MODEL_JSON --out IR_JSON``, and
+``python -m quadbal_codegen import-urdf (--recipe RECIPE | --urdf URDF --name NAME) --out MODEL``.
 
 ``MODEL_JSON`` is the validated model that ``quadbal-codegen model-json`` (Rust) wrote from the
-model file; the model file itself is never read here.
+model file; the model file itself is never read here. ``import-urdf`` writes a model file from a
+robot's URDF (see ``quadbal_codegen.urdf``).
 """
 
 from __future__ import annotations
@@ -59,6 +61,71 @@ def derive_command(args) -> int:
     return 0
 
 
+def import_urdf_command(args) -> int:
+    from . import urdf
+    from .urdf import options as opts
+
+    try:
+        options = urdf.load_recipe(args.recipe) if args.recipe else _import_options(args, opts)
+        model, text = urdf.import_model(options)
+        urdf.write_atomically(args.out, text)
+    except (urdf.UrdfError, urdf.OptionError, OSError) as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 1
+    masses = [model.body_mass.mass] + [p.mass for leg in model.legs.values() for p in leg.links]
+    print(f"imported {options.urdf.label} as {model.name}: body \"{model.body.frame}\", "
+          f"total mass {sum(masses):.4f} kg, base height {model.base_height:.4f} m; "
+          f"wrote {args.out}")
+    return 0
+
+
+def _import_options(args, opts):
+    """The options of a generic import, from the command line."""
+    if not (args.urdf and args.name):
+        raise opts.OptionError("give --recipe, or --urdf and --name")
+    return opts.Options(
+        name=opts.check_name(args.name),
+        urdf=opts.given_source(args.urdf),
+        srdf=opts.given_source(args.srdf) if args.srdf else None,
+        pose=args.pose,
+        friction=args.friction,
+        joints=opts.joint_mapping(args.joint),
+        position_limits=opts.per_joint(args.position_limit, "--position-limit", opts.range_value),
+        velocity_limits=opts.per_joint(args.velocity_limit, "--velocity-limit", opts.number),
+        torque_limits=opts.per_joint(args.torque_limit, "--torque-limit", opts.number),
+        nominal=opts.nominal_values(args.nominal),
+        foot_frames=opts.per_leg(args.foot_frame, "--foot-frame"),
+    )
+
+
+def add_import_parser(sub) -> None:
+    i = sub.add_parser("import-urdf", help="write a model file from a quadruped's URDF")
+    src = i.add_mutually_exclusive_group(required=True)
+    src.add_argument("--recipe", help="an import recipe, e.g. models/import/go1.toml (the robot "
+                     "is named after the file; every option below comes from it)")
+    src.add_argument("--urdf", help="the URDF file")
+    i.add_argument("--name", help="model name, [a-z0-9_]+ (with --urdf)")
+    i.add_argument("--srdf", help="SRDF with the standing pose as a group state")
+    i.add_argument("--pose", default="standing", help="the SRDF group state (default standing)")
+    i.add_argument("--friction", type=float, default=0.25, help="friction coefficient (0.25)")
+    i.add_argument("--joint", action="append", default=[], metavar="LEG.JOINT=NAME",
+                   help="explicit joint mapping, all 12 (e.g. LF.HAA=my_joint), instead of "
+                   "recognising the names")
+    i.add_argument("--position-limit", action="append", default=[], metavar="[KEY=]LO:HI,...",
+                   help="override position limits (rad); KEY is HAA, HFE, KFE or LEG.JOINT; "
+                   "write --position-limit=-3:3 for a value starting with '-'")
+    i.add_argument("--velocity-limit", action="append", default=[], metavar="[KEY=]V,...",
+                   help="override velocity limits (rad/s)")
+    i.add_argument("--torque-limit", action="append", default=[], metavar="[KEY=]T,...",
+                   help="override torque limits (N m)")
+    i.add_argument("--nominal", action="append", default=[], metavar="LEG=HAA,HFE,KFE",
+                   help="standing angles of one leg (rad), instead of the SRDF's")
+    i.add_argument("--foot-frame", action="append", default=[], metavar="LEG=LINK",
+                   help="point foot at the origin of LINK, instead of the shank's sphere")
+    i.add_argument("--out", required=True, help="model file to write, e.g. models/go1.toml")
+    i.set_defaults(run=import_urdf_command)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m quadbal_codegen", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -73,6 +140,7 @@ def main(argv: list[str] | None = None) -> int:
     d.add_argument("--no-cse", action="store_true", help="skip CasADi's common subexpression elimination")
     d.add_argument("--no-chidot", action="store_true", help="leave out the chidot_<set> matrices")
     d.set_defaults(run=derive_command)
+    add_import_parser(sub)
     args = parser.parse_args(argv)
     return args.run(args)
 
