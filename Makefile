@@ -90,3 +90,33 @@ bench-build: venv
 	@CARGO_TARGET_DIR=target/bench-build cargo clean --release -p quadbal-generated 2>/dev/null; \
 	  /usr/bin/time -f "cold release build of quadbal-generated: %e s" \
 	  env CARGO_TARGET_DIR=target/bench-build cargo build --quiet --release -p quadbal-generated
+
+# ---------------------------------------------------------------- URDF import
+# Model files from the robots' original URDFs (codegen/python/quadbal_codegen/urdf):
+#   make import-urdf URDF=robot.urdf NAME=robot [IMPORT_ARGS='--srdf robot.srdf ...']
+#                       one URDF -> models/$(NAME).toml
+#   make import [ROBOT=go1]   the recipes models/import/*.toml (or one) -> models/<robot>.toml
+#   make import-check   re-import every recipe into target/import-check/, fail if models/ differs
+.PHONY: import-urdf import import-check
+
+RECIPES      := $(wildcard models/import/*.toml)
+IMPORT_CHECK := target/import-check
+IMPORT       := $(PYPATH) $(PY) -m quadbal_codegen import-urdf
+
+import-urdf: venv
+	@test -n "$(URDF)" -a -n "$(NAME)" || { echo "usage: make import-urdf URDF=robot.urdf NAME=robot [IMPORT_ARGS=...]"; exit 1; }
+	$(IMPORT) --urdf $(URDF) --name $(NAME) $(IMPORT_ARGS) --out models/$(NAME).toml
+
+import: venv
+	@for r in $(if $(ROBOT),models/import/$(ROBOT).toml,$(RECIPES)); do \
+	  $(IMPORT) --recipe $$r --out models/$$(basename $$r) || exit 1; done
+
+import-check: venv
+	@mkdir -p $(IMPORT_CHECK)
+	@for r in $(RECIPES); do \
+	  $(IMPORT) --recipe $$r --out $(IMPORT_CHECK)/$$(basename $$r) >/dev/null || exit 1; \
+	  diff -u models/$$(basename $$r) $(IMPORT_CHECK)/$$(basename $$r) | head -40; \
+	  cmp -s models/$$(basename $$r) $(IMPORT_CHECK)/$$(basename $$r) || { \
+	    echo "models/$$(basename $$r) is stale: run 'make import ROBOT=$$(basename $$r .toml)' and commit it"; exit 1; }; \
+	done
+	@echo "models/ is up to date with the recipes in models/import/"

@@ -61,7 +61,7 @@ class Leg:
     velocity_limits: tuple[float, float, float]
     torque_limits: tuple[float, float, float]
     nominal: tuple[float, float, float]
-    #: the options that replaced a value of the URDF, for the file's comments
+    #: the limits an option replaced, e.g. ``"torque (HAA, KFE)"``, for the file's comments
     overrides: tuple[str, ...]
 
 
@@ -205,7 +205,10 @@ def _limits(urdf: Urdf, options: Options, leg: str, joints):
                 raise UrdfError(urdf.path, where, f"{label} limit {value!r} is not in "
                                                   f"(0, {MAX_TORQUE:g}]; use {flag} {kind}=VALUE")
             out.append(float(value))
-    return (tuple(position), tuple(velocity), tuple(torque)), sorted(set(overrides))
+    grouped = [f"{label} ({', '.join(k for k in KINDS if f'{label} {k}' in overrides)})"
+               for label in ("position", "velocity", "torque")
+               if any(o.startswith(label) for o in overrides)]
+    return (tuple(position), tuple(velocity), tuple(torque)), grouped
 
 
 def _foot(urdf: Urdf, options: Options, leg: str, kfe: Joint, shank: RigidBody,

@@ -75,7 +75,7 @@ def model_text(model: Model) -> str:
         f" merged with the links fixed to it: {', '.join(merged)}" if merged else ""))
     lines += _inertial(model.body_mass, size=(model.size, model.size_how))
     for name in LEGS:
-        lines += _leg(model.legs[name])
+        lines += _leg(model.legs[name], o.recipe)
     return "\n".join(lines) + "\n"
 
 
@@ -124,13 +124,14 @@ def _inertial(props: MassProps, size=None) -> list[str]:
     return lines + [f"com = {vec(props.com)}", f"inertia = {mat(props.inertia)}"]
 
 
-def _leg(leg: Leg) -> list[str]:
+def _leg(leg: Leg, recipe: str | None) -> list[str]:
     name = leg.name
     lines = ["", f"# {'-' * 64} {name}", f"[legs.{name}]"]
     lines += comment(f"{LEG_DOCS[name]} leg: joints " + ", ".join(
         f'{k} "{j.name}"' for k, j in zip(KINDS, leg.joints)) + ". Foot: " + leg.foot.how + ".")
+    why = f": {recipe} says why" if recipe else ""
     lines += comment("Limits: the URDF's" + (
-        f", except {', '.join(leg.overrides)} (options: see the recipe for why)"
+        f", except the {'; '.join(leg.overrides)} limits (options{why})"
         if leg.overrides else "") + ".")
     lines += [
         f"origins = {mat(leg.origins)}   # HAA in the body frame, HFE in the hip frame, KFE in "
