@@ -68,7 +68,7 @@ def map_joints(urdf: Urdf, explicit: dict[str, str]) -> Legs:
     for leg in LEGS:
         have = [k for k in KINDS if (leg, k) in found]
         if not have:
-            raise UrdfError(urdf.path, "", f"no joints of leg {leg}")
+            raise UrdfError(urdf.path, f"leg {leg}", "has no joints")
         if len(have) != len(KINDS):
             missing = ", ".join(k for k in KINDS if k not in have)
             raise UrdfError(urdf.path, f"leg {leg}",

@@ -31,7 +31,7 @@ class RigidBody:
     """A link and every link fixed to it, each member's frame placed in the ``frame`` link's."""
 
     frame: str
-    #: member link -> its frame in ``frame``'s, in tree order from the top member
+    #: member link -> its frame in ``frame``'s, ``frame`` first, then outwards
     placements: dict[str, Transform]
 
     def merged_names(self) -> list[str]:
@@ -59,18 +59,23 @@ def fixed_ancestors(urdf: Urdf, link: str) -> list[str]:
 
 
 def rigid_body(urdf: Urdf, frame: str) -> RigidBody:
-    """The rigid body that contains link ``frame``, in ``frame``'s coordinates."""
-    top = fixed_top(urdf, frame)
-    from_top = {top: Transform.identity()}
-    todo = [top]
+    """The rigid body that contains link ``frame``, in ``frame``'s coordinates. Walked outwards
+    from ``frame`` (down fixed joints, and up them inverted), so that the links below it get
+    their placements without the round-off of an inverse."""
+    placements = {frame: Transform.identity()}
+    todo = [frame]
     while todo:
         link = todo.pop(0)
-        for j in urdf.child_joints(link):
-            if j.type == "fixed":
-                from_top[j.child] = from_top[link] @ j.origin
-                todo.append(j.child)
-    to_frame = from_top[frame].inverse()
-    return RigidBody(frame, {name: to_frame @ t for name, t in from_top.items()})
+        up = urdf.parent_joint(link)
+        steps = [(j.child, placements[link] @ j.origin) for j in urdf.child_joints(link)
+                 if j.type == "fixed"]
+        if up is not None and up.type == "fixed":
+            steps.append((up.parent, placements[link] @ up.origin.inverse()))
+        for other, placement in steps:
+            if other not in placements:
+                placements[other] = placement
+                todo.append(other)
+    return RigidBody(frame, placements)
 
 
 def merged_mass(urdf: Urdf, body: RigidBody) -> MassProps:
