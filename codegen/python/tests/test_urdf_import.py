@@ -79,7 +79,8 @@ def leg_xml(leg, style="anymal", rotated=False, minus_x=False, types=("revolute"
     sy = 1.0 if HIPS[leg][1] > 0 else -1.0
     parts, parent, r_parent = [], "base", np.eye(3)
     for k, kind in enumerate(KINDS):
-        offset = np.array((*HIPS[leg], 0.0) if k == 0 else OFFSETS[k]) * ([1, sy, 1] if k == 1 else 1)
+        offset = np.array((*HIPS[leg], 0.0) if k == 0 else OFFSETS[k])
+        offset = offset * ([1, sy, 1] if k == 1 else 1)
         rpy = HYQ_RPY[k] if rotated else (0.0, 0.0, 0.0)
         r = r_parent @ rpy_matrix(*rpy)
         axis = np.array(AXES[k]) * (-1.0 if minus_x and k == 0 else 1.0)
@@ -93,8 +94,9 @@ def leg_xml(leg, style="anymal", rotated=False, minus_x=False, types=("revolute"
         parent, r_parent = links[k], r
     m, p, radius = FOOT
     parts.append(joint(f"{leg}_foot_fixed", "fixed", links[2], f"{leg}_foot", r_parent.T @ p))
-    parts.append(f'<link name="{leg}_foot">{o.get("foot", inertial(m, (0, 0, 0), np.eye(3) * 1e-6))}'
-                 f'<collision><geometry><sphere radius="{radius!r}"/></geometry></collision></link>')
+    foot = o.get("foot", inertial(m, (0, 0, 0), np.eye(3) * 1e-6))
+    parts.append(f'<link name="{leg}_foot">{foot}<collision><geometry>'
+                 f'<sphere radius="{radius!r}"/></geometry></collision></link>')
     return "\n".join(parts)
 
 
@@ -259,6 +261,32 @@ def zyx_angles(r):
     return math.atan2(r[1, 0], r[0, 0]), -math.asin(r[2, 0]), math.atan2(r[2, 1], r[2, 2])
 
 
+V2_KEYS = {
+    "": {"format_version", "name", "gravity", "source", "contact", "nominal", "body", "legs"},
+    "source": {"urdf", "urdf_sha256", "srdf", "srdf_sha256", "importer"},
+    "contact": {"friction_coefficient"},
+    "nominal": {"base_height"},
+    "body": {"mass", "size", "com", "inertia"},
+    "leg": {"origins", "axes", "foot", "foot_radius", "position_limits", "velocity_limits",
+            "torque_limits", "nominal_angles", "hip", "thigh", "shank"},
+    "link": {"mass", "com", "inertia"},
+}
+
+
+@pytest.mark.parametrize("robot", ROBOTS)
+def test_format_2_keys(robot):
+    """Exactly the keys of format 2 (the Rust validator rejects unknown ones)."""
+    m = tomllib.loads((ROOT / "models" / f"{robot}.toml").read_text())
+    assert set(m) == V2_KEYS[""] and m["format_version"] == 2
+    for table in ("source", "contact", "nominal", "body"):
+        assert set(m[table]) == V2_KEYS[table]
+    assert list(m["legs"]) == list(LEGS)
+    for leg in m["legs"].values():
+        assert set(leg) == V2_KEYS["leg"]
+        assert all(set(leg[link]) == V2_KEYS["link"] for link in ("hip", "thigh", "shank"))
+    assert len(m["source"]["urdf_sha256"]) == 64
+
+
 def test_foot_frame_option(tmp_path):
     m = imported(tmp_path, quadruped(), *[a for leg in LEGS for a in
                                           ("--foot-frame", f"{leg}={leg}_foot")])
@@ -379,7 +407,8 @@ def quadbal_kinematics(m, q, v):
     yaw, pitch, roll = q[3:6]
     rz, ry = rpy_matrix(0, 0, yaw), rpy_matrix(0, pitch, 0)
     rb = rz @ ry @ rpy_matrix(roll, 0, 0)
-    wb = v[3] * np.array([0, 0, 1.0]) + rz @ np.array([0, v[4], 0]) + rz @ ry @ np.array([v[5], 0, 0])
+    wb = (v[3] * np.array([0, 0, 1.0]) + rz @ np.array([0, v[4], 0])
+          + rz @ ry @ np.array([v[5], 0, 0]))
     bodies = [(m["body"], rb, np.array(q[:3]), wb, np.array(v[:3]))]
     feet = []
     for l, leg in enumerate(LEGS):
@@ -466,7 +495,8 @@ def test_against_pinocchio(robot, worst):
         energy, com, mass = quadbal_energy_and_com(m, q, v)
         mm = pin.crba(pm, data, qp)
         mm = np.triu(mm) + np.triu(mm, 1).T
-        errors["energy"] = max(errors["energy"], abs(energy - 0.5 * vp @ mm @ vp) / max(1.0, energy))
+        e = abs(energy - 0.5 * vp @ mm @ vp) / max(1.0, energy)
+        errors["energy"] = max(errors["energy"], e)
         errors["com"] = max(errors["com"], rel(com, pin.centerOfMass(pm, data, qp)))
         errors["mass"] = max(errors["mass"], abs(mass - pin.computeTotalMass(pm)) / mass)
     for key, e in errors.items():
@@ -477,8 +507,9 @@ def test_against_pinocchio(robot, worst):
 def assert_sphere_in_urdf(path, link, local, radius):
     """The foot the importer chose is a collision sphere of that link in the original file."""
     el = ET.parse(path).getroot().find(f"link[@name='{link}']")
+    def centre(origin):
+        return [float(x) for x in (origin.get("xyz") if origin is not None else "0 0 0").split()]
+
     spheres = [(c.find("origin"), c.find("geometry/sphere")) for c in el.findall("collision")]
-    assert any(s is not None and float(s.get("radius")) == radius
-               and np.allclose([float(x) for x in (o.get("xyz") if o is not None else "0 0 0").split()],
-                               local, atol=0, rtol=0)
+    assert any(s is not None and float(s.get("radius")) == radius and centre(o) == list(local)
                for o, s in spheres)

@@ -34,7 +34,7 @@ class Legs:
 
 
 def classify(name: str) -> tuple[str, str] | None:
-    """(leg, joint kind) from a joint name such as ``LF_HAA``, ``FL_hip_joint``, ``lf_kfe_joint``."""
+    """(leg, joint kind) from a joint name: ``LF_HAA``, ``FL_hip_joint``, ``lf_kfe_joint``..."""
     tokens = name.lower().split("_")
     leg = LEG_TOKENS.get(tokens[0])
     kind = next((KIND_TOKENS[t] for t in tokens[1:] if t in KIND_TOKENS), None)
