@@ -16,11 +16,15 @@ pub struct DynamicsArgs {
     pub model: Option<PathBuf>,
     /// Configuration q: 18 comma-separated numbers (x, y, z, yaw, pitch, roll, legs LF RF LH RH
     /// x HAA HFE KFE).
-    #[arg(long, allow_hyphen_values = true)]
-    pub q: String,
+    #[arg(long, allow_hyphen_values = true, required_unless_present = "states")]
+    pub q: Option<String>,
     /// Velocity v = dq/dt: 18 comma-separated numbers.
-    #[arg(long, allow_hyphen_values = true)]
-    pub v: String,
+    #[arg(long, allow_hyphen_values = true, required_unless_present = "states")]
+    pub v: Option<String>,
+    /// Many states instead of --q and --v: a file with one state per line, q then v (36
+    /// comma-separated numbers); prints a JSON array with one report per line.
+    #[arg(long, conflicts_with_all = ["q", "v"])]
+    pub states: Option<PathBuf>,
     /// Stance legs, e.g. `LF,RF,LH,RH`, or `none`.
     #[arg(long, default_value = "LF,RF,LH,RH")]
     pub stance: String,
@@ -41,6 +45,8 @@ pub enum DynamicsCliError {
     Stance(#[from] quadbal::UnknownLeg),
     #[error("stance leg {leg} is singular at this q (det J_L = {det:e}); chi is undefined")]
     Singular { leg: quadbal::Leg, det: f64 },
+    #[error("--states {path}: {message}")]
+    States { path: String, message: String },
 }
 
 /// What `quadbal dynamics` prints.
@@ -113,15 +119,59 @@ pub fn report(
     })
 }
 
+/// The states of a `--states` file: one per non-empty line, q then v.
+fn read_states(path: &std::path::Path) -> Result<Vec<(VectorQ, VectorQ)>, DynamicsCliError> {
+    let fail = |message: String| DynamicsCliError::States {
+        path: path.display().to_string(),
+        message,
+    };
+    let text = std::fs::read_to_string(path).map_err(|e| fail(e.to_string()))?;
+    let mut states = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        if line.trim().is_empty() {
+            continue;
+        }
+        let at_line = |e: ArgError| fail(format!("line {}: {e}", i + 1));
+        let fields: Vec<&str> = line.split(',').collect();
+        if fields.len() != 2 * quadbal::NQ {
+            return Err(fail(format!(
+                "line {}: {} numbers, a state is {} (q then v)",
+                i + 1,
+                fields.len(),
+                2 * quadbal::NQ
+            )));
+        }
+        let (q, v) = fields.split_at(quadbal::NQ);
+        states.push((
+            configuration("q", &q.join(",")).map_err(at_line)?,
+            velocity("v", &v.join(",")).map_err(at_line)?,
+        ));
+    }
+    Ok(states)
+}
+
 pub fn run(args: &DynamicsArgs) -> Result<String, DynamicsCliError> {
     let model = crate::args::model(args.model.as_deref())?;
-    let q = configuration("q", &args.q)?;
-    let v = velocity("v", &args.v)?;
     let set: ContactSet = args.stance.parse()?;
-    let report = if args.numeric {
-        report(&NumericDynamics::new(model), "numeric", &q, &v, set)?
+    let dynamics: Box<dyn Dynamics> = if args.numeric {
+        Box::new(NumericDynamics::new(model))
     } else {
-        report(&GeneratedDynamics::new(model)?, "generated", &q, &v, set)?
+        Box::new(GeneratedDynamics::new(model)?)
     };
+    let implementation = if args.numeric { "numeric" } else { "generated" };
+    if let Some(path) = &args.states {
+        let reports = read_states(path)?
+            .iter()
+            .map(|(q, v)| report(dynamics.as_ref(), implementation, q, v, set))
+            .collect::<Result<Vec<_>, _>>()?;
+        return Ok(serde_json::to_string(&reports).expect("plain numbers and strings serialize"));
+    }
+    // clap requires both when --states is absent.
+    let (Some(q), Some(v)) = (&args.q, &args.v) else {
+        unreachable!("clap requires --q and --v without --states")
+    };
+    let q = configuration("q", q)?;
+    let v = velocity("v", v)?;
+    let report = report(dynamics.as_ref(), implementation, &q, &v, set)?;
     Ok(serde_json::to_string_pretty(&report).expect("plain numbers and strings serialize"))
 }

@@ -9,9 +9,9 @@
 //! orders of magnitude more. Outputs are filled with NaN first and must hold none afterwards:
 //! every element is written.
 
-use crate::support::{model, random_state, rel_err, rng};
+use crate::support::{models, random_state, rel_err, rng};
 use quadbal::dynamics::{independent_velocity, AllTerms, Dynamics, MatrixV, VectorQ};
-use quadbal::{ContactSet, GeneratedDynamics};
+use quadbal::{ContactSet, GeneratedDynamics, Model};
 
 const STATES: usize = 1000;
 const TOL: f64 = 1e-12;
@@ -32,7 +32,14 @@ fn nan_terms() -> AllTerms {
 
 #[test]
 fn all_terms_equals_the_five_separate_calls() {
-    let model = model();
+    for model in models() {
+        all_terms_equals_the_five_separate_calls_for(&model);
+    }
+}
+
+fn all_terms_equals_the_five_separate_calls_for(model: &Model) {
+    let model = model.clone();
+    let robot = model.name.as_str();
     let gen = GeneratedDynamics::new(model.clone()).unwrap();
     let mut rng = rng(21);
     let mut worst = [0.0f64; 5];
@@ -46,7 +53,7 @@ fn all_terms_equals_the_five_separate_calls() {
                 && !has_nan(&fused.foot_positions)
                 && !has_nan(&fused.foot_jacobians)
                 && !fused.leg_jacobian_determinants.iter().any(|x| x.is_nan()),
-            "all_terms left an element unwritten"
+            "{robot}: all_terms left an element unwritten"
         );
         let mut separate = AllTerms::default();
         gen.mass_matrix(&q, &mut separate.mass_matrix);
@@ -70,14 +77,21 @@ fn all_terms_equals_the_five_separate_calls() {
     for (name, w) in names.iter().zip(worst) {
         assert!(
             w <= TOL,
-            "all_terms: {name} differs from the separate function by {w:e} (relative)"
+            "{robot}: all_terms: {name} differs from the separate function by {w:e} (relative)"
         );
     }
 }
 
 #[test]
 fn contact_terms_equals_chi_and_chidot_v_for_every_contact_set() {
-    let model = model();
+    for model in models() {
+        contact_terms_equals_chi_and_chidot_v_for_every_contact_set_for(&model);
+    }
+}
+
+fn contact_terms_equals_chi_and_chidot_v_for_every_contact_set_for(model: &Model) {
+    let model = model.clone();
+    let robot = model.name.as_str();
     let gen = GeneratedDynamics::new(model.clone()).unwrap();
     let mut rng = rng(22);
     for _ in 0..STATES / 10 {
@@ -91,17 +105,20 @@ fn contact_terms_equals_chi_and_chidot_v_for_every_contact_set() {
             gen.contact_terms(set, &q, &v_ind, &mut chi, &mut chidot_v);
             assert!(
                 !has_nan(&chi) && !has_nan(&chidot_v),
-                "contact_terms of {set} left an element unwritten"
+                "{robot}: contact_terms of {set} left an element unwritten"
             );
             let (mut chi_ref, mut chidot_v_ref) = (MatrixV::zeros(), VectorQ::zeros());
             gen.chi(set, &q, &mut chi_ref);
             gen.chidot_v(set, &q, &v_ind, &mut chidot_v_ref);
             let e = rel_err(&chi, &chi_ref);
-            assert!(e <= TOL, "contact_terms of {set}: chi differs by {e:e}");
+            assert!(
+                e <= TOL,
+                "{robot}: contact_terms of {set}: chi differs by {e:e}"
+            );
             let e = rel_err(&chidot_v, &chidot_v_ref);
             assert!(
                 e <= TOL,
-                "contact_terms of {set}: chidot v_ind differs by {e:e}"
+                "{robot}: contact_terms of {set}: chidot v_ind differs by {e:e}"
             );
         }
     }

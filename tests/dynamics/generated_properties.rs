@@ -2,13 +2,20 @@
 //! positive definite and equal to RNEA column by column, G = h(q, 0), and for every contact set
 //! J_stance chi = 0, chi^T J^T = 0 and chidot v_ind = d/dt chi v_ind (finite differences).
 
-use crate::support::{model, random_state, rng};
+use crate::support::{models, random_state, rng};
 use quadbal::dynamics::{independent_velocity, Dynamics, FootJacobians, MatrixV, VectorQ};
-use quadbal::{ContactSet, GeneratedDynamics, NumericDynamics};
+use quadbal::{ContactSet, GeneratedDynamics, Model, NumericDynamics};
 
 #[test]
 fn mass_matrix_is_spd_and_matches_rnea_columns() {
-    let model = model();
+    for model in models() {
+        mass_matrix_is_spd_and_matches_rnea_columns_for(&model);
+    }
+}
+
+fn mass_matrix_is_spd_and_matches_rnea_columns_for(model: &Model) {
+    let model = model.clone();
+    let robot = model.name.as_str();
     let gen = GeneratedDynamics::new(model.clone()).unwrap();
     let num = NumericDynamics::new(model.clone());
     let mut rng = rng(11);
@@ -18,9 +25,12 @@ fn mass_matrix_is_spd_and_matches_rnea_columns() {
         gen.mass_matrix(&q, &mut m);
         assert!(
             (m - m.transpose()).amax() <= 1e-12 * m.amax(),
-            "M not symmetric"
+            "{robot}: M not symmetric"
         );
-        assert!(m.cholesky().is_some(), "M not positive definite at {q:?}");
+        assert!(
+            m.cholesky().is_some(),
+            "{robot}: M not positive definite at {q:?}"
+        );
         let mut h = VectorQ::zeros();
         gen.nonlinear_effects(&q, &v, &mut h);
         for i in 0..18 {
@@ -28,13 +38,13 @@ fn mass_matrix_is_spd_and_matches_rnea_columns() {
             let e = (col - m.column(i)).amax() / m.amax();
             assert!(
                 e < 1e-9,
-                "column {i} of M differs from RNEA(e_i) - h by {e:e}"
+                "{robot}: column {i} of M differs from RNEA(e_i) - h by {e:e}"
             );
         }
         let (mut g, mut h0) = (VectorQ::zeros(), VectorQ::zeros());
         gen.gravity(&q, &mut g);
         gen.nonlinear_effects(&q, &VectorQ::zeros(), &mut h0);
-        assert!((g - h0).amax() <= 1e-12 * g.amax(), "G != h(q, 0)");
+        assert!((g - h0).amax() <= 1e-12 * g.amax(), "{robot}: G != h(q, 0)");
     }
 }
 
@@ -47,7 +57,14 @@ fn chi_times(gen: &GeneratedDynamics, set: ContactSet, q: &VectorQ, v_ind: &Vect
 
 #[test]
 fn chi_eliminates_the_stance_feet_for_every_contact_set() {
-    let model = model();
+    for model in models() {
+        chi_eliminates_the_stance_feet_for_every_contact_set_for(&model);
+    }
+}
+
+fn chi_eliminates_the_stance_feet_for_every_contact_set_for(model: &Model) {
+    let model = model.clone();
+    let robot = model.name.as_str();
     let gen = GeneratedDynamics::new(model.clone()).unwrap();
     let mut rng = rng(12);
     let mut worst_fd = 0.0f64;
@@ -61,14 +78,14 @@ fn chi_eliminates_the_stance_feet_for_every_contact_set() {
             let n = set.n_ind();
             assert!(
                 chi.columns(n, 18 - n).iter().all(|&x| x == 0.0),
-                "unused columns zeroed"
+                "{robot}: unused columns zeroed"
             );
             for leg in set.stance_legs() {
                 let jl = j.fixed_rows::<3>(3 * leg.index());
                 let e = (jl * chi).amax() / (jl.amax() * chi.amax());
-                assert!(e < 1e-12, "{set}: J_{leg} chi = {e:e}");
+                assert!(e < 1e-12, "{robot}: {set}: J_{leg} chi = {e:e}");
                 let e = (chi.transpose() * jl.transpose()).amax() / (jl.amax() * chi.amax());
-                assert!(e < 1e-12, "{set}: chi^T J_{leg}^T = {e:e}");
+                assert!(e < 1e-12, "{robot}: {set}: chi^T J_{leg}^T = {e:e}");
             }
             // d/dt (chi v_ind) at fixed v_ind along qd = chi v_ind, five-point stencil.
             let v_ind = independent_velocity(set, &v);
@@ -81,8 +98,11 @@ fn chi_eliminates_the_stance_feet_for_every_contact_set() {
             gen.chidot_v(set, &q, &v_ind, &mut chidot_v);
             let e = (fd - chidot_v).amax() / chidot_v.amax().max(1.0);
             worst_fd = worst_fd.max(e);
-            assert!(e < 2e-8, "{set}: chidot v_ind vs finite difference {e:e}");
+            assert!(
+                e < 2e-8,
+                "{robot}: {set}: chidot v_ind vs finite difference {e:e}"
+            );
         }
     }
-    eprintln!("worst chidot v_ind finite-difference error: {worst_fd:e}");
+    eprintln!("{robot}: worst chidot v_ind finite-difference error: {worst_fd:e}");
 }

@@ -3,19 +3,26 @@
 //! `contact_terms`: one generated function each, the numeric side the trait's default of
 //! separate calls) likewise.
 
-use crate::support::{model, random_state, rel_err, rng};
+use crate::support::{models, random_state, rel_err, rng};
 use quadbal::dynamics::{
     independent_velocity, AllTerms, Dynamics, FootJacobians, FootPositions, FootVector, MatrixV,
     VectorQ,
 };
-use quadbal::{ContactSet, GeneratedDynamics, NumericDynamics};
+use quadbal::{ContactSet, GeneratedDynamics, Model, NumericDynamics};
 
 const STATES: usize = 1000;
 const TOL: f64 = 1e-9;
 
 #[test]
 fn generated_equals_numeric_on_random_states() {
-    let model = model();
+    for model in models() {
+        generated_equals_numeric_on_random_states_for(&model);
+    }
+}
+
+fn generated_equals_numeric_on_random_states_for(model: &Model) {
+    let model = model.clone();
+    let robot = model.name.as_str();
     let gen = GeneratedDynamics::new(model.clone()).unwrap();
     let num = NumericDynamics::new(model.clone());
     let mut rng = rng(2);
@@ -58,14 +65,21 @@ fn generated_equals_numeric_on_random_states() {
     for (name, w) in names.iter().zip(worst) {
         assert!(
             w < TOL,
-            "{name}: generated and numeric differ by {w:e} (relative)"
+            "{robot}: {name}: generated and numeric differ by {w:e} (relative)"
         );
     }
 }
 
 #[test]
 fn generated_chi_equals_numeric_for_every_contact_set() {
-    let model = model();
+    for model in models() {
+        generated_chi_equals_numeric_for_every_contact_set_for(&model);
+    }
+}
+
+fn generated_chi_equals_numeric_for_every_contact_set_for(model: &Model) {
+    let model = model.clone();
+    let robot = model.name.as_str();
     let gen = GeneratedDynamics::new(model.clone()).unwrap();
     let num = NumericDynamics::new(model.clone());
     let mut rng = rng(3);
@@ -77,19 +91,26 @@ fn generated_chi_equals_numeric_for_every_contact_set() {
             gen.chi(set, &q, &mut a);
             num.chi(set, &q, &mut b);
             let e = rel_err(&a, &b);
-            assert!(e < TOL, "chi of {set}: {e:e}");
+            assert!(e < TOL, "{robot}: chi of {set}: {e:e}");
             let (mut a, mut b) = (VectorQ::zeros(), VectorQ::zeros());
             gen.chidot_v(set, &q, &v_ind, &mut a);
             num.chidot_v(set, &q, &v_ind, &mut b);
             let e = rel_err(&a, &b);
-            assert!(e < TOL, "chidot v_ind of {set}: {e:e}");
+            assert!(e < TOL, "{robot}: chidot v_ind of {set}: {e:e}");
         }
     }
 }
 
 #[test]
 fn generated_fused_terms_equal_numeric() {
-    let model = model();
+    for model in models() {
+        generated_fused_terms_equal_numeric_for(&model);
+    }
+}
+
+fn generated_fused_terms_equal_numeric_for(model: &Model) {
+    let model = model.clone();
+    let robot = model.name.as_str();
     let gen = GeneratedDynamics::new(model.clone()).unwrap();
     let num = NumericDynamics::new(model.clone());
     let mut rng = rng(4);
@@ -118,9 +139,12 @@ fn generated_fused_terms_equal_numeric() {
                 gen.contact_terms(set, &q, &v_ind, &mut chi_a, &mut cv_a);
                 num.contact_terms(set, &q, &v_ind, &mut chi_b, &mut cv_b);
                 let e = rel_err(&chi_a, &chi_b);
-                assert!(e < TOL, "contact_terms of {set}: chi {e:e}");
+                assert!(e < TOL, "{robot}: contact_terms of {set}: chi {e:e}");
                 let e = rel_err(&cv_a, &cv_b);
-                assert!(e < TOL, "contact_terms of {set}: chidot v_ind {e:e}");
+                assert!(
+                    e < TOL,
+                    "{robot}: contact_terms of {set}: chidot v_ind {e:e}"
+                );
             }
         }
     }
@@ -128,7 +152,7 @@ fn generated_fused_terms_equal_numeric() {
     for (name, w) in names.iter().zip(worst) {
         assert!(
             w < TOL,
-            "all_terms: {name}: generated and numeric differ by {w:e} (relative)"
+            "{robot}: all_terms: {name}: generated and numeric differ by {w:e} (relative)"
         );
     }
 }

@@ -10,6 +10,20 @@ pub fn model() -> Model {
     Model::from_file("models/starleth.toml").expect("the shipped model loads")
 }
 
+/// Every shipped model (`models/*.toml`: the paper's robot and the imported ones), by name.
+pub fn models() -> Vec<Model> {
+    let mut paths: Vec<_> = std::fs::read_dir("models")
+        .expect("models/ is readable")
+        .map(|e| e.expect("a directory entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    paths.sort();
+    paths
+        .iter()
+        .map(|p| Model::from_file(p).unwrap_or_else(|e| panic!("{e}")))
+        .collect()
+}
+
 pub fn rng(seed: u64) -> ChaCha8Rng {
     ChaCha8Rng::seed_from_u64(seed)
 }
@@ -21,7 +35,7 @@ pub fn random_state(rng: &mut impl Rng, model: &Model) -> (VectorQ, VectorQ) {
     for i in 0..3 {
         q[i] = rng.gen_range(-1.0..1.0);
     }
-    q[2] += 0.35;
+    q[2] += model.nominal.base_height;
     for i in 3..6 {
         q[i] = rng.gen_range(-0.5..0.5);
     }
