@@ -83,8 +83,12 @@ test-python: venv
 lint:
 	cargo fmt --all -- --check
 	cargo clippy --workspace --all-targets -- -D warnings
+	@# A dependant that takes one robot only (the features of generated/Cargo.toml), and the
+	@# library with only the paper's robot.
+	cargo check --quiet -p quadbal-generated --no-default-features --features go1
+	cargo check --quiet -p quadbal --no-default-features
 
-test: codegen-check lint test-rust test-dependant test-outside test-python
+test: codegen-check import-check lint test-rust test-dependant test-outside test-python
 
 bench:
 	cargo bench -p quadbal --bench dynamics --bench controller --bench simulation
