@@ -7,6 +7,7 @@ use serde_json::Value;
 
 const Q: &str = "0.01,-0.02,0.35,0.1,0.05,-0.03,0,0.6,-1.2,0,0.6,-1.2,0,0.6,-1.2,0,0.6,-1.2";
 const V: &str = "0.1,0,0,0.2,0,0,0.3,0,0,0,0,0,0,0,0.5,0,0,0";
+const GO1: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/go1.toml");
 
 fn run(args: &[&str]) -> (bool, String, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_quadbal"))
@@ -130,4 +131,51 @@ fn a_closed_output_pipe_is_not_a_crash() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "{err}");
     assert!(!err.contains("panicked"), "{err}");
+}
+
+fn states_file(name: &str, text: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("quadbal-states-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn many_states_from_a_file_equal_one_call_each() {
+    let other_v = format!("0.7{}", &V[3..]);
+    let path = states_file("two.csv", &format!("{Q},{V}\n\n{Q},{other_v}\n"));
+    let (ok, out, err) = run(&["--model", GO1, "--states", path.to_str().unwrap()]);
+    assert!(ok, "{err}");
+    let batch: Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(batch.as_array().unwrap().len(), 2);
+    for (i, v) in [V, other_v.as_str()].iter().enumerate() {
+        let (ok, one, err) = run(&["--model", GO1, "--q", Q, "--v", v]);
+        assert!(ok, "{err}");
+        let one: Value = serde_json::from_str(&one).unwrap();
+        assert_eq!(batch[i], one, "state {i}");
+    }
+}
+
+#[test]
+fn a_bad_states_file_names_the_line() {
+    for (text, shown) in [
+        (
+            format!("{Q},{V}\n{Q}\n"),
+            "line 2: 18 numbers, a state is 36 (q then v)",
+        ),
+        (format!("{Q},{}\n", V.replacen('0', "x", 1)), "line 1: --v"),
+    ] {
+        let path = states_file("bad.csv", &text);
+        let (ok, _, err) = run(&["--states", path.to_str().unwrap()]);
+        assert!(!ok);
+        assert!(
+            err.contains(&format!("--states {}: {shown}", path.display())),
+            "{err}"
+        );
+    }
+    let (ok, _, err) = run(&["--states", "no/such/file.csv"]);
+    assert!(!ok && err.contains("--states no/such/file.csv: "), "{err}");
+    let (ok, _, err) = run(&["--states", "x.csv", "--q", Q]);
+    assert!(!ok && err.contains("cannot be used with"), "{err}");
 }
