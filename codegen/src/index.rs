@@ -1,6 +1,8 @@
 //! The generated crate's index: its `Cargo.toml` (one feature per robot), its `lib.rs` (the robot
-//! modules, the sizes, and [`Robot`](../../generated/src/lib.rs), which dispatches to a robot's
-//! functions at run time) and the shared `types.rs`. `render` writes one robot's module; this
+//! modules, the sizes, and `Robot`, which dispatches to a robot's functions at run time), the
+//! shared `types.rs`, and a copy of each robot's model file beside its code
+//! (`src/<robot>/model.toml`, `Robot::model_text`), so that the crate carries the models it was
+//! generated from and a robot can be chosen by name alone. `render` writes one robot's module; this
 //! writes what ties the robots together, from the model files alone, so that regenerating one
 //! robot does not need the others' derivations.
 
@@ -21,16 +23,24 @@ pub struct IndexedRobot {
     pub model_path: String,
     /// SHA-256 of the model file's bytes.
     pub sha256: String,
+    /// The model file's text, copied beside the robot's code.
+    pub text: String,
 }
 
 impl IndexedRobot {
     /// Reads `path` with the model validator.
     pub fn from_model_file(path: &Path) -> Result<Self, quadbal_model::ModelError> {
-        let model = Model::from_file(path)?;
+        let text =
+            std::fs::read_to_string(path).map_err(|source| quadbal_model::ModelError::Io {
+                path: path.to_owned(),
+                source,
+            })?;
+        let model = Model::from_toml_str(&text, path)?;
         Ok(IndexedRobot {
             name: model.name,
             model_path: path.display().to_string(),
             sha256: model.source.sha256,
+            text,
         })
     }
 }
@@ -351,11 +361,18 @@ pub fn render_index(out: &Path, robots: &[IndexedRobot]) -> Result<Vec<RenderedF
         joint_list: JOINT_NAMES.map(|j| format!("Joint::{j}")).join(", "),
         leg_names: LEG_NAMES.join(", "),
     };
-    Ok(vec![
+    let mut files = vec![
         rendered("Cargo.toml", "Cargo.toml", &manifest)?,
         rendered("src/lib.rs", "lib.rs", &lib)?,
         rendered("src/types.rs", "types.rs", &types)?,
-    ])
+    ];
+    for r in &robots {
+        files.push(RenderedFile {
+            path: PathBuf::from(format!("src/{}/model.toml", r.name)),
+            text: r.text.clone(),
+        });
+    }
+    Ok(files)
 }
 
 /// The robot's module must exist and come from this very model file: an index naming a module

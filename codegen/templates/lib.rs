@@ -19,7 +19,8 @@
     clippy::unreadable_literal,
     clippy::too_many_lines,
     clippy::similar_names,
-    clippy::many_single_char_names
+    clippy::many_single_char_names,
+    clippy::too_many_arguments
 )]
 {% for r in robots %}
 #[cfg(feature = "{{ r.module }}")]
@@ -63,6 +64,16 @@ impl Robot {
     /// The robot of this name (the model's `name`), if its code is in this build.
     pub fn from_name(name: &str) -> Option<Robot> {
         Robot::ALL.iter().copied().find(|r| r.name() == name)
+    }
+
+    /// The model file the code was generated from, as text (a copy kept beside the code).
+    pub fn model_text(self) -> &'static str {
+        match self {
+{%- for r in robots %}
+            #[cfg(feature = "{{ r.module }}")]
+            Robot::{{ r.variant }} => include_str!("{{ r.module }}/model.toml"),
+{%- endfor %}
+        }
     }
 {%- for m in metadata %}
 

@@ -173,3 +173,73 @@ fn a_malformed_command_line_is_a_usage_error() {
         assert!(stderr.contains("usage: quadbal-codegen"), "{stderr}");
     }
 }
+
+/// A crate directory holding the committed module of the paper's robot, as `make codegen` leaves
+/// it before the index is written.
+fn crate_with_starleth(name: &str) -> PathBuf {
+    let dir = scratch(name);
+    let module = dir.join("src/starleth");
+    std::fs::create_dir_all(&module).unwrap();
+    let committed = root().join("generated/src/starleth/mod.rs");
+    std::fs::copy(committed, module.join("mod.rs")).unwrap();
+    dir
+}
+
+#[test]
+fn index_writes_the_crate_around_the_modules_it_checked() {
+    let dir = crate_with_starleth("index-good");
+    let r = run(&[
+        "index",
+        "--out",
+        dir.to_str().unwrap(),
+        "models/starleth.toml",
+    ]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    assert_eq!(listing(&dir), ["Cargo.toml", "src"]);
+    assert_eq!(
+        listing(&dir.join("src")),
+        ["lib.rs", "starleth", "types.rs"]
+    );
+    assert_eq!(
+        std::fs::read_to_string(dir.join("src/starleth/model.toml")).unwrap(),
+        GOOD
+    );
+    let lib = std::fs::read_to_string(dir.join("src/lib.rs")).unwrap();
+    assert!(lib.contains("pub mod starleth;") && lib.contains("Robot::Starleth =>"));
+}
+
+#[test]
+fn index_refuses_a_missing_or_stale_module_and_writes_nothing() {
+    // go1 has no module here; a changed starleth file is not the one its module came from.
+    let dir = crate_with_starleth("index-bad");
+    let r = run(&[
+        "index",
+        "--out",
+        dir.to_str().unwrap(),
+        "models/starleth.toml",
+        "models/go1.toml",
+    ]);
+    let stderr = String::from_utf8_lossy(&r.stderr);
+    assert_eq!(r.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("has no generated module (run `make codegen ROBOT=go1`)"),
+        "{stderr}"
+    );
+    assert_eq!(listing(&dir), ["src"]);
+
+    let changed = dir.join("starleth.toml");
+    std::fs::write(&changed, GOOD.replace("gravity = 9.81", "gravity = 9.8")).unwrap();
+    let r = run(&[
+        "index",
+        "--out",
+        dir.to_str().unwrap(),
+        changed.to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&r.stderr);
+    assert_eq!(r.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("generated from another version of"),
+        "{stderr}"
+    );
+    assert_eq!(listing(&dir), ["src", "starleth.toml"]);
+}

@@ -28,7 +28,8 @@
     clippy::unreadable_literal,
     clippy::too_many_lines,
     clippy::similar_names,
-    clippy::many_single_char_names
+    clippy::many_single_char_names,
+    clippy::too_many_arguments
 )]
 
 #[cfg(feature = "anymal_c")]
@@ -101,6 +102,22 @@ impl Robot {
     /// The robot of this name (the model's `name`), if its code is in this build.
     pub fn from_name(name: &str) -> Option<Robot> {
         Robot::ALL.iter().copied().find(|r| r.name() == name)
+    }
+
+    /// The model file the code was generated from, as text (a copy kept beside the code).
+    pub fn model_text(self) -> &'static str {
+        match self {
+            #[cfg(feature = "anymal_c")]
+            Robot::AnymalC => include_str!("anymal_c/model.toml"),
+            #[cfg(feature = "go1")]
+            Robot::Go1 => include_str!("go1/model.toml"),
+            #[cfg(feature = "hyq")]
+            Robot::Hyq => include_str!("hyq/model.toml"),
+            #[cfg(feature = "solo12")]
+            Robot::Solo12 => include_str!("solo12/model.toml"),
+            #[cfg(feature = "starleth")]
+            Robot::Starleth => include_str!("starleth/model.toml"),
+        }
     }
 
     /// The model's name: the robot's module and feature.
