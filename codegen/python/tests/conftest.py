@@ -86,6 +86,8 @@ def perturbed_model_text():
     text = sub("[legs.RF]", "axes = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 1.0, 0.0]]",
                "axes = [[-1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 1.0, 0.0]]")
     text = sub("[legs.RF]", "foot = [0.0, 0.0, -0.22]", "foot = [0.01, 0.02, -0.22]")
+    # HFE turning about -y stands at the opposite angle
+    text = sub("[legs.RF]", "nominal_angles = [0.0, 0.618", "nominal_angles = [0.0, -0.618")
     text = sub("[legs.LH.hip]", "mass = 0.0", "mass = 0.3")
     text = sub("[legs.LH.hip]", "com = [0.0, 0.0, 0.0]", "com = [0.01, 0.02, -0.01]")
     text = sub("[legs.LH.hip]", "[[0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]]",
