@@ -38,13 +38,24 @@ fn possible_values(values: &[(&'static str, &'static str)]) -> PossibleValuesPar
     )
 }
 
-/// `--model`: the file given, or the built-in model without one (so the command works outside
-/// the repository).
-pub fn model(path: Option<&std::path::Path>) -> Result<quadbal::Model, quadbal::ModelError> {
-    match path {
-        Some(path) => quadbal::Model::from_file(path),
-        None => Ok(quadbal::builtin::model()),
+/// `--model` or `--robot` (clap makes them exclusive): the file given, the robot of this build
+/// named, or the paper's robot without either (so the command works outside the repository).
+pub fn model(
+    path: Option<&std::path::Path>,
+    robot: Option<&str>,
+) -> Result<quadbal::Model, quadbal::ModelError> {
+    match (path, robot) {
+        (Some(path), _) => quadbal::Model::from_file(path),
+        (None, Some(name)) => Ok(quadbal::builtin::robot_model(name)
+            .expect("clap admits only the names of builtin::robot_names")),
+        (None, None) => Ok(quadbal::builtin::model()),
     }
+}
+
+/// `--robot`: one of the robots compiled into this build ([`quadbal::builtin::robot_names`]),
+/// which `--help` and the error for any other name list.
+pub fn robot_parser() -> PossibleValuesParser {
+    PossibleValuesParser::new(quadbal::builtin::robot_names())
 }
 
 /// `--controller`: one of [`CONTROLLERS`] (listed by `--help`), as a [`ControllerKind`].

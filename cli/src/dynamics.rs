@@ -12,8 +12,11 @@ use quadbal::{ContactSet, GeneratedDynamics, NumericDynamics};
 #[derive(Debug, clap::Args)]
 pub struct DynamicsArgs {
     /// Model file (default: the built-in model, `models/starleth.toml` as compiled in).
-    #[arg(long)]
+    #[arg(long, conflicts_with = "robot")]
     pub model: Option<PathBuf>,
+    /// A robot compiled into quadbal, by name, instead of a model file.
+    #[arg(long, value_parser = crate::args::robot_parser())]
+    pub robot: Option<String>,
     /// Configuration q: 18 comma-separated numbers (x, y, z, yaw, pitch, roll, legs LF RF LH RH
     /// x HAA HFE KFE).
     #[arg(long, allow_hyphen_values = true, required_unless_present = "states")]
@@ -151,7 +154,7 @@ fn read_states(path: &std::path::Path) -> Result<Vec<(VectorQ, VectorQ)>, Dynami
 }
 
 pub fn run(args: &DynamicsArgs) -> Result<String, DynamicsCliError> {
-    let model = crate::args::model(args.model.as_deref())?;
+    let model = crate::args::model(args.model.as_deref(), args.robot.as_deref())?;
     let set: ContactSet = args.stance.parse()?;
     let dynamics: Box<dyn Dynamics> = if args.numeric {
         Box::new(NumericDynamics::new(model))

@@ -16,6 +16,10 @@ pub struct SimulateArgs {
     /// The controller, instead of the scenario's.
     #[arg(long, value_parser = crate::args::controller_parser())]
     pub controller: Option<ControllerKind>,
+    /// The robot, instead of the scenario's (`robot`; the paper's by default): its pushes given
+    /// as fractions of the weight and its crawl's lengths scale to it.
+    #[arg(long, value_parser = crate::args::robot_parser())]
+    pub robot: Option<String>,
     /// Output directory (created if missing). The files of a previous run there
     /// (timeseries.csv, summary.json, the plots) are removed first; other files are kept.
     #[arg(long)]
@@ -51,6 +55,9 @@ pub fn run(args: &SimulateArgs) -> Result<String, SimulateError> {
     }
     if let Some(c) = args.controller {
         scenario.controller = c;
+    }
+    if let Some(robot) = &args.robot {
+        scenario = scenario.with_robot(robot)?;
     }
     let (summary, _) = simulate_to(&scenario, &args.out, !args.no_plots)?;
     Ok(format!(

@@ -17,8 +17,11 @@ use quadbal::{ContactSet, GeneratedDynamics};
 #[derive(Debug, clap::Args)]
 pub struct SolveArgs {
     /// Model file (default: the built-in model, `models/starleth.toml` as compiled in).
-    #[arg(long)]
+    #[arg(long, conflicts_with = "robot")]
     pub model: Option<PathBuf>,
+    /// A robot compiled into quadbal, by name, instead of a model file.
+    #[arg(long, value_parser = crate::args::robot_parser())]
+    pub robot: Option<String>,
     /// Configuration q (18 comma-separated numbers); default: the nominal stance.
     #[arg(long, allow_hyphen_values = true)]
     pub q: Option<String>,
@@ -96,7 +99,7 @@ fn report(name: &'static str, c: &Command) -> SolveReport {
 }
 
 pub fn run(args: &SolveArgs) -> Result<String, SolveCliError> {
-    let model = crate::args::model(args.model.as_deref())?;
+    let model = crate::args::model(args.model.as_deref(), args.robot.as_deref())?;
     let nominal = model.nominal_configuration();
     type Parse = fn(&'static str, &str) -> Result<VectorQ, ArgError>;
     let parse = |parse: Parse, flag, text: &Option<String>, default: VectorQ| match text {

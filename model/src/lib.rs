@@ -171,6 +171,13 @@ impl Model {
         q
     }
 
+    /// The whole robot's centre of mass in the body frame in the nominal stance (m): the point a
+    /// statically stable gait keeps over its support polygon. Zero for the paper's symmetric
+    /// robot; a few centimetres from the base link's origin on imported ones.
+    pub fn nominal_centre_of_mass(&self) -> Vector3<f64> {
+        nominal::centre_of_mass(&self.body.inertial, &self.legs, &self.nominal.joint_angles)
+    }
+
     /// Total mass of the robot (kg).
     pub fn total_mass(&self) -> f64 {
         self.body.inertial.mass

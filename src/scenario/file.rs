@@ -36,7 +36,7 @@ use serde::Deserialize;
 use crate::bounds;
 use crate::controller::{FrictionModel, Settings};
 use crate::sim::{GroundParams, Push, COMPLIANT_SUBSTEP, RIGID_SUBSTEP};
-use crate::Leg;
+use crate::{Leg, Model};
 
 /// Why a scenario could not be read.
 #[derive(Debug, thiserror::Error)]
@@ -201,9 +201,30 @@ pub struct CrawlSpec {
     pub touchdown_offset: f64,
     /// Duration of the final shift back over the four feet (s); 0: no final shift.
     pub final_shift_duration: f64,
+    /// The standing height (the model's `nominal.base_height`, m) the lengths above are written
+    /// for: on a robot standing h high, `step`, `step_height`, `body_margin` and
+    /// `touchdown_offset` are multiplied by h / `reference_height` ([`CrawlSpec::on`]). `None`:
+    /// the lengths are metres on every robot.
+    pub reference_height: Option<f64>,
 }
 
 impl CrawlSpec {
+    /// This crawl on `model`: its lengths scaled by the robot's standing height over
+    /// [`reference_height`](Self::reference_height), if the crawl has one.
+    pub fn on(&self, model: &Model) -> CrawlSpec {
+        let Some(reference) = self.reference_height else {
+            return self.clone();
+        };
+        let scale = model.nominal.base_height / reference;
+        CrawlSpec {
+            step: self.step * scale,
+            step_height: self.step_height * scale,
+            body_margin: self.body_margin * scale,
+            touchdown_offset: self.touchdown_offset * scale,
+            ..self.clone()
+        }
+    }
+
     /// When the last phase (the final shift) ends.
     pub fn end(&self) -> f64 {
         self.start
@@ -219,6 +240,16 @@ pub enum GaitSpec {
     Stand,
     /// A statically stable crawl.
     Crawl(CrawlSpec),
+}
+
+impl GaitSpec {
+    /// The gait on `model` (a crawl's lengths scaled, see [`CrawlSpec::on`]).
+    pub fn on(&self, model: &Model) -> GaitSpec {
+        match self {
+            GaitSpec::Stand => GaitSpec::Stand,
+            GaitSpec::Crawl(c) => GaitSpec::Crawl(c.on(model)),
+        }
+    }
 }
 
 /// What `recovered` means.
@@ -345,6 +376,12 @@ pub struct Scenario {
     pub description: String,
     /// Where it was read from (a path, or `<builtin>/NAME.toml`).
     pub source: PathBuf,
+    /// The robot it runs on, by name (`robot`; default [`builtin::DEFAULT_ROBOT`], the
+    /// paper's): one of [`builtin::robot_names`]. Change it with [`Scenario::with_robot`].
+    ///
+    /// [`builtin::DEFAULT_ROBOT`]: crate::builtin::DEFAULT_ROBOT
+    /// [`builtin::robot_names`]: crate::builtin::robot_names
+    pub robot: String,
     /// Simulated time (s), at least one control period.
     pub duration: f64,
     /// Controller rate (Hz).
@@ -357,7 +394,7 @@ pub struct Scenario {
     /// [`Scenario::substep`]).
     pub physics: Physics,
     /// The push, if any; its window lies within the simulated time.
-    pub push: Option<Push>,
+    pub push: Option<PushSpec>,
     /// What the feet and the body are asked to do; a crawl ends within the simulated time.
     pub gait: GaitSpec,
     /// The thresholds of `recovered` in `summary.json`.
@@ -371,6 +408,58 @@ pub struct Scenario {
     pub ground: GroundOverrides,
 }
 
+/// The force of a push: in newtons, or as a fraction of the robot's weight m g (the paper's
+/// 200 N on its 50 kg robot is 0.41 weights), so that one scenario means the same on every robot.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PushForce {
+    /// World-frame force (N).
+    Newtons(Vector3<f64>),
+    /// World-frame force per unit of the robot's weight (dimensionless).
+    PerWeight(Vector3<f64>),
+}
+
+impl PushForce {
+    /// The force in newtons on a robot of weight `weight` (N).
+    pub fn newtons(&self, weight: f64) -> Vector3<f64> {
+        match self {
+            PushForce::Newtons(f) => *f,
+            PushForce::PerWeight(f) => f * weight,
+        }
+    }
+}
+
+/// A scenario's push: its force, where it acts and when.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PushSpec {
+    /// The force.
+    pub force: PushForce,
+    /// Application point (m), in the body frame, relative to the body's centre of mass
+    /// (`body.com` of the model): the zero point pushes the body without a moment about it.
+    pub point: Vector3<f64>,
+    /// Start time (s).
+    pub start: f64,
+    /// Duration (s).
+    pub duration: f64,
+}
+
+impl PushSpec {
+    /// End time (s).
+    pub fn end(&self) -> f64 {
+        self.start + self.duration
+    }
+
+    /// The plant's push on `model`: the force in newtons, the point from the body frame's
+    /// origin.
+    pub fn on(&self, model: &Model) -> Push {
+        Push {
+            force: self.force.newtons(model.total_mass() * model.gravity),
+            point: model.body.inertial.com + self.point,
+            start: self.start,
+            duration: self.duration,
+        }
+    }
+}
+
 impl Scenario {
     /// The control period (s).
     pub fn control_period(&self) -> f64 {
@@ -382,9 +471,9 @@ impl Scenario {
         (self.duration * self.control_rate - 1e-9).ceil().max(0.0) as usize
     }
 
-    /// The push, or no push.
-    pub fn push_or_none(&self) -> Push {
-        self.push.unwrap_or(Push::NONE)
+    /// The plant's push on `model`, or no push.
+    pub fn push_on(&self, model: &Model) -> Push {
+        self.push.map_or(Push::NONE, |p| p.on(model))
     }
 
     /// The substep of the plant of this scenario.
@@ -482,24 +571,28 @@ pub fn check_substep(h: f64, period: f64) -> Result<(), String> {
     Ok(())
 }
 
-/// Checks a push force (N) against [`bounds::max_push_force`].
-pub fn check_push_force(force: &Vector3<f64>) -> Result<(), String> {
-    crate::model::toml_file::finite(force.as_slice())?;
-    let max = bounds::max_push_force();
-    if force.norm() > max {
+/// Checks a push force on `model` against [`bounds::MAX_PUSH_WEIGHTS`] of its weights.
+pub fn check_push_force(force: &PushForce, model: &Model) -> Result<(), String> {
+    let weight = model.total_mass() * model.gravity;
+    let f = force.newtons(weight);
+    crate::model::toml_file::finite(f.as_slice())?;
+    let max = bounds::MAX_PUSH_WEIGHTS * weight;
+    if f.norm() > max {
         return Err(format!(
-            "|force| = {:e} N is more than {} weights of the robot ({max:.0} N)",
-            force.norm(),
-            bounds::MAX_PUSH_WEIGHTS
+            "|force| = {:e} N is more than {} weights of the robot {} ({max:.0} N)",
+            f.norm(),
+            bounds::MAX_PUSH_WEIGHTS,
+            model.name
         ));
     }
     Ok(())
 }
 
-/// Checks a push point (m, body frame) against [`bounds::MAX_PUSH_POINT_DIAGONALS`].
-pub fn check_push_point(point: &Vector3<f64>) -> Result<(), String> {
+/// Checks a push point (m, body frame) against [`bounds::MAX_PUSH_POINT_DIAGONALS`] of the
+/// body's diagonal.
+pub fn check_push_point(point: &Vector3<f64>, model: &Model) -> Result<(), String> {
     crate::model::toml_file::finite(point.as_slice())?;
-    let max = bounds::MAX_PUSH_POINT_DIAGONALS * bounds::builtin_weight_and_diagonal().1;
+    let max = bounds::MAX_PUSH_POINT_DIAGONALS * model.body.size.norm();
     if point.norm() > max {
         return Err(format!(
             "|point| = {:e} m is farther from the body centre than {} body diagonals ({max:.3} m)",
@@ -526,11 +619,21 @@ impl Scenario {
             .map_err(|m| fail("physics.rigid_substep", m))?;
         check_substep(self.physics.compliant_substep, period)
             .map_err(|m| fail("physics.compliant_substep", m))?;
+        let model =
+            crate::builtin::robot_model(&self.robot).map_err(|e| fail("robot", e.to_string()))?;
         if let Some(p) = &self.push {
-            check_push_force(&p.force).map_err(|m| fail("push.force", m))?;
-            check_push_point(&p.point).map_err(|m| fail("push.point", m))?;
+            check_push_force(&p.force, &model).map_err(|m| fail("push.force", m))?;
+            check_push_point(&p.point, &model).map_err(|m| fail("push.point", m))?;
         }
         Ok(())
+    }
+
+    /// This scenario on the robot `name` (checked: a robot of this build, and the push within
+    /// its bounds on that robot).
+    pub fn with_robot(mut self, name: &str) -> Result<Self, ScenarioError> {
+        self.robot = name.to_owned();
+        self.check()?;
+        Ok(self)
     }
 }
 
@@ -555,6 +658,7 @@ pub const BUILTIN: [(&str, &str); 3] = [
 struct RawScenario {
     name: Option<String>,
     description: Option<String>,
+    robot: Option<String>,
     duration: f64,
     control_rate: f64,
     controller: ControllerKind,
@@ -577,7 +681,8 @@ struct RawPhysics {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawPush {
-    force: [f64; 3],
+    force: Option<[f64; 3]>,
+    force_per_weight: Option<[f64; 3]>,
     point: Option<[f64; 3]>,
     start: f64,
     duration: f64,
@@ -602,6 +707,7 @@ struct RawCrawl {
     body_margin: f64,
     touchdown_offset: Option<f64>,
     final_shift_duration: Option<f64>,
+    reference_height: Option<f64>,
 }
 
 #[derive(Deserialize)]
@@ -703,7 +809,15 @@ impl Validator<'_> {
                 }
             }
         }
-        let push = raw.push.map(|p| self.push(p, duration)).transpose()?;
+        let robot = raw
+            .robot
+            .unwrap_or_else(|| crate::builtin::DEFAULT_ROBOT.to_owned());
+        let model =
+            crate::builtin::robot_model(&robot).map_err(|e| self.fail("robot", e.to_string()))?;
+        let push = raw
+            .push
+            .map(|p| self.push(p, duration, &model))
+            .transpose()?;
         let gait = self.gait(raw.gait, duration)?;
         let recovery = self.recovery(raw.recovery)?;
         let controller_settings = raw.controller_settings.unwrap_or_default();
@@ -766,6 +880,7 @@ impl Validator<'_> {
             name,
             description: raw.description.unwrap_or_default(),
             source: self.path.to_owned(),
+            robot,
             duration,
             control_rate,
             controller: raw.controller,
@@ -822,12 +937,31 @@ impl Validator<'_> {
         Ok(())
     }
 
-    fn push(&self, p: RawPush, duration: f64) -> Result<Push, ScenarioError> {
-        self.finite("push.force", &p.force)?;
-        check_push_force(&Vector3::from(p.force)).map_err(|m| self.fail("push.force", m))?;
+    fn push(&self, p: RawPush, duration: f64, model: &Model) -> Result<PushSpec, ScenarioError> {
+        let (field, force) = match (p.force, p.force_per_weight) {
+            (Some(f), None) => ("push.force", PushForce::Newtons(Vector3::from(f))),
+            (None, Some(f)) => ("push.force_per_weight", PushForce::PerWeight(Vector3::from(f))),
+            (Some(_), Some(_)) => {
+                return Err(self.fail(
+                    "push.force_per_weight",
+                    "give either `force` (N) or `force_per_weight`, not both",
+                ))
+            }
+            (None, None) => {
+                return Err(self.fail(
+                    "push.force",
+                    "missing (give `force` in N or `force_per_weight`, a fraction of the robot's weight)",
+                ))
+            }
+        };
+        let raw_force = match force {
+            PushForce::Newtons(f) | PushForce::PerWeight(f) => f,
+        };
+        self.finite(field, raw_force.as_slice())?;
+        check_push_force(&force, model).map_err(|m| self.fail(field, m))?;
         let point = p.point.unwrap_or([0.0; 3]);
         self.finite("push.point", &point)?;
-        check_push_point(&Vector3::from(point)).map_err(|m| self.fail("push.point", m))?;
+        check_push_point(&Vector3::from(point), model).map_err(|m| self.fail("push.point", m))?;
         let start = self.nonnegative("push.start", p.start)?;
         let length = self.nonnegative("push.duration", p.duration)?;
         if start >= duration {
@@ -845,8 +979,8 @@ impl Validator<'_> {
                 ),
             ));
         }
-        Ok(Push {
-            force: Vector3::from(p.force),
+        Ok(PushSpec {
+            force,
             point: Vector3::from(point),
             start,
             duration: length,
@@ -892,6 +1026,19 @@ impl Validator<'_> {
                 "gait.final_shift_duration",
                 c.final_shift_duration.unwrap_or(c.shift_duration),
             )?,
+            reference_height: c
+                .reference_height
+                .map(|h| {
+                    let h = self.positive("gait.reference_height", h)?;
+                    self.within(
+                        "gait.reference_height",
+                        h,
+                        0.0,
+                        crate::model::bounds::MAX_LENGTH,
+                    )?;
+                    Ok(h)
+                })
+                .transpose()?,
         };
         if spec.step.norm() > 0.3 {
             return Err(self.fail(

@@ -143,8 +143,15 @@ pub fn nearest_inside(
 }
 
 impl Gait {
-    /// Plans `spec` from the initial configuration `q0`, whose feet are at `feet0`.
-    pub fn new(spec: &GaitSpec, q0: &VectorQ, feet0: &FootPositions) -> Result<Self, GaitError> {
+    /// Plans `spec` from the initial configuration `q0`, whose feet are at `feet0`, for a robot
+    /// whose centre of mass is `com` (m, horizontal, in the level body frame) from the body
+    /// frame's origin: a crawl keeps the centre of mass, not the origin, inside the support.
+    pub fn new(
+        spec: &GaitSpec,
+        q0: &VectorQ,
+        feet0: &FootPositions,
+        com: Vector2<f64>,
+    ) -> Result<Self, GaitError> {
         let mut gait = Gait {
             q0: *q0,
             phases: Vec::new(),
@@ -153,18 +160,19 @@ impl Gait {
         let GaitSpec::Crawl(c) = spec else {
             return Ok(gait);
         };
-        gait.plan_crawl(c)?;
+        gait.plan_crawl(c, com)?;
         Ok(gait)
     }
 
-    fn plan_crawl(&mut self, c: &CrawlSpec) -> Result<(), GaitError> {
+    fn plan_crawl(&mut self, c: &CrawlSpec, com: Vector2<f64>) -> Result<(), GaitError> {
         let mut feet = self.final_feet;
         let mut body = Vector2::new(self.q0[0], self.q0[1]);
         let mut t = c.start;
         for &leg in &c.sequence {
             let support = ContactSet::ALL.without(leg);
-            let target =
-                nearest_inside(support, &feet, c.body_margin, &body).ok_or_else(|| GaitError {
+            let target = nearest_inside(support, &feet, c.body_margin, &(body + com))
+                .map(|at| at - com)
+                .ok_or_else(|| GaitError {
                     field: "gait.body_margin",
                     message: format!(
                         "the support triangle of {support} has no point {} m inside its edges",

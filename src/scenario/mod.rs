@@ -8,7 +8,8 @@ pub mod run;
 pub mod simulation;
 
 pub use file::{
-    ControllerKind, CrawlSpec, GaitSpec, PlantKind, RecoveryCriteria, Scenario, ScenarioError,
+    ControllerKind, CrawlSpec, GaitSpec, PlantKind, PushForce, PushSpec, RecoveryCriteria,
+    Scenario, ScenarioError,
 };
 pub use gait::{Gait, GaitError, GaitSample};
 pub use run::{run, Run};

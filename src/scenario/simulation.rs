@@ -144,7 +144,7 @@ pub fn initial_configuration(scenario: &Scenario, model: &Model) -> VectorQ {
 /// new stance if it changed ([`Plant::set_stance`]); the controller on the plant's state; the
 /// plant stepped by the control period under the torques and the push.
 pub struct Simulation<P: Plant = Box<dyn Plant>> {
-    /// The built-in model's dynamics: the controller's, and the recording's.
+    /// The scenario's robot's dynamics: the controller's, and the recording's.
     dynamics: GeneratedDynamics,
     controller: Box<dyn BalanceController>,
     plant: P,
@@ -172,17 +172,27 @@ impl Simulation {
     /// substeps, its push), before anything is allocated for it.
     pub fn new(scenario: &Scenario) -> Result<Self, RunError> {
         scenario.check()?;
-        let dynamics = crate::builtin::dynamics();
+        let dynamics = crate::builtin::robot(&scenario.robot).map_err(|e| {
+            RunError::Scenario(ScenarioError::Invalid {
+                path: scenario.source.clone(),
+                field: "robot".to_owned(),
+                message: e.to_string(),
+            })
+        })?;
         let model = dynamics.model().clone();
         let settings = settings(scenario, &model);
         let ground = ground(scenario, &model);
         let q0 = initial_configuration(scenario, &model);
         let mut feet0 = FootPositions::zeros();
         dynamics.foot_positions(&q0, &mut feet0);
-        let gait = Gait::new(&scenario.gait, &q0, &feet0).map_err(|source| RunError::Gait {
-            path: scenario.source.clone(),
-            source,
-        })?;
+        let com = model.nominal_centre_of_mass();
+        let gait =
+            Gait::new(&scenario.gait.on(&model), &q0, &feet0, com.xy()).map_err(|source| {
+                RunError::Gait {
+                    path: scenario.source.clone(),
+                    source,
+                }
+            })?;
         let first = gait.sample(0.0);
         let ground_height = match scenario.plant {
             PlantKind::Rigid => (0..N_LEGS).map(|j| feet0[(2, j)]).sum::<f64>() / N_LEGS as f64,
@@ -208,7 +218,7 @@ impl Simulation {
             ),
         };
 
-        let push = scenario.push_or_none();
+        let push = scenario.push_on(&model);
         let dt = scenario.control_period();
         let ticks = scenario.ticks();
         let mu_controller = settings.friction_bound();

@@ -13,7 +13,7 @@ use nalgebra::Vector3;
 
 use crate::bounds;
 use crate::report::Summary;
-use crate::scenario::{self, ControllerKind, PlantKind, RunError, Scenario};
+use crate::scenario::{self, ControllerKind, PlantKind, PushForce, RunError, Scenario};
 
 /// One case of the map: a scenario whose push direction and magnitude are varied.
 #[derive(Debug, Clone)]
@@ -224,7 +224,7 @@ pub struct SweepPoint {
 fn recovers(base: &Scenario, direction: f64, force: f64) -> Result<bool, RunError> {
     let mut s = base.clone();
     let push = s.push.as_mut().expect("validated: every case has a push");
-    push.force = Vector3::new(direction.cos(), direction.sin(), 0.0) * force;
+    push.force = PushForce::Newtons(Vector3::new(direction.cos(), direction.sin(), 0.0) * force);
     let run = scenario::run(&s)?;
     Ok(Summary::new(&run.info, &run.samples).recovered)
 }

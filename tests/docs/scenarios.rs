@@ -185,9 +185,12 @@ fn the_examples_parse() {
 #[test]
 fn the_error_examples_are_what_the_parser_says() {
     let base = include_str!("../../scenarios/standing-push.toml");
-    let e = Scenario::from_toml_str(&base.replace("force = ", "forse = "), "my-push.toml")
-        .unwrap_err()
-        .to_string();
+    let e = Scenario::from_toml_str(
+        &base.replace("force_per_weight = ", "forse = "),
+        "my-push.toml",
+    )
+    .unwrap_err()
+    .to_string();
     let line = DOC
         .lines()
         .find(|l| l.contains("field `push.forse`"))

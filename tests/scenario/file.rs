@@ -65,7 +65,9 @@ fn shipped_scenarios_parse_and_resolve_by_name() {
         assert_eq!(s.control_rate, 1000.0);
         let push = s.push.unwrap();
         assert_eq!((push.start, push.duration), (0.5, 0.1));
-        assert!(push.force.norm() >= 200.0);
+        // the paper's 200 N (per axis) on its 490.5 N robot, exactly
+        let force = push.force.newtons(490.5);
+        assert!(force.amax() == 200.0, "{force}");
         assert!(s.duration >= push.end() + s.recovery.window);
     }
     let walking = Scenario::resolve("walking-push").unwrap();

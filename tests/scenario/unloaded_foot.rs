@@ -18,7 +18,7 @@ fn an_unloaded_stance_foot_is_not_a_lift_off_on_the_rigid_plant() {
         s.plant = PlantKind::Rigid;
         s.controller = ControllerKind::Qp;
         let push = s.push.as_mut().unwrap();
-        push.force = Vector3::new(0.0, -200.0, 0.0);
+        push.force = quadbal::scenario::PushForce::Newtons(Vector3::new(0.0, -200.0, 0.0));
         push.start = start;
         let r = run(&s).unwrap();
         let sum = Summary::new(&r.info, &r.samples);

@@ -201,7 +201,8 @@ fn the_simulation_refuses_an_overflowing_push_up_front() {
     for plant in [PlantKind::Compliant, PlantKind::Rigid] {
         let mut s = Scenario::resolve("standing-push").unwrap();
         s.plant = plant;
-        s.push.as_mut().unwrap().force = Vector3::new(1e308, 0.0, 0.0);
+        s.push.as_mut().unwrap().force =
+            quadbal::scenario::PushForce::Newtons(Vector3::new(1e308, 0.0, 0.0));
         match Simulation::new(&s) {
             Err(RunError::Scenario(ScenarioError::Invalid { field, message, .. })) => {
                 assert_eq!(field, "push.force", "{plant:?}");
