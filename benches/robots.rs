@@ -1,0 +1,91 @@
+//! The terms one control tick needs with four feet in stance (`all_terms` then
+//! `contact_terms(ContactSet::ALL, ..)`), for every model in `models/`: the generated code
+//! against the numeric RNEA/CRBA. `scripts/bench_robots.py` puts the medians beside Pinocchio's
+//! (`scripts/bench_pinocchio.sh`) on the same robots; `make bench-robots` runs all three.
+//!
+//! Each iteration takes the next of a fixed set of seeded states near the nominal stance, so
+//! that neither the branch predictor nor the caches see one input over and over; the numeric
+//! side branches on the data, the generated code does not.
+
+use std::path::PathBuf;
+use std::time::Duration;
+
+use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
+use quadbal::dynamics::{independent_velocity, AllTerms, Dynamics, VectorQ};
+use quadbal::{ContactSet, GeneratedDynamics, MatrixV, Model, NumericDynamics};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// A power of two, so the cycling index is a mask.
+const N_STATES: usize = 64;
+
+/// The distribution `benches/pinocchio/tick_set.cpp` draws from too: the nominal
+/// configuration with the body moved up to 5 cm and turned up to 0.2 rad about each axis, each
+/// joint up to 0.2 rad off, and every velocity uniform in [-1, 1] (m/s, rad/s).
+fn states(model: &Model) -> Vec<(VectorQ, VectorQ)> {
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let nominal = model.nominal_configuration();
+    (0..N_STATES)
+        .map(|_| {
+            let q = VectorQ::from_fn(|i, _| {
+                let half_width = if i < 3 { 0.05 } else { 0.2 };
+                nominal[i] + rng.gen_range(-half_width..half_width)
+            });
+            let v = VectorQ::from_fn(|_, _| rng.gen_range(-1.0..1.0));
+            (q, v)
+        })
+        .collect()
+}
+
+fn model_files() -> Vec<PathBuf> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir("models")
+        .expect("the benchmarks run from the repository root")
+        .map(|entry| entry.expect("models/ is readable").path())
+        .filter(|path| path.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    files.sort();
+    files
+}
+
+fn bench(c: &mut Criterion) {
+    let mut g = c.benchmark_group("robot_tick_set");
+    g.warm_up_time(Duration::from_millis(500));
+    g.measurement_time(Duration::from_secs(2));
+    for path in model_files() {
+        let model = Model::from_file(&path).expect("model loads");
+        let gen = GeneratedDynamics::new(model.clone()).expect("generated code matches the model");
+        let num = NumericDynamics::new(model.clone());
+        let impls: [(&str, &dyn Dynamics); 2] = [("generated", &gen), ("numeric", &num)];
+        // v_ind is part of the controller's input, not of the tick set: computed up front.
+        let inputs: Vec<(VectorQ, VectorQ, VectorQ)> = states(&model)
+            .into_iter()
+            .map(|(q, v)| {
+                let v_ind = independent_velocity(ContactSet::ALL, &v);
+                (q, v, v_ind)
+            })
+            .collect();
+        for (name, d) in impls {
+            let (mut terms, mut chi, mut chidot_v) =
+                (AllTerms::default(), MatrixV::zeros(), VectorQ::zeros());
+            let mut next = 0;
+            g.bench_function(BenchmarkId::new(name, &model.name), |b| {
+                b.iter(|| {
+                    let (q, v, v_ind) = &inputs[next];
+                    next = (next + 1) & (N_STATES - 1);
+                    d.all_terms(black_box(q), black_box(v), &mut terms);
+                    d.contact_terms(
+                        ContactSet::ALL,
+                        black_box(q),
+                        black_box(v_ind),
+                        &mut chi,
+                        &mut chidot_v,
+                    );
+                })
+            });
+        }
+    }
+    g.finish();
+}
+
+criterion_group!(robots, bench);
+criterion_main!(robots);
