@@ -131,3 +131,13 @@ import-check: venv
 	    echo "models/$$(basename $$r) is stale: run 'make import ROBOT=$$(basename $$r .toml)' and commit it"; exit 1; }; \
 	done
 	@echo "models/ is up to date with the recipes in models/import/"
+
+# ---------------------------------------------------------------- per-robot benchmarks
+# The tick set (M, h, feet, chi, chidot v) of every robot: generated vs numeric (criterion,
+# benches/robots.rs) vs Pinocchio's C++ on the original URDFs (needs g++), as one table.
+.PHONY: bench-robots
+
+bench-robots: venv
+	cargo bench -p quadbal --bench robots
+	scripts/bench_pinocchio.sh
+	python3 scripts/bench_robots.py target/criterion target/bench-pinocchio/results.txt

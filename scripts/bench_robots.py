@@ -1,0 +1,92 @@
+#!/usr/bin/env python3
+"""Prints the tick set of every robot as a Markdown table (standard library only): the generated
+code and the numeric RNEA/CRBA (criterion, benches/robots.rs) beside Pinocchio's C++
+(scripts/bench_pinocchio.sh), with each model's total mass and the CasADi instructions of the
+two generated calls the tick set makes.
+
+    make bench-robots
+    python3 scripts/bench_robots.py [target/criterion] [target/bench-pinocchio/results.txt]
+
+The tick set is all_terms + contact_terms with four feet in stance; Pinocchio's has no chi and
+chidot v, so it does less than quadbal's. A robot without a Pinocchio time (the paper's robot,
+which has no URDF) shows a dash.
+"""
+
+import json
+import os
+import re
+import sys
+import tomllib
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+LINKS = ("hip", "thigh", "shank")
+# The generated functions the tick set calls, as named in each module's doc table.
+TICK_FUNCTIONS = ("dynamics::all_terms", "contact::stance_lf_rf_lh_rh::contact_terms")
+
+
+def total_mass(model):
+    return model["body"]["mass"] + sum(leg[link]["mass"] for leg in model["legs"].values()
+                                       for link in LINKS)
+
+
+def casadi_instructions(robot):
+    text = (ROOT / "generated" / "src" / robot / "mod.rs").read_text()
+    total = 0
+    for name in TICK_FUNCTIONS:
+        m = re.search(rf"^//! \| `{re.escape(name)}` \| (\d+) \|", text, re.MULTILINE)
+        if not m:
+            sys.exit(f"generated/src/{robot}/mod.rs: no `{name}` in its doc table")
+        total += int(m.group(1))
+    return total
+
+
+def criterion_median(base, implementation, robot):
+    est = base / "robot_tick_set" / implementation / robot / "new" / "estimates.json"
+    if not est.exists():
+        sys.exit(f"no {est}: run `cargo bench -p quadbal --bench robots` first")
+    return json.loads(est.read_text())["median"]["point_estimate"]
+
+
+def pinocchio_medians(path):
+    if not path.exists():
+        sys.exit(f"no {path}: run `scripts/bench_pinocchio.sh` first")
+    medians, notes = {}, []
+    for line in path.read_text().splitlines():
+        if line.startswith("#"):
+            notes.append(line.lstrip("# "))
+        elif line.strip():
+            robot, ns = line.split()
+            medians[robot] = float(ns)
+    return medians, notes
+
+
+def cpu():
+    for line in Path("/proc/cpuinfo").read_text().splitlines():
+        if line.startswith("model name"):
+            return line.split(":", 1)[1].strip()
+    return "unknown CPU"
+
+
+def main():
+    base = Path(sys.argv[1] if len(sys.argv) > 1 else "target/criterion")
+    pin_path = Path(sys.argv[2] if len(sys.argv) > 2 else "target/bench-pinocchio/results.txt")
+    pinocchio, notes = pinocchio_medians(pin_path)
+    print(f"Machine: {cpu()}, {os.cpu_count()} cores. Medians: criterion (generated, numeric); "
+          f"Pinocchio: {'; '.join(notes[:2])}.\n")
+    print("| robot | total mass | generated | numeric RNEA/CRBA | Pinocchio C++ "
+          "| generated vs Pinocchio | CasADi instructions (all_terms + contact_terms) |")
+    print("|---|---:|---:|---:|---:|---:|---:|")
+    for path in sorted((ROOT / "models").glob("*.toml")):
+        robot = path.stem
+        model = tomllib.loads(path.read_text())
+        gen = criterion_median(base, "generated", model["name"])
+        num = criterion_median(base, "numeric", model["name"])
+        pin = pinocchio.get(robot)
+        pin_cols = f"{pin / 1000:.2f} µs | {pin / gen:.1f}x" if pin else "– | –"
+        print(f"| {robot} | {total_mass(model):.2f} kg | {gen / 1000:.2f} µs "
+              f"| {num / 1000:.2f} µs | {pin_cols} | {casadi_instructions(robot)} |")
+
+
+if __name__ == "__main__":
+    main()
