@@ -4,8 +4,7 @@
 //! (`scripts/bench_pinocchio.sh`) on the same robots; `make bench-robots` runs all three.
 //!
 //! Each iteration takes the next of a fixed set of seeded states near the nominal stance, so
-//! that neither the branch predictor nor the caches see one input over and over; the numeric
-//! side branches on the data, the generated code does not.
+//! that the times are not those of one input that the branch predictor has learnt.
 
 use std::path::PathBuf;
 use std::time::Duration;
