@@ -171,11 +171,10 @@ impl Model {
         q
     }
 
-    /// The whole robot's centre of mass in the body frame in the nominal stance (m): the point a
-    /// statically stable gait keeps over its support polygon. Zero for the paper's symmetric
-    /// robot; a few centimetres from the base link's origin on imported ones.
-    pub fn nominal_centre_of_mass(&self) -> Vector3<f64> {
-        nominal::centre_of_mass(&self.body.inertial, &self.legs, &self.nominal.joint_angles)
+    /// Each foot point (the centre of its sphere) in the body frame in the nominal stance (m),
+    /// legs in the order of [`LEG_NAMES`]; the contact points are a radius lower.
+    pub fn nominal_foot_positions(&self) -> [Vector3<f64>; N_LEGS] {
+        std::array::from_fn(|i| nominal::leg_chain(&self.legs[i], &self.nominal.joint_angles[i]).0)
     }
 
     /// Total mass of the robot (kg).

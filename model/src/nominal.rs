@@ -85,7 +85,7 @@ const MAX_ITERATIONS: usize = 100;
 const DAMPING: f64 = 1e-12;
 
 /// Foot position in the body frame and the 3x3 leg Jacobian (body frame) at joint angles `q`.
-fn leg_chain(leg: &LegModel, q: &[f64; JOINTS_PER_LEG]) -> (Vector3<f64>, Matrix3<f64>) {
+pub(crate) fn leg_chain(leg: &LegModel, q: &[f64; JOINTS_PER_LEG]) -> (Vector3<f64>, Matrix3<f64>) {
     let mut rotation = Matrix3::identity();
     let mut position = Vector3::zeros();
     let mut joints = [(Vector3::zeros(), Vector3::zeros()); JOINTS_PER_LEG];
@@ -183,28 +183,4 @@ fn solve_leg(
             iterations: MAX_ITERATIONS,
         })
     }
-}
-
-/// The centre of mass of the whole robot in the body frame, with the legs at `angles` (rows in
-/// leg order).
-pub(crate) fn centre_of_mass(
-    body: &crate::Inertial,
-    legs: &[LegModel; crate::N_LEGS],
-    angles: &[[f64; JOINTS_PER_LEG]; crate::N_LEGS],
-) -> Vector3<f64> {
-    let mut first_moment = body.com * body.mass;
-    let mut mass = body.mass;
-    for (leg, q) in legs.iter().zip(angles) {
-        let mut rotation = Matrix3::identity();
-        let mut position = Vector3::zeros();
-        for j in 0..JOINTS_PER_LEG {
-            position += rotation * leg.origins[j];
-            rotation *=
-                Rotation3::from_axis_angle(&Unit::new_unchecked(leg.axes[j]), q[j]).matrix();
-            let link = &leg.links[j];
-            first_moment += (position + rotation * link.com) * link.mass;
-            mass += link.mass;
-        }
-    }
-    first_moment / mass
 }

@@ -21,7 +21,10 @@ pub use polygon::{HalfPlane, SupportPolygon};
 pub use qp::DenseProblem;
 pub use qp_controller::QpController;
 pub use reference::{Command, FootTarget, QpStatus, Reference, Relaxation, State, Torques};
-pub use settings::{FrictionModel, Settings, SlackWeights, SolverSettings};
+pub use settings::{
+    stance_half_width, FrictionModel, Settings, SlackWeights, SolverSettings,
+    PAPER_STANCE_HALF_WIDTH,
+};
 
 use crate::ContactSet;
 

@@ -153,8 +153,8 @@ pub struct Settings {
     /// Margin with two feet: the COP is kept on the segment between them, this far from its
     /// ends (the COP of two point feet is always on the segment). Default 0.03.
     pub margin_two_feet: f64,
-    /// Joint torque limits as linear rows of the QP. Default off (the paper has none); the limits
-    /// are the model's `torque_limits`.
+    /// Joint torque limits as linear rows of the QP, the model's `torque_limits`. `Settings::
+    /// default()`: off (the paper has none); [`Settings::for_model`]: on, as on a real robot.
     pub torque_limits: bool,
     /// A stance leg with |det J_L| below this fraction of its value in the nominal stance is
     /// singular (an error naming the leg). Default 0.05.
@@ -165,12 +165,46 @@ pub struct Settings {
     pub solver: SolverSettings,
 }
 
+/// Half the nominal distance between the left and right feet of the paper's robot (m, SPEC
+/// section 1): the stance size the SPEC's COP margins are given for.
+pub const PAPER_STANCE_HALF_WIDTH: f64 = 0.185;
+
+/// Half of the smaller extent (along x or y) of the nominal stance's feet (m): the size of the
+/// support polygon that a COP margin is relative to.
+pub fn stance_half_width(model: &Model) -> f64 {
+    let feet = model.nominal_foot_positions();
+    let extent = |k: usize| {
+        let (lo, hi) = feet
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                (lo.min(p[k]), hi.max(p[k]))
+            });
+        hi - lo
+    };
+    0.5 * extent(0).min(extent(1))
+}
+
 impl Settings {
-    /// The defaults of SPEC section 4 for `model` (mu from the model).
+    /// The defaults of SPEC section 4 for `model`: mu and the torque limits from the model (the
+    /// limits on), the COP margins scaled from the paper's robot to this one's stance.
+    ///
+    /// What is robot-independent stays so: the PD gains act on accelerations (Kp 100, Kv 10
+    /// bring any robot back in the same time), the cost weights and the regularisation are
+    /// normalised by the robot's weight inside the QP. The margins are lengths: the SPEC's
+    /// 0.02 m (four feet) and 0.03 m (three, two) are for the paper's stance, whose feet are
+    /// [`PAPER_STANCE_HALF_WIDTH`] from its centre sideways, and scale with the stance's half
+    /// width (rounded to 0.1 mm, so the paper's robot keeps them exactly).
     pub fn for_model(model: &Model) -> Self {
+        let scale = stance_half_width(model) / PAPER_STANCE_HALF_WIDTH;
+        let margin = |x: f64| (x * scale * 1e4).round() / 1e4;
+        let d = Settings::default();
         Settings {
             friction_coefficient: model.friction_coefficient,
-            ..Settings::default()
+            margin_four_feet: margin(d.margin_four_feet),
+            margin_three_feet: margin(d.margin_three_feet),
+            margin_two_feet: margin(d.margin_two_feet),
+            torque_limits: true,
+            ..d
         }
     }
 

@@ -144,7 +144,7 @@ pub fn nearest_inside(
 
 impl Gait {
     /// Plans `spec` from the initial configuration `q0`, whose feet are at `feet0`, for a robot
-    /// whose centre of mass is `com` (m, horizontal, in the level body frame) from the body
+    /// whose body's centre of mass is `com` (m, horizontal, in the level body frame) from the body
     /// frame's origin: a crawl keeps the centre of mass, not the origin, inside the support.
     pub fn new(
         spec: &GaitSpec,

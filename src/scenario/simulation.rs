@@ -159,8 +159,8 @@ pub struct Simulation<P: Plant = Box<dyn Plant>> {
     /// Touch-downs wait for the plant to feel the ground (compliant scenarios); otherwise for
     /// the foot to come within [`TOUCHDOWN_TOLERANCE`] of `ground_height` (rigid).
     waits_for_ground: bool,
-    /// The ground plane's height (m): the compliant ground's, or the initial feet's on a
-    /// rigid scenario.
+    /// The ground plane's height (m): the compliant ground's, or on a rigid scenario the initial
+    /// feet's contact points' (sphere bottoms').
     ground_height: f64,
     info: RunInfo,
     stopped: Option<Stop>,
@@ -185,7 +185,9 @@ impl Simulation {
         let q0 = initial_configuration(scenario, &model);
         let mut feet0 = FootPositions::zeros();
         dynamics.foot_positions(&q0, &mut feet0);
-        let com = model.nominal_centre_of_mass();
+        // The body reference is the body's centre of mass (SPEC section 7), not the base link's
+        // origin; on the paper's robot the two are the same point.
+        let com = model.body.inertial.com;
         let gait =
             Gait::new(&scenario.gait.on(&model), &q0, &feet0, com.xy()).map_err(|source| {
                 RunError::Gait {
@@ -195,7 +197,12 @@ impl Simulation {
             })?;
         let first = gait.sample(0.0);
         let ground_height = match scenario.plant {
-            PlantKind::Rigid => (0..N_LEGS).map(|j| feet0[(2, j)]).sum::<f64>() / N_LEGS as f64,
+            PlantKind::Rigid => {
+                (0..N_LEGS)
+                    .map(|j| feet0[(2, j)] - model.legs[j].foot_radius)
+                    .sum::<f64>()
+                    / N_LEGS as f64
+            }
             PlantKind::Compliant => ground.height,
         };
 
@@ -377,14 +384,15 @@ impl<P: Plant> Simulation<P> {
         Leg::ALL
             .into_iter()
             .filter(|&leg| {
+                let radius = self.dynamics.model().legs[leg.index()].foot_radius;
                 self.stance.contains(leg)
-                    || feet[(2, leg.index())] <= self.ground_height + TOUCHDOWN_TOLERANCE
+                    || feet[(2, leg.index())] - radius <= self.ground_height + TOUCHDOWN_TOLERANCE
             })
             .fold(ContactSet::NONE, |s, leg| s.with(leg))
     }
 
     /// The ground plane's height (m, world z): the compliant ground's, or on a rigid scenario
-    /// the mean height of the initial feet.
+    /// the mean height of the initial feet's contact points (the bottoms of their spheres).
     pub fn ground_height(&self) -> f64 {
         self.ground_height
     }

@@ -53,6 +53,9 @@ pub struct CompliantPlant<D: Dynamics> {
     v: VectorQ,
     time: f64,
     substep: f64,
+    /// Each foot sphere's radius (the model's): the ground touches the sphere's bottom, this far
+    /// below the foot point the dynamics give.
+    radii: [f64; N_LEGS],
     /// Workspace: the dynamics terms of the current substep.
     terms: AllTerms,
 }
@@ -78,8 +81,8 @@ impl<D: Dynamics> CompliantPlant<D> {
         check_initial(&q, &v)?;
         let mut p = FootPositions::zeros();
         dynamics.foot_positions(&q, &mut p);
-        let feet =
-            Leg::ALL.map(|leg| FootContact::new(&p.column(leg.index()).into_owned(), &ground));
+        let radii = Leg::ALL.map(|leg| dynamics.model().legs[leg.index()].foot_radius);
+        let feet = Leg::ALL.map(|leg| FootContact::new(&sphere_bottom(&p, leg, &radii), &ground));
         Ok(CompliantPlant {
             dynamics,
             ground,
@@ -88,6 +91,7 @@ impl<D: Dynamics> CompliantPlant<D> {
             v,
             time: 0.0,
             substep: COMPLIANT_SUBSTEP,
+            radii,
             terms: AllTerms::default(),
         })
     }
@@ -137,7 +141,7 @@ impl<D: Dynamics> CompliantPlant<D> {
         for leg in Leg::ALL {
             let j = leg.index();
             pdot[j] = foot_rows_times(jac, leg, &v);
-            let p = t.foot_positions.column(j).into_owned();
+            let p = sphere_bottom(&t.foot_positions, leg, &self.radii);
             let c = feet[j].stick(&self.ground, &p, &pdot[j], h);
             (trial[j], gains[j]) = (c.force, c.gains);
             out.released[j] = c.released;
@@ -235,8 +239,8 @@ impl<D: Dynamics> CompliantPlant<D> {
             let j = leg.index();
             if let Mode::Slide(_) = mode[j] {
                 // Where the implicit step put the foot (its linearized position).
-                let p_new =
-                    t.foot_positions.column(j) + (pdot[j] + foot_rows_times(jac, leg, &dv)) * h;
+                let p_new = sphere_bottom(&t.foot_positions, leg, &self.radii)
+                    + (pdot[j] + foot_rows_times(jac, leg, &dv)) * h;
                 feet[j].slid_to(&self.ground, &p_new, &forces[j].xy());
                 out.sliding[j] = true;
             }
@@ -246,6 +250,15 @@ impl<D: Dynamics> CompliantPlant<D> {
         self.v = v_new;
         Ok(out)
     }
+}
+
+/// Where foot `leg`'s sphere touches a level ground: its centre (the foot point of `p`) a
+/// radius down. Rolling is neglected (SPEC section 7): the point does not move with the shank's
+/// rotation, so its velocity and Jacobian are the centre's.
+fn sphere_bottom(p: &FootPositions, leg: Leg, radii: &[f64; N_LEGS]) -> Vector3<f64> {
+    let mut bottom: Vector3<f64> = p.column(leg.index()).into_owned();
+    bottom.z -= radii[leg.index()];
+    bottom
 }
 
 /// What a foot's contact does during a substep.
@@ -287,8 +300,10 @@ impl<D: Dynamics> Plant for CompliantPlant<D> {
     fn anchors(&self) -> [Option<Vector3<f64>>; N_LEGS] {
         Leg::ALL.map(|leg| {
             let c = &self.feet[leg.index()];
-            c.in_contact
-                .then(|| Vector3::new(c.touchdown.x, c.touchdown.y, self.ground.height))
+            c.in_contact.then(|| {
+                let centre = self.ground.height + self.radii[leg.index()];
+                Vector3::new(c.touchdown.x, c.touchdown.y, centre)
+            })
         })
     }
 
@@ -345,7 +360,7 @@ impl<D: Dynamics> Plant for CompliantPlant<D> {
             *foot = FootReport::with_force(self.feet[j].in_contact, mean.column(j).into_owned());
             foot.slipping = slipping;
             foot.lift_off = lift_off;
-            foot.slip = self.feet[j].slip(&p.column(j).into_owned());
+            foot.slip = self.feet[j].slip(&sphere_bottom(&p, leg, &self.radii));
         }
         Ok(report)
     }

@@ -56,7 +56,8 @@ pub struct RigidPlant<D: Dynamics> {
     anchors: FootPositions,
     substep: f64,
     mu: f64,
-    /// The ground plane's height onto which touch-downs are projected, if any.
+    /// The ground plane's height onto which touch-downs are projected (a foot sphere's bottom
+    /// on it, its centre a radius above), if any.
     ground: Option<f64>,
     /// Forces up to this magnitude are rounding ([`force_roundoff`] of the weight, N).
     roundoff: f64,
@@ -311,7 +312,8 @@ impl<D: Dynamics> Plant for RigidPlant<D> {
         for leg in set.stance_legs().filter(|&l| !old.contains(l)) {
             let mut anchor: Vector3<f64> = p.column(leg.index()).into_owned();
             if let Some(height) = self.ground {
-                anchor.z = height;
+                // The foot point is the centre of the foot's sphere: it rests a radius up.
+                anchor.z = height + self.dynamics.model().legs[leg.index()].foot_radius;
             }
             self.anchors.set_column(leg.index(), &anchor);
         }

@@ -74,8 +74,12 @@ fn a_million_substeps_per_tick_are_refused_at_any_substep() {
 #[test]
 fn push_force_1e300_is_refused_relative_to_the_weight() {
     let text = crate::mutate::set(STANDING, "plant", "\"compliant\"");
-    let (field, message) = refused(&crate::mutate::set(&text, "force", "[1e300, 0, 0]"));
-    assert_eq!(field, "push.force");
+    let (field, message) = refused(&crate::mutate::set(
+        &text,
+        "force_per_weight",
+        "[1e300, 0, 0]",
+    ));
+    assert_eq!(field, "push.force_per_weight");
     assert!(message.contains("10 weights of the robot"), "{message}");
 }
 

@@ -117,8 +117,8 @@ fn corpus() -> Vec<(&'static str, String)> {
             crate::mutate::set(standing, "rigid_substep", "1e-9"),
         ),
         (
-            "push.force = 1e300, compliant",
-            crate::mutate::set(&compliant, "force", "[1e300, 0, 0]"),
+            "push.force_per_weight = 1e300, compliant",
+            crate::mutate::set(&compliant, "force_per_weight", "[1e300, 0, 0]"),
         ),
         (
             "compliant_substep = 1e-9, compliant",
