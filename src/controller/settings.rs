@@ -144,6 +144,12 @@ pub struct Settings {
     pub friction_coefficient: f64,
     /// Pyramid (the paper) or the exact cone. Default: pyramid.
     pub friction_model: FrictionModel,
+    /// The fraction of the friction coefficient kept in reserve: the QP plans with
+    /// mu (1 - margin), so that a lightly loaded foot planned at the limit does not slip when the
+    /// real force differs a little from the planned one (an unmeasured push, a compliant ground,
+    /// a friction coefficient known only roughly). `Settings::default()`: 0 (the paper plans on
+    /// the limit); [`Settings::for_model`]: 0.1.
+    pub friction_margin: f64,
     /// Minimum normal force per stance foot (N). Default 0 (the paper's F_z >= 0).
     pub min_normal_force: f64,
     /// Stability margin (m) by which the support polygon is shrunk with four feet. SPEC: 0.02.
@@ -185,8 +191,9 @@ pub fn stance_half_width(model: &Model) -> f64 {
 }
 
 impl Settings {
-    /// The defaults of SPEC section 4 for `model`: mu and the torque limits from the model (the
-    /// limits on), the COP margins scaled from the paper's robot to this one's stance.
+    /// The defaults of SPEC section 4 for `model`, as a user would run a real robot: mu and the
+    /// torque limits from the model (the limits on), a friction margin of 0.1, the COP margins
+    /// scaled from the paper's robot to this one's stance.
     ///
     /// What is robot-independent stays so: the PD gains act on accelerations (Kp 100, Kv 10
     /// bring any robot back in the same time), the cost weights and the regularisation are
@@ -204,6 +211,7 @@ impl Settings {
             margin_three_feet: margin(d.margin_three_feet),
             margin_two_feet: margin(d.margin_two_feet),
             torque_limits: true,
+            friction_margin: 0.1,
             ..d
         }
     }
@@ -218,12 +226,14 @@ impl Settings {
         }
     }
 
-    /// The bound the QP puts on each tangential force component, per unit normal force: mu_A =
-    /// mu / sqrt(2) for the pyramid (its corners on the Coulomb cone), mu for the cone.
+    /// The bound the QP puts on each tangential force component, per unit normal force, with
+    /// mu' = mu (1 - [`friction_margin`](Self::friction_margin)): mu_A = mu' / sqrt(2) for the
+    /// pyramid (its corners on the cone of mu'), mu' for the cone.
     pub fn friction_bound(&self) -> f64 {
+        let mu = self.friction_coefficient * (1.0 - self.friction_margin);
         match self.friction_model {
-            FrictionModel::Pyramid => self.friction_coefficient / std::f64::consts::SQRT_2,
-            FrictionModel::Cone => self.friction_coefficient,
+            FrictionModel::Pyramid => mu / std::f64::consts::SQRT_2,
+            FrictionModel::Cone => mu,
         }
     }
 
@@ -291,6 +301,9 @@ impl Settings {
             );
         }
         positive("friction_coefficient", self.friction_coefficient)?;
+        if !(self.friction_margin.is_finite() && (0.0..1.0).contains(&self.friction_margin)) {
+            return bad("friction_margin", "must be in [0, 1)");
+        }
         nonneg("min_normal_force", self.min_normal_force)?;
         nonneg("margin_four_feet", self.margin_four_feet)?;
         nonneg("margin_three_feet", self.margin_three_feet)?;
@@ -343,6 +356,7 @@ impl Default for Settings {
             force_regularization: 1e-5,
             friction_coefficient: 0.25,
             friction_model: FrictionModel::Pyramid,
+            friction_margin: 0.0,
             min_normal_force: 0.0,
             margin_four_feet: 0.02,
             margin_three_feet: 0.03,

@@ -201,26 +201,41 @@ pub struct CrawlSpec {
     pub touchdown_offset: f64,
     /// Duration of the final shift back over the four feet (s); 0: no final shift.
     pub final_shift_duration: f64,
-    /// The standing height (the model's `nominal.base_height`, m) the lengths above are written
-    /// for: on a robot standing h high, `step`, `step_height`, `body_margin` and
-    /// `touchdown_offset` are multiplied by h / `reference_height` ([`CrawlSpec::on`]). `None`:
-    /// the lengths are metres on every robot.
+    /// The standing height (the model's `nominal.base_height`, m) the crawl is written for. On
+    /// a robot standing h high it is scaled for equal Froude number ([`CrawlSpec::on`]): the
+    /// lengths (`step`, `step_height`, `body_margin`, `touchdown_offset`) by s = h /
+    /// `reference_height`, the times (`start` and the durations) by sqrt(s), so that the body
+    /// and the feet move with the same accelerations in g, which the same friction coefficient
+    /// then allows on every robot. `None`: metres and seconds on every robot.
     pub reference_height: Option<f64>,
 }
 
 impl CrawlSpec {
-    /// This crawl on `model`: its lengths scaled by the robot's standing height over
-    /// [`reference_height`](Self::reference_height), if the crawl has one.
+    /// The factors (lengths, times) by which this crawl is scaled on `model`: (s, sqrt(s)) with
+    /// s = the robot's standing height over [`reference_height`](Self::reference_height), or
+    /// (1, 1) without one.
+    pub fn scales(&self, model: &Model) -> (f64, f64) {
+        match self.reference_height {
+            Some(reference) => {
+                let s = model.nominal.base_height / reference;
+                (s, s.sqrt())
+            }
+            None => (1.0, 1.0),
+        }
+    }
+
+    /// This crawl on `model`, scaled by [`scales`](Self::scales).
     pub fn on(&self, model: &Model) -> CrawlSpec {
-        let Some(reference) = self.reference_height else {
-            return self.clone();
-        };
-        let scale = model.nominal.base_height / reference;
+        let (length, time) = self.scales(model);
         CrawlSpec {
-            step: self.step * scale,
-            step_height: self.step_height * scale,
-            body_margin: self.body_margin * scale,
-            touchdown_offset: self.touchdown_offset * scale,
+            start: self.start * time,
+            shift_duration: self.shift_duration * time,
+            swing_duration: self.swing_duration * time,
+            final_shift_duration: self.final_shift_duration * time,
+            step: self.step * length,
+            step_height: self.step_height * length,
+            body_margin: self.body_margin * length,
+            touchdown_offset: self.touchdown_offset * length,
             ..self.clone()
         }
     }
@@ -243,11 +258,21 @@ pub enum GaitSpec {
 }
 
 impl GaitSpec {
-    /// The gait on `model` (a crawl's lengths scaled, see [`CrawlSpec::on`]).
+    /// The gait on `model` (a crawl scaled, see [`CrawlSpec::on`]).
     pub fn on(&self, model: &Model) -> GaitSpec {
         match self {
             GaitSpec::Stand => GaitSpec::Stand,
             GaitSpec::Crawl(c) => GaitSpec::Crawl(c.on(model)),
+        }
+    }
+
+    /// The factor by which the gait's times are scaled on `model` (1 but for a crawl with a
+    /// `reference_height`): a push's start is scaled by it too, so that it comes at the same
+    /// moment of the crawl on every robot.
+    pub fn time_scale(&self, model: &Model) -> f64 {
+        match self {
+            GaitSpec::Stand => 1.0,
+            GaitSpec::Crawl(c) => c.scales(model).1,
         }
     }
 }
@@ -306,6 +331,9 @@ pub struct SettingsOverrides {
     /// The friction coefficient the controller assumes (default: the model's mu). Below the
     /// ground's, it leaves the feet a safety margin inside the real cone.
     pub friction_coefficient: Option<f64>,
+    /// [`Settings::friction_margin`]: the fraction of mu the QP keeps in reserve (default 0.1;
+    /// 0 plans on the limit, as the paper does).
+    pub friction_margin: Option<f64>,
 }
 
 impl SettingsOverrides {
@@ -325,7 +353,8 @@ impl SettingsOverrides {
             margin_three_feet,
             min_normal_force,
             friction_model,
-            friction_coefficient
+            friction_coefficient,
+            friction_margin
         );
         base
     }
@@ -449,12 +478,13 @@ impl PushSpec {
     }
 
     /// The plant's push on `model`: the force in newtons, the point from the body frame's
-    /// origin.
-    pub fn on(&self, model: &Model) -> Push {
+    /// origin, the start scaled by `time_scale` (the gait's, [`GaitSpec::time_scale`]; the
+    /// duration is not: the paper's push is 0.41 weights for 0.1 s on every robot).
+    pub fn on(&self, model: &Model, time_scale: f64) -> Push {
         Push {
             force: self.force.newtons(model.total_mass() * model.gravity),
             point: model.body.inertial.com + self.point,
-            start: self.start,
+            start: self.start * time_scale,
             duration: self.duration,
         }
     }
@@ -471,9 +501,10 @@ impl Scenario {
         (self.duration * self.control_rate - 1e-9).ceil().max(0.0) as usize
     }
 
-    /// The plant's push on `model`, or no push.
+    /// The plant's push on `model` ([`PushSpec::on`] with the gait's time scale), or no push.
     pub fn push_on(&self, model: &Model) -> Push {
-        self.push.map_or(Push::NONE, |p| p.on(model))
+        let time_scale = self.gait.time_scale(model);
+        self.push.map_or(Push::NONE, |p| p.on(model, time_scale))
     }
 
     /// The substep of the plant of this scenario.

@@ -242,7 +242,7 @@ impl Simulation {
                 PlantKind::Compliant => ground.friction_coefficient,
             },
             mu_controller,
-            push: scenario.push.map(|p| (p.start, p.end())),
+            push: scenario.push.map(|_| (push.start, push.end())),
             push_force: push.force,
             window: scenario.recovery.window,
             position_tolerance: scenario.recovery.position_tolerance,

@@ -12,6 +12,7 @@ mod failures;
 mod fresh_vs_updated;
 mod kkt;
 mod min_normal_force;
+mod robots;
 mod support;
 mod torque_limits;
 mod tuning;

@@ -22,8 +22,14 @@ pub fn nominal() -> VectorQ {
     model().nominal_configuration()
 }
 
+/// The paper's QP (eq. 37): the defaults for the model without the rows a real robot adds
+/// (torque limits, a friction margin), which their own tests turn on.
 pub fn settings() -> Settings {
-    Settings::for_model(&model())
+    Settings {
+        torque_limits: false,
+        friction_margin: 0.0,
+        ..Settings::for_model(&model())
+    }
 }
 
 /// Four feet, and three feet with LF (the paper's leg 4) swinging.
@@ -42,7 +48,12 @@ pub fn rng(seed: u64) -> ChaCha8Rng {
 /// A random state near the nominal stance: body position +-2 cm, angles +-0.05 rad, joints
 /// +-0.05 rad, body velocities +-0.3 m/s or rad/s, joint rates +-0.5 rad/s.
 pub fn random_state(rng: &mut ChaCha8Rng) -> State {
-    let mut q = nominal();
+    random_state_near(&nominal(), rng)
+}
+
+/// [`random_state`] near the stance `q0` of any robot.
+pub fn random_state_near(q0: &VectorQ, rng: &mut ChaCha8Rng) -> State {
+    let mut q = *q0;
     let mut v = VectorQ::zeros();
     for i in 0..3 {
         q[i] += rng.gen_range(-0.02..0.02);

@@ -50,17 +50,29 @@ fn plants_step_without_allocating() {
 
 /// A simulation's `step` (gait, stance change, controller, plant and the sample) does not
 /// allocate once the controller has solved each contact set once: every step of the walking
-/// push on both plants, with the QP controller and the pseudo-inverse, counted in the ticks
-/// whose contact set an earlier tick had (the failing tick, which formats its reason, aside).
+/// push on both plants, with the QP controller and the pseudo-inverse, on every robot, counted in
+/// the ticks whose contact set an earlier tick had (the failing tick, which formats its reason,
+/// aside).
 #[test]
 fn simulation_steps_without_allocating() {
     use quadbal::scenario::{ControllerKind, PlantKind, Scenario, Simulation};
-    for plant in [PlantKind::Rigid, PlantKind::Compliant] {
-        for controller in [ControllerKind::Qp, ControllerKind::PseudoInverse] {
-            let mut s = Scenario::resolve("walking-push").unwrap();
+    for (robot, plant, controller) in quadbal::builtin::robot_names().into_iter().flat_map(|r| {
+        [PlantKind::Rigid, PlantKind::Compliant]
+            .into_iter()
+            .flat_map(move |p| {
+                [ControllerKind::Qp, ControllerKind::PseudoInverse]
+                    .into_iter()
+                    .map(move |c| (r, p, c))
+            })
+    }) {
+        {
+            let mut s = Scenario::resolve("walking-push")
+                .unwrap()
+                .with_robot(robot)
+                .unwrap();
             s.plant = plant;
             s.controller = controller;
-            let tag = format!("{plant:?} with {controller:?}");
+            let tag = format!("{robot} {plant:?} with {controller:?}");
             let mut sim = Simulation::new(&s).unwrap();
             let mut seen: Vec<ContactSet> = Vec::with_capacity(64);
             let (mut checked, mut allocated, mut changes) = (0, 0, 0);
@@ -80,8 +92,11 @@ fn simulation_steps_without_allocating() {
                 allocated, 0,
                 "{tag}: {allocated} allocations in {checked} steps"
             );
-            assert!(checked > 300, "{tag}: {checked} steps checked");
-            assert!(changes > 0 || sim.stopped().unwrap().is_failure(), "{tag}");
+            // The baseline may fall early (HyQ's does on the compliant plant).
+            let failed = sim.stopped().unwrap().is_failure();
+            let enough = if failed { 100 } else { 300 };
+            assert!(checked > enough, "{tag}: {checked} steps checked");
+            assert!(changes > 0 || failed, "{tag}");
         }
     }
 }

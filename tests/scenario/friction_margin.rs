@@ -1,8 +1,9 @@
-//! A friction safety margin: the controller assuming less friction than the ground has. With
-//! the model's mu the QP puts lightly loaded feet exactly on the friction cone (its pyramid's
-//! corners touch it), and on the compliant plant they slide a little during the oblique push;
-//! told mu = 0.2 on the same 0.25 ground, it keeps every force inside the real cone and no foot
-//! slides at all (what slip remains is the stiction spring's elastic deflection).
+//! A friction safety margin: the controller assuming less friction than the ground has. Planning
+//! on the limit (the paper's QP: the model's mu, `friction_margin` 0) puts lightly loaded feet
+//! exactly on the friction cone (its pyramid's corners touch it), and on the compliant plant they
+//! slide a little during the oblique push; told mu = 0.2 on the same 0.25 ground, it keeps every
+//! force inside the real cone and no foot slides at all (what slip remains is the stiction
+//! spring's elastic deflection).
 
 use quadbal::report::Summary;
 use quadbal::scenario::{run, ControllerKind, PlantKind, Run, Scenario};
@@ -12,6 +13,7 @@ fn oblique(controller_mu: Option<f64>) -> (Run, Summary) {
     s.plant = PlantKind::Compliant;
     s.controller = ControllerKind::Qp;
     s.controller_settings.friction_coefficient = controller_mu;
+    s.controller_settings.friction_margin = Some(0.0);
     let r = run(&s).unwrap();
     assert_eq!(r.info.failure, None);
     let summary = Summary::new(&r.info, &r.samples);

@@ -8,6 +8,7 @@ mod baseline;
 mod file;
 mod friction_margin;
 mod recovery;
+mod robots;
 mod stepping;
 mod sweep;
 mod timeseries;

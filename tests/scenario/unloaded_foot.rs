@@ -20,6 +20,8 @@ fn an_unloaded_stance_foot_is_not_a_lift_off_on_the_rigid_plant() {
         let push = s.push.as_mut().unwrap();
         push.force = quadbal::scenario::PushForce::Newtons(Vector3::new(0.0, -200.0, 0.0));
         push.start = start;
+        // The paper's QP, which plans on the friction limit and so unloads a foot.
+        s.controller_settings.friction_margin = Some(0.0);
         let r = run(&s).unwrap();
         let sum = Summary::new(&r.info, &r.samples);
         let tag = format!("push at {start} s");
