@@ -72,7 +72,7 @@ fn simulate_writes_the_time_series_the_summary_and_the_plots() {
         String::from_utf8_lossy(&out.stderr)
     );
     assert!(
-        stdout.contains("walking-push on compliant with qp: recovered"),
+        stdout.contains("walking-push (starleth) on compliant with qp: recovered"),
         "{stdout}"
     );
 
@@ -177,7 +177,7 @@ fn standing_scenarios_have_no_swing_plots_and_a_scenario_file_path_works() {
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(out.status.success(), "{stdout}");
     assert!(
-        stdout.contains("standing-push on rigid with pseudo-inverse: NOT recovered"),
+        stdout.contains("standing-push (starleth) on rigid with pseudo-inverse: NOT recovered"),
         "{stdout}"
     );
     assert!(dir.join("cop.png").is_file());

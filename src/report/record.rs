@@ -82,6 +82,10 @@ pub struct Sample {
 pub struct RunInfo {
     /// The scenario's name.
     pub scenario: String,
+    /// The robot's name (the model's).
+    pub robot: String,
+    /// The model's joint torque limits (N m), legs in order, HAA, HFE, KFE.
+    pub torque_limits: [f64; 12],
     /// The scenario's description.
     pub description: String,
     /// The plant's name (`rigid`, `compliant`).

@@ -72,6 +72,8 @@ pub struct StatusCounts {
 pub struct Summary {
     /// The scenario's name ([`Scenario::name`](crate::scenario::Scenario::name)).
     pub scenario: String,
+    /// The robot's name ([`Scenario::robot`](crate::scenario::Scenario::robot)).
+    pub robot: String,
     /// `rigid` or `compliant` ([`PlantKind::name`](crate::scenario::PlantKind::name)).
     pub plant: String,
     /// `qp` or `pseudo-inverse`
@@ -107,6 +109,9 @@ pub struct Summary {
     /// Largest |F_t| / F_z of the plant's force on a stance foot over the run; `null` (infinite)
     /// when a stance foot had a tangential force with F_z <= 0.
     pub max_friction_ratio: f64,
+    /// Largest |tau| / limit of any joint over the run (the model's torque limits): above 1, the
+    /// controller asked for a torque the robot does not have.
+    pub max_torque_ratio: f64,
     /// The slip limit mu: the model's on the rigid plant, the ground's on the compliant one.
     pub friction_coefficient: f64,
     /// The controller's friction bound: its assumed mu with the cone; with the pyramid
@@ -174,11 +179,15 @@ impl Summary {
         let mut min_fz = f64::INFINITY;
         let mut min_margin = f64::INFINITY;
         let mut max_slip: f64 = 0.0;
+        let mut max_torque_ratio: f64 = 0.0;
         let (mut slip_ticks, mut lift_ticks) = (0, 0);
         let mut status = StatusCounts::default();
         let dt = info.control_period;
         for s in samples {
             let (dp, da) = pose_errors(s);
+            for (tau, limit) in s.tau.iter().zip(&info.torque_limits) {
+                max_torque_ratio = max_torque_ratio.max(tau.abs() / limit);
+            }
             max_p = max_p.max(dp);
             max_a = max_a.max(da);
             if dp > info.position_tolerance || da > info.angle_tolerance {
@@ -258,6 +267,7 @@ impl Summary {
         let simulated = samples.len() as f64 * dt;
         Summary {
             scenario: info.scenario.clone(),
+            robot: info.robot.clone(),
             plant: info.plant.to_owned(),
             controller: info.controller.to_owned(),
             duration_s: simulated,
@@ -272,6 +282,7 @@ impl Summary {
             final_position_error_m: fp,
             final_angle_error_rad: fa,
             max_friction_ratio: max_ratio,
+            max_torque_ratio,
             friction_coefficient: info.mu,
             controller_friction_bound: info.mu_controller,
             min_normal_force_n: if min_fz.is_finite() { min_fz } else { 0.0 },
@@ -325,8 +336,9 @@ impl Summary {
             format!("QP median {} us", fixed(self.qp_solve_us.median, 0))
         };
         format!(
-            "{} on {} with {}: {} (settle {}, max error {} mm / {} rad, friction ratio {} (mu {}), min Fz {} N, min COP margin {} mm, slip {} mm, lift-off {}, {}, {}x real time)",
+            "{} ({}) on {} with {}: {} (settle {}, max error {} mm / {} rad, friction ratio {} (mu {}), min Fz {} N, min COP margin {} mm, slip {} mm, lift-off {}, {}, {}x real time)",
             self.scenario,
+            self.robot,
             self.plant,
             self.controller,
             outcome,

@@ -231,6 +231,8 @@ impl Simulation {
         let mu_controller = settings.friction_bound();
         let info = RunInfo {
             scenario: scenario.name.clone(),
+            robot: model.name.clone(),
+            torque_limits: std::array::from_fn(|i| model.legs[i / 3].torque_limits[i % 3]),
             description: scenario.description.clone(),
             plant: scenario.plant.name(),
             controller: scenario.controller.name(),
