@@ -7,32 +7,33 @@ from pathlib import Path
 
 
 def by_robot(base):
-    """One row per robot, scenario and plant: the QP's outcome beside the baseline's."""
-    order = {r: i for i, r in enumerate(["starleth", "solo12", "go1", "anymal_c", "hyq"])}
+    """One row per robot and scenario: the QP on both plants (the figures the compliant plant's,
+    the torque ratio the larger of the two), the baseline's outcomes beside."""
+    order = ["starleth", "solo12", "go1", "anymal_c", "hyq"]
     runs = {}
     for f in base.glob("*/*/summary.json"):
         s = json.loads(f.read_text())
         runs[(s["robot"], s["scenario"], s["plant"], s["controller"])] = s
-    print("| robot | scenario | plant | QP: recovered | settle (s) | max error (mm / rad) "
-          "| max friction ratio | max slip (mm) | max torque / limit "
-          "| pseudo-inverse: recovered | its friction ratio | its slip (mm) |")
-    print("|---|---|---|---|---:|---:|---:|---:|---:|---|---:|---:|")
-    keys = sorted({k[:3] for k in runs}, key=lambda k: (order.get(k[0], 99), k[1], k[2]))
+    robots = sorted({k[0] for k in runs}, key=lambda r: order.index(r) if r in order else 99)
 
-    def ratio(x):
-        return "inf" if x is None else f"{x:.3f}"
+    def yes(s):
+        return "yes" if s["recovered"] else "**no**"
 
-    for robot, scenario, plant in keys:
-        q = runs[(robot, scenario, plant, "qp")]
-        b = runs[(robot, scenario, plant, "pseudo-inverse")]
-        settle = q["settle_time_s"]
-        base = "yes" if b["recovered"] else ("**no**, fell" if b["failure"] else "**no**")
-        print(f"| {robot} | {scenario} | {plant} | {'yes' if q['recovered'] else '**no**'} | "
-              f"{'-' if settle is None else f'{settle:.3f}'} | "
-              f"{q['max_position_error_m'] * 1000:.1f} / {q['max_angle_error_rad']:.4f} | "
-              f"{ratio(q['max_friction_ratio'])} | {q['max_foot_slip_m'] * 1000:.2f} | "
-              f"{q['max_torque_ratio']:.2f} | {base} | {ratio(b['max_friction_ratio'])} | "
-              f"{b['max_foot_slip_m'] * 1000:.1f} |")
+    print("| robot | scenario | QP recovered (rigid / compliant) | settle (s) "
+          "| max error (mm / rad) | max slip (mm) | max friction ratio | max torque / limit "
+          "| baseline recovered (rigid / compliant) |")
+    print("|---|---|---|---:|---:|---:|---:|---:|---|")
+    for robot in robots:
+        for scenario in ["standing-push", "oblique-push", "walking-push"]:
+            qr, qc, br, bc = (runs[(robot, scenario, p, c)]
+                              for c in ("qp", "pseudo-inverse") for p in ("rigid", "compliant"))
+            settle = qc["settle_time_s"]
+            print(f"| {robot} | {scenario} | {yes(qr)} / {yes(qc)} | "
+                  f"{'-' if settle is None else f'{settle:.3f}'} | "
+                  f"{qc['max_position_error_m'] * 1000:.1f} / {qc['max_angle_error_rad']:.4f} | "
+                  f"{qc['max_foot_slip_m'] * 1000:.2f} | {qc['max_friction_ratio']:.3f} | "
+                  f"{max(qr['max_torque_ratio'], qc['max_torque_ratio']):.2f} | "
+                  f"{yes(br)} / {yes(bc)} |")
 
 
 def main():
