@@ -58,6 +58,13 @@ pub fn robot_parser() -> PossibleValuesParser {
     PossibleValuesParser::new(quadbal::builtin::robot_names())
 }
 
+/// `--robot` of `sweep`: a robot of this build, or `all` for every one of them.
+pub fn robot_or_all_parser() -> PossibleValuesParser {
+    let mut names = quadbal::builtin::robot_names();
+    names.push("all");
+    PossibleValuesParser::new(names)
+}
+
 /// `--controller`: one of [`CONTROLLERS`] (listed by `--help`), as a [`ControllerKind`].
 pub fn controller_parser() -> impl TypedValueParser<Value = ControllerKind> {
     possible_values(&CONTROLLERS).map(|name| {

@@ -6,6 +6,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod args;
+mod capability;
 mod dynamics;
 mod indexed_png;
 mod plots;

@@ -1,54 +1,67 @@
-//! The capability map as a polar plot: per case a panel, per controller a closed curve of the
-//! largest recovered push force against its direction.
+//! Polar plots of a capability map: panels side by side, each with closed curves of the largest
+//! recovered push (robot weights) against its direction. What the panels and curves are (cases
+//! and controllers, push times, robots) is chosen by [`crate::capability`].
 
 use std::path::Path;
 
 use plotters::prelude::*;
 
 use crate::plots::{head, no_negative_zero, render, Entry, Key, PlotError, FAMILY};
-use quadbal::sweep::SweepPoint;
 
-const COLORS: [RGBColor; 4] = [
+const COLORS: [RGBColor; 6] = [
     RGBColor(31, 119, 180),
     RGBColor(214, 39, 40),
     RGBColor(44, 160, 44),
     RGBColor(148, 103, 189),
+    RGBColor(255, 127, 14),
+    RGBColor(23, 190, 207),
 ];
 
-/// Writes the polar plot of `points` to `path` (PNG).
-pub fn write_polar_plot(path: &Path, points: &[SweepPoint]) -> Result<(), PlotError> {
-    let mut cases: Vec<&str> = Vec::new();
-    let mut controllers: Vec<&str> = Vec::new();
-    for p in points {
-        if !cases.contains(&p.case.as_str()) {
-            cases.push(&p.case);
-        }
-        if !controllers.contains(&p.controller) {
-            controllers.push(p.controller);
-        }
-    }
-    let top = points.iter().map(|p| p.max_force_n).fold(100.0, f64::max);
+/// One closed curve: its legend label and its (direction in degrees, push in weights) points.
+pub struct Curve {
+    pub label: String,
+    pub points: Vec<(f64, f64)>,
+}
+
+/// One panel: its title and its curves (coloured in order, the same colour for the same place
+/// in every panel).
+pub struct Panel {
+    pub title: String,
+    pub curves: Vec<Curve>,
+}
+
+/// Writes `panels` side by side to `path` (PNG), on one radial scale.
+pub fn write_polar_plot(path: &Path, panels: &[Panel]) -> Result<(), PlotError> {
+    let top = panels
+        .iter()
+        .flat_map(|p| &p.curves)
+        .flat_map(|c| &c.points)
+        .map(|p| p.1)
+        .fold(0.2, f64::max);
     let step = nice_step(top / 4.0);
     let radius = (top / step).ceil() * step;
     let extent = radius * 1.08;
-    let entries: Vec<Entry> = controllers
-        .iter()
-        .enumerate()
-        .map(|(i, c)| {
-            let key = Key::Line {
-                color: COLORS[i % COLORS.len()],
-                width: 3,
-                dashed: false,
-            };
-            Entry::new(*c, key)
-        })
-        .collect();
-    render(path, (720 * cases.len().max(1) as u32, 790), |root| {
-        let panels = root.split_evenly((1, cases.len().max(1)));
-        for (panel, case) in panels.iter().zip(&cases) {
+    // Enough decimals for the ring step (0.2 weights: one).
+    let decimals = (-step.log10()).ceil().clamp(0.0, 6.0) as usize;
+    let label = move |v: &f64| no_negative_zero(format!("{v:.decimals$}"));
+    render(path, (720 * panels.len().max(1) as u32, 790), |root| {
+        let areas = root.split_evenly((1, panels.len().max(1)));
+        for (area, panel) in areas.iter().zip(panels) {
+            let entries: Vec<Entry> = panel
+                .curves
+                .iter()
+                .enumerate()
+                .map(|(i, c)| {
+                    let key = Key::Line {
+                        color: COLORS[i % COLORS.len()],
+                        width: 3,
+                        dashed: false,
+                    };
+                    Entry::new(c.label.clone(), key)
+                })
+                .collect();
             // The legend under the caption, above the plot: it covers no curve.
-            let title = format!("largest recovered 0.1 s push: {case}");
-            let body = head(panel, (&title, 22), (&entries, 15), (16 + 56, 40))?;
+            let body = head(area, (&panel.title, 22), (&entries, 15), (16 + 56, 40))?;
             let builder = || {
                 let mut b = ChartBuilder::on(&body);
                 b.margin(16)
@@ -58,7 +71,7 @@ pub fn write_polar_plot(path: &Path, points: &[SweepPoint]) -> Result<(), PlotEr
                     .y_label_area_size(56);
                 b
             };
-            // Equal scales on both axes, so that a circle of constant force looks round: the
+            // Equal scales on both axes, so that a circle of constant push looks round: the
             // ranges cover the largest circle and have the plotting area's shape (measured on
             // a chart of the same layout; building one draws nothing).
             let (w, h) = builder()
@@ -78,16 +91,17 @@ pub fn write_polar_plot(path: &Path, points: &[SweepPoint]) -> Result<(), PlotEr
             chart
                 .configure_mesh()
                 .disable_mesh()
-                .x_desc("push force along x (N)")
-                .y_desc("push force along y (N)")
+                .x_desc("push along x (robot weights m g)")
+                .y_desc("push along y (robot weights m g)")
                 .label_style((FAMILY, 14))
-                .x_label_formatter(&|v| no_negative_zero(format!("{v:.0}")))
-                .y_label_formatter(&|v| no_negative_zero(format!("{v:.0}")))
+                .x_label_formatter(&label)
+                .y_label_formatter(&label)
                 .draw()
                 .map_err(|e| e.to_string())?;
             let grey = RGBColor(200, 200, 200);
-            let mut r = step;
-            while r <= radius + 1e-9 {
+            let mut ring = 1;
+            while ring as f64 * step <= radius * (1.0 + 1e-9) {
+                let r = ring as f64 * step;
                 let circle: Vec<(f64, f64)> = (0..=120)
                     .map(|k| {
                         let a = std::f64::consts::TAU * f64::from(k) / 120.0;
@@ -99,20 +113,20 @@ pub fn write_polar_plot(path: &Path, points: &[SweepPoint]) -> Result<(), PlotEr
                     .map_err(|e| e.to_string())?;
                 chart
                     .draw_series(std::iter::once(Text::new(
-                        format!("{r:.0} N"),
+                        label(&r),
                         (r * 0.72, r * 0.70),
                         (FAMILY, 13).into_font().color(&RGBColor(120, 120, 120)),
                     )))
                     .map_err(|e| e.to_string())?;
-                r += step;
+                ring += 1;
             }
-            for (i, controller) in controllers.iter().enumerate() {
-                let mut curve: Vec<(f64, f64)> = points
+            for (i, c) in panel.curves.iter().enumerate() {
+                let mut curve: Vec<(f64, f64)> = c
+                    .points
                     .iter()
-                    .filter(|p| p.case == *case && p.controller == *controller)
-                    .map(|p| {
-                        let a = p.direction_deg.to_radians();
-                        (p.max_force_n * a.cos(), p.max_force_n * a.sin())
+                    .map(|&(deg, r)| {
+                        let a = deg.to_radians();
+                        (r * a.cos(), r * a.sin())
                     })
                     .collect();
                 if let Some(&first) = curve.first() {
@@ -147,19 +161,16 @@ mod tests {
 
     #[test]
     fn a_round_map_is_drawn_round_and_whole_as_a_palette_png() {
-        // 400 N in every direction: a circle at the outer ring.
-        let points: Vec<SweepPoint> = (0..32)
-            .map(|k| SweepPoint {
-                case: "standing".into(),
-                controller: "qp",
-                direction_deg: f64::from(k) * 360.0 / 32.0,
-                max_force_n: 400.0,
-                failed_at_n: Some(410.0),
-                runs: 1,
-            })
-            .collect();
+        // 0.8 weights in every direction: a circle at the outer ring.
+        let panel = Panel {
+            title: "standing".into(),
+            curves: vec![Curve {
+                label: "qp".into(),
+                points: (0..32).map(|k| (f64::from(k) * 360.0 / 32.0, 0.8)).collect(),
+            }],
+        };
         let path = std::env::temp_dir().join(format!("quadbal-polar-{}.png", std::process::id()));
-        write_polar_plot(&path, &points).unwrap();
+        write_polar_plot(&path, &[panel]).unwrap();
         let bytes = std::fs::read(&path).unwrap();
         let _ = std::fs::remove_file(&path);
         let mut reader = png::Decoder::new(bytes.as_slice()).read_info().unwrap();
@@ -181,5 +192,12 @@ mod tests {
         let (w, h) = ((x1 - x0) as f64, (y1 - y0) as f64);
         assert!(x0 > 60 && x1 < width - 40, "{x0}..{x1} of {width}");
         assert!((w / h - 1.0).abs() < 0.03, "{w} x {h} px");
+    }
+
+    #[test]
+    fn ring_steps_are_round_numbers() {
+        assert_eq!(nice_step(0.17), 0.2);
+        assert_eq!(nice_step(0.3), 0.5);
+        assert_eq!(nice_step(120.0), 200.0);
     }
 }
