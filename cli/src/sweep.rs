@@ -6,7 +6,7 @@ use std::time::Instant;
 
 use crate::capability::write_figures;
 use quadbal::report::write_atomic;
-use quadbal::scenario::ControllerKind;
+use quadbal::scenario::{ControllerKind, GaitSpec};
 use quadbal::sweep::{
     merge, sweep, to_csv, Case, Part, Shard, SweepConfig, SweepPoint, SweepRecord, VERSION,
 };
@@ -121,7 +121,8 @@ fn config(args: &SweepArgs) -> Result<SweepConfig, String> {
         if let Some(h) = args.substep {
             case.scenario.physics.compliant_substep = h;
         }
-        if case.push_starts.len() > 1 {
+        // The crawl's case: its pushes across the swing.
+        if matches!(case.scenario.gait, GaitSpec::Crawl(_)) {
             *case = Case::across_swing(&case.name, case.scenario.clone(), args.swing_pushes)
                 .map_err(|e| format!("sweep: --swing-pushes: {e}"))?;
         }
@@ -260,7 +261,7 @@ mod tests {
     use super::*;
     use clap::Parser;
 
-    #[derive(Parser)]
+    #[derive(Debug, Parser)]
     struct Cli {
         #[command(flatten)]
         sweep: SweepArgs,
