@@ -50,7 +50,7 @@ pub fn run_size_gb(ticks: f64) -> (f64, f64) {
 // ---------------------------------------------------------------- scenario: push
 
 /// Largest push force, in weights of the built-in robot (|force| <= this * m g, about 4.9 kN
-/// for its 50 kg): a kick or a collision, not a vehicle. The sweep's `max_force` has the same
+/// for its 50 kg): a kick or a collision, not a vehicle. The sweep's `max_push` has the same
 /// bound.
 pub const MAX_PUSH_WEIGHTS: f64 = 10.0;
 /// Farthest push point from the body centre, in body diagonals (|point| <= this * |body.size|,
@@ -94,10 +94,10 @@ pub const MAX_MARGIN: f64 = 1.0;
 
 /// Most push directions of a sweep: one per degree.
 pub const MAX_DIRECTIONS: usize = 360;
-/// Most points (cases x controllers x directions) of a sweep: each is a bisection of up to
-/// about 15 simulations of a few seconds each.
+/// Most points (robots x controllers x push starts x directions) of a sweep, whole or all its
+/// shards together: each is a bisection of up to about 15 simulations of a few seconds each.
 pub const MAX_SWEEP_POINTS: usize = 1_440;
-/// Finest bisection bracket, relative to `max_force` (`resolution >= this * max_force`): at
+/// Finest bisection bracket, relative to `max_push` (`resolution >= this * max_push`): at
 /// most 14 halvings, and always far above the float spacing of the force.
 pub const MIN_RELATIVE_RESOLUTION: f64 = 1e-4;
 /// Most worker threads of a sweep.

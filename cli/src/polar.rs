@@ -166,7 +166,9 @@ mod tests {
             title: "standing".into(),
             curves: vec![Curve {
                 label: "qp".into(),
-                points: (0..32).map(|k| (f64::from(k) * 360.0 / 32.0, 0.8)).collect(),
+                points: (0..32)
+                    .map(|k| (f64::from(k) * 360.0 / 32.0, 0.8))
+                    .collect(),
             }],
         };
         let path = std::env::temp_dir().join(format!("quadbal-polar-{}.png", std::process::id()));

@@ -74,7 +74,10 @@ pub fn run(args: &SweepArgs) -> Result<String, String> {
     if let Some(SweepCommand::Merge(m)) = &args.command {
         return run_merge(m);
     }
-    let out = args.out.as_ref().expect("clap requires --out without a subcommand");
+    let out = args
+        .out
+        .as_ref()
+        .expect("clap requires --out without a subcommand");
     let config = config(args)?;
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     let started = Instant::now();
@@ -144,8 +147,7 @@ fn stem(shard: Option<Shard>) -> String {
 fn write_map(out: &Path, record: &SweepRecord, points: &[SweepPoint]) -> Result<String, String> {
     let stem = stem(record.shard);
     let csv = out.join(format!("{stem}.csv"));
-    write_atomic(&csv, to_csv(points).as_bytes())
-        .map_err(|e| format!("{}: {e}", csv.display()))?;
+    write_atomic(&csv, to_csv(points).as_bytes()).map_err(|e| format!("{}: {e}", csv.display()))?;
     let json = out.join(format!("{stem}.json"));
     let text = serde_json::to_string_pretty(record).expect("a record serialises") + "\n";
     write_atomic(&json, text.as_bytes()).map_err(|e| format!("{}: {e}", json.display()))?;
@@ -283,7 +285,10 @@ mod tests {
             config(&Cli::parse_from(argv).sweep).unwrap().robots
         };
         assert_eq!(robots(&[]), ["starleth"]);
-        assert_eq!(robots(&["--robot", "go1", "--robot", "hyq"]), ["go1", "hyq"]);
+        assert_eq!(
+            robots(&["--robot", "go1", "--robot", "hyq"]),
+            ["go1", "hyq"]
+        );
         assert_eq!(robots(&["--robot", "all"]), quadbal::builtin::robot_names());
         let e = Cli::try_parse_from(["quadbal", "--robot", "spot", "--out", "x"]).unwrap_err();
         assert!(e.to_string().contains("possible values"), "{e}");

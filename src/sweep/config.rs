@@ -17,7 +17,9 @@ pub struct Case {
     /// for each map.
     pub scenario: Scenario,
     /// The push start times (s), each a separate map (the `push_start_s` column): during a
-    /// swing the limit depends on when the push comes.
+    /// swing the limit depends on when the push comes. In the scenario's time: on a robot whose
+    /// crawl is scaled ([`GaitSpec::time_scale`]) the plant scales the push's start with it, so
+    /// one start is one moment of the swing on every robot.
     pub push_starts: Vec<f64>,
 }
 
@@ -190,7 +192,10 @@ impl SweepConfig {
         }
         for (i, c) in self.controllers.iter().enumerate() {
             if self.controllers[..i].contains(c) {
-                return Err(SweepError::Duplicate(format!("controllers: `{}`", c.name())));
+                return Err(SweepError::Duplicate(format!(
+                    "controllers: `{}`",
+                    c.name()
+                )));
             }
         }
         for (i, c) in self.cases.iter().enumerate() {

@@ -37,8 +37,14 @@ fn qp_recovers_from_larger_pushes_than_the_baseline() {
             .failed_at
             .expect("1.6 weights for 0.1 s is more than any controller can take");
         assert!(failed - qp.max_push <= 0.1, "bracket width {qp:?}");
-        assert!(pinv.max_push < qp.max_push, "baseline {pinv:?} vs QP {qp:?}");
-        assert_eq!(qp.weight_n, quadbal::bounds::builtin_weight_and_diagonal().0);
+        assert!(
+            pinv.max_push < qp.max_push,
+            "baseline {pinv:?} vs QP {qp:?}"
+        );
+        assert_eq!(
+            qp.weight_n,
+            quadbal::bounds::builtin_weight_and_diagonal().0
+        );
         assert_eq!(qp.max_push_n(), qp.max_push * qp.weight_n);
     }
     let csv = to_csv(&points);
@@ -97,7 +103,10 @@ fn bad_sweep_settings_are_refused() {
     let mut config = SweepConfig::new().unwrap();
     config.cases[1].push_starts.push(2.95);
     let e = config.validate().unwrap_err();
-    assert!(matches!(e, SweepError::PushStart { start, .. } if start == 2.95), "{e:?}");
+    assert!(
+        matches!(e, SweepError::PushStart { start, .. } if start == 2.95),
+        "{e:?}"
+    );
     assert!(e.to_string().starts_with("push_starts"), "{e}");
 
     let mut config = SweepConfig::new().unwrap();
@@ -274,7 +283,10 @@ fn a_merge_needs_every_shard_once_from_one_configuration() {
     let (config, parts) = made_up_parts(4);
     let (_, merged) = merge(&parts).unwrap();
     assert_eq!(merged.len(), config.points().len());
-    assert!(merged.iter().enumerate().all(|(k, p)| p.max_push == k as f64 * 0.01));
+    assert!(merged
+        .iter()
+        .enumerate()
+        .all(|(k, p)| p.max_push == k as f64 * 0.01));
 
     let e = merge(&[parts[0].clone(), parts[1].clone(), parts[3].clone()]).unwrap_err();
     assert_eq!(
@@ -295,7 +307,10 @@ fn a_merge_needs_every_shard_once_from_one_configuration() {
     let mut other = parts.clone();
     other[2].record.config.resolution = 0.05;
     let e = merge(&other).unwrap_err();
-    assert!(matches!(&e, MergeError::Config { field, .. } if field == "`resolution`"), "{e:?}");
+    assert!(
+        matches!(&e, MergeError::Config { field, .. } if field == "`resolution`"),
+        "{e:?}"
+    );
     assert!(
         e.to_string()
             .starts_with("capability.shard-3-of-4.csv: run with another `resolution` than"),
@@ -305,11 +320,17 @@ fn a_merge_needs_every_shard_once_from_one_configuration() {
     let mut other = parts.clone();
     other[1].record.version = "0.0.1".into();
     let e = merge(&other).unwrap_err();
-    assert!(matches!(&e, MergeError::Config { field, .. } if field == "version"), "{e:?}");
+    assert!(
+        matches!(&e, MergeError::Config { field, .. } if field == "version"),
+        "{e:?}"
+    );
 
     let (_, of_three) = made_up_parts(3);
     let e = merge(&[parts[0].clone(), of_three[1].clone()]).unwrap_err();
-    assert!(matches!(e, MergeError::ShardCount { count: 4, .. }), "{e:?}");
+    assert!(
+        matches!(e, MergeError::ShardCount { count: 4, .. }),
+        "{e:?}"
+    );
 
     let mut whole = parts[0].clone();
     whole.record.shard = None;
