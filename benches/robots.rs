@@ -1,6 +1,7 @@
-//! The terms one control tick needs with four feet in stance (`all_terms` then
-//! `contact_terms(ContactSet::ALL, ..)`), for every model in `models/`: the generated code
-//! against the numeric RNEA/CRBA. `scripts/bench_robots.py` puts the medians beside Pinocchio's
+//! Per robot: the terms one control tick needs with four feet in stance (`all_terms` then
+//! `contact_terms(ContactSet::ALL, ..)`), for every model in `models/`, the generated code
+//! against the numeric RNEA/CRBA; the whole control tick on random states and on the robot's
+//! standing-push trajectory; and the compliant plant's scenario runs (the real-time factor). `scripts/bench_robots.py` puts the medians beside Pinocchio's
 //! (`scripts/bench_pinocchio.sh`) on the same robots; `make bench-robots` runs all three.
 //!
 //! Each iteration takes the next of a fixed set of seeded states near the nominal stance, so
@@ -10,7 +11,9 @@ use std::path::PathBuf;
 use std::time::Duration;
 
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
+use quadbal::controller::{BalanceController, QpController, Reference, Settings, State};
 use quadbal::dynamics::{independent_velocity, AllTerms, Dynamics, VectorQ};
+use quadbal::scenario::{run, PlantKind, Scenario};
 use quadbal::{ContactSet, GeneratedDynamics, MatrixV, Model, NumericDynamics};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -86,5 +89,75 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(robots, bench);
+/// The control tick (`QpController::step` with the defaults for the robot, four feet) on
+/// random states near the stance and on the states of the robot's own standing push (the
+/// compliant plant's trajectory, where the active set changes as the push comes and goes).
+fn control_tick(c: &mut Criterion) {
+    let mut g = c.benchmark_group("robot_control_tick");
+    g.warm_up_time(Duration::from_millis(500));
+    g.measurement_time(Duration::from_secs(2));
+    for robot in quadbal::builtin::robot_names() {
+        let dynamics = quadbal::builtin::robot(robot).expect("a robot of the build");
+        let model = dynamics.model().clone();
+        let reference = Reference::at_rest(model.nominal_configuration());
+        let random: Vec<State> = states(&model)
+            .into_iter()
+            .map(|(q, v)| State { q, v: v * 0.3 })
+            .collect();
+        let mut scenario = Scenario::resolve("standing-push")
+            .and_then(|s| Ok(s.with_robot(robot)?))
+            .expect("the shipped scenario runs on every robot");
+        scenario.plant = PlantKind::Compliant;
+        let trajectory: Vec<State> = run(&scenario)
+            .expect("the standing push runs")
+            .samples
+            .iter()
+            .map(|s| State { q: s.q, v: s.v })
+            .collect();
+        for (label, inputs) in [("random", &random), ("trajectory", &trajectory)] {
+            let mut ctrl = QpController::new(dynamics.clone(), Settings::for_model(&model))
+                .expect("the defaults are valid");
+            let mut next = 0;
+            g.bench_function(BenchmarkId::new(label, robot), |b| {
+                b.iter(|| {
+                    let state = &inputs[next];
+                    next = (next + 1) % inputs.len();
+                    ctrl.step(black_box(state), &reference, ContactSet::ALL)
+                        .expect("a tick near the stance")
+                        .tau
+                })
+            });
+        }
+    }
+    g.finish();
+}
+
+/// The standing and walking pushes on the compliant plant with the QP, per robot: the
+/// simulation loop's wall time (what `summary.json`'s `realtime_factor` divides; 3 s simulated).
+fn compliant_runs(c: &mut Criterion) {
+    let mut g = c.benchmark_group("robot_compliant_run");
+    g.sample_size(10);
+    for robot in quadbal::builtin::robot_names() {
+        for name in ["standing-push", "walking-push"] {
+            let mut scenario = Scenario::resolve(name)
+                .and_then(|s| Ok(s.with_robot(robot)?))
+                .expect("the shipped scenario runs on every robot");
+            scenario.plant = PlantKind::Compliant;
+            g.bench_function(BenchmarkId::new(name, robot), |b| {
+                b.iter_custom(|iters| {
+                    (0..iters)
+                        .map(|_| {
+                            let r = run(&scenario).expect("the run starts");
+                            assert!(r.info.failure.is_none(), "{:?}", r.info.failure);
+                            Duration::from_secs_f64(r.info.wall_time)
+                        })
+                        .sum()
+                })
+            });
+        }
+    }
+    g.finish();
+}
+
+criterion_group!(robots, bench, control_tick, compliant_runs);
 criterion_main!(robots);

@@ -41,8 +41,8 @@ def casadi_instructions(robot):
     return total
 
 
-def criterion_median(base, implementation, robot):
-    est = base / "robot_tick_set" / implementation / robot / "new" / "estimates.json"
+def criterion_median(base, implementation, robot, group="robot_tick_set"):
+    est = base / group / implementation / robot / "new" / "estimates.json"
     if not est.exists():
         sys.exit(f"no {est}: run `cargo bench -p quadbal --bench robots` first")
     return json.loads(est.read_text())["median"]["point_estimate"]
@@ -86,6 +86,19 @@ def main():
         pin_cols = f"{pin / 1000:.2f} µs | {pin / gen:.1f}x" if pin else "– | –"
         print(f"| {robot} | {total_mass(model):.2f} kg | {gen / 1000:.2f} µs "
               f"| {num / 1000:.2f} µs | {pin_cols} | {casadi_instructions(robot)} |")
+    # The controller and the compliant plant, per robot (benches/robots.rs's other groups).
+    print("\n| robot | control tick, random states | control tick, standing-push trajectory "
+          "| standing push, compliant plant | walking push, compliant plant |")
+    print("|---|---:|---:|---:|---:|")
+    for path in sorted((ROOT / "models").glob("*.toml")):
+        robot = tomllib.loads(path.read_text())["name"]
+        tick = [criterion_median(base, k, robot, "robot_control_tick")
+                for k in ("random", "trajectory")]
+        # 3 s simulated per run: the real-time factor is 3 s over the run's wall time.
+        rtf = [3e9 / criterion_median(base, k, robot, "robot_compliant_run")
+               for k in ("standing-push", "walking-push")]
+        print(f"| {robot} | {tick[0] / 1000:.1f} µs | {tick[1] / 1000:.1f} µs "
+              f"| {rtf[0]:.0f}x real time | {rtf[1]:.0f}x real time |")
 
 
 if __name__ == "__main__":
