@@ -100,9 +100,16 @@ fn control_tick(c: &mut Criterion) {
         let dynamics = quadbal::builtin::robot(robot).expect("a robot of the build");
         let model = dynamics.model().clone();
         let reference = Reference::at_rest(model.nominal_configuration());
-        let random: Vec<State> = states(&model)
-            .into_iter()
-            .map(|(q, v)| State { q, v: v * 0.3 })
+        // The controller bench's distribution (benches/controller.rs): every coordinate within
+        // 2 cm or 0.02 rad of the stance, every rate within 0.3: a robot being balanced, not
+        // the tick-set's wider spread.
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let q0 = model.nominal_configuration();
+        let random: Vec<State> = (0..N_STATES)
+            .map(|_| State {
+                q: VectorQ::from_fn(|i, _| q0[i] + rng.gen_range(-0.02..0.02)),
+                v: VectorQ::from_fn(|_, _| rng.gen_range(-0.3..0.3)),
+            })
             .collect();
         let mut scenario = Scenario::resolve("standing-push")
             .and_then(|s| Ok(s.with_robot(robot)?))

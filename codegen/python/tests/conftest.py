@@ -109,3 +109,27 @@ def perturbed(tmp_path_factory):
     toml.write_text(perturbed_model_text())
     model = load_model_json(rust_model_json(toml, tmp))
     return model, {s.name: s.function for s in derive(model).specs}
+
+
+# ------------------------------------------------------------- Pinocchio on the original URDFs
+
+
+def pinocchio_on_urdf(urdf_path):
+    """Pinocchio's model of a URDF with a root of PX, PY, PZ, RZ, RY, RX joints: its q and v are
+    quadbal's x, y, z, yaw, pitch, roll (ZYX) and their time derivatives."""
+    import pinocchio as pin
+
+    root = pin.JointModelComposite()
+    for j in (pin.JointModelPX(), pin.JointModelPY(), pin.JointModelPZ(),
+              pin.JointModelRZ(), pin.JointModelRY(), pin.JointModelRX()):
+        root.addJoint(j)
+    return pin.buildModelFromUrdf(str(urdf_path), root)
+
+
+@pytest.fixture(scope="module")
+def worst():
+    """The largest relative error per key (robot, term...), printed at the end (pytest -s)."""
+    table = {}
+    yield table
+    for key, value in sorted(table.items()):
+        print(f"\nworst relative error vs Pinocchio, {key}: {value:.2e}", end="")

@@ -21,6 +21,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
+from conftest import pinocchio_on_urdf
 from quadbal_codegen.urdf import import_model, load_recipe
 
 ROOT = Path(__file__).resolve().parents[3]
@@ -40,11 +41,7 @@ def pinocchio_robot(robot):
     frame ids of the four foot-sphere centres."""
     imported, _ = import_model(load_recipe(str(ROOT / "models" / "import" / f"{robot}.toml")))
     assert imported.root_in_body.is_identity(), "Pinocchio's root joint would move another frame"
-    root = pin.JointModelComposite()
-    for j in (pin.JointModelPX(), pin.JointModelPY(), pin.JointModelPZ(),
-              pin.JointModelRZ(), pin.JointModelRY(), pin.JointModelRX()):
-        root.addJoint(j)
-    pm = pin.buildModelFromUrdf(str(imported.options.urdf.path), root)
+    pm = pinocchio_on_urdf(imported.options.urdf.path)
     assert pm.nq == pm.nv == 18
     index = list(range(6))
     for leg in LEGS:
@@ -84,14 +81,6 @@ def quadbal_dynamics(robot, states, numeric, tmp_path):
     assert out.returncode == 0, out.stderr
     return json.loads(out.stdout)
 
-
-@pytest.fixture(scope="module")
-def worst():
-    """The largest relative error per robot, implementation and term (printed with pytest -s)."""
-    table = {}
-    yield table
-    for key, value in sorted(table.items()):
-        print(f"\nworst relative error vs Pinocchio, {key}: {value:.2e}", end="")
 
 
 @pytest.mark.parametrize("numeric", [False, True], ids=["generated", "numeric"])

@@ -11,6 +11,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
+from conftest import pinocchio_on_urdf
 from quadbal_codegen.__main__ import main
 from quadbal_codegen.urdf import import_model, load_recipe
 from quadbal_codegen.urdf.options import Options, Source, erd_share
@@ -237,7 +238,7 @@ def test_dummy_root(tmp_path):
     options = Options(name="test", urdf=Source(tmp_path / "robot.urdf", "robot.urdf"),
                       nominal={leg: (0.0, 0.7, -1.4) for leg in LEGS})
     model, _ = import_model(options)
-    pm = pinocchio_robot(tmp_path / "robot.urdf")
+    pm = pinocchio_on_urdf(tmp_path / "robot.urdf")
     data = pm.createData()
     index = [pm.joints[pm.getJointId(j.name)].idx_q for leg in LEGS for j in model.legs[leg].joints]
     rng = np.random.default_rng(3)
@@ -438,25 +439,9 @@ def quadbal_energy_and_com(m, q, v):
     return energy, first / total, total
 
 
-def pinocchio_robot(urdf_path):
-    root = pin.JointModelComposite()
-    for j in (pin.JointModelPX(), pin.JointModelPY(), pin.JointModelPZ(),
-              pin.JointModelRZ(), pin.JointModelRY(), pin.JointModelRX()):
-        root.addJoint(j)
-    return pin.buildModelFromUrdf(str(urdf_path), root)
-
-
 def rel(a, b):
     return float(np.linalg.norm(np.asarray(a) - np.asarray(b)) / max(1.0, np.linalg.norm(b)))
 
-
-@pytest.fixture(scope="module")
-def worst():
-    """The largest relative error per robot and quantity, printed at the end (pytest -s)."""
-    table = {}
-    yield table
-    for key, value in sorted(table.items()):
-        print(f"\nworst relative error vs Pinocchio, {key}: {value:.2e}", end="")
 
 
 @pytest.mark.parametrize("robot", ROBOTS)
@@ -464,7 +449,7 @@ def test_against_pinocchio(robot, worst):
     model, text = import_model(load_recipe(str(ROOT / "models" / "import" / f"{robot}.toml")))
     m = tomllib.loads(text)
     assert model.root_in_body.is_identity(), "Pinocchio's free flyer would move another frame"
-    pm = pinocchio_robot(model.options.urdf.path)
+    pm = pinocchio_on_urdf(model.options.urdf.path)
     data = pm.createData()
     assert pm.nq == pm.nv == 18
     # quadbal coordinate -> Pinocchio's, by joint name
