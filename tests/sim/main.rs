@@ -9,6 +9,7 @@ mod faults;
 mod free_fall;
 mod push_slip;
 mod rigid_feet_fixed;
+mod sphere_feet;
 mod standing;
 mod substep_convergence;
 mod support;
