@@ -112,7 +112,7 @@ fn control_tick(c: &mut Criterion) {
             })
             .collect();
         let mut scenario = Scenario::resolve("standing-push")
-            .and_then(|s| Ok(s.with_robot(robot)?))
+            .and_then(|s| s.with_robot(robot))
             .expect("the shipped scenario runs on every robot");
         scenario.plant = PlantKind::Compliant;
         let trajectory: Vec<State> = run(&scenario)
@@ -147,7 +147,7 @@ fn compliant_runs(c: &mut Criterion) {
     for robot in quadbal::builtin::robot_names() {
         for name in ["standing-push", "walking-push"] {
             let mut scenario = Scenario::resolve(name)
-                .and_then(|s| Ok(s.with_robot(robot)?))
+                .and_then(|s| s.with_robot(robot))
                 .expect("the shipped scenario runs on every robot");
             scenario.plant = PlantKind::Compliant;
             g.bench_function(BenchmarkId::new(name, robot), |b| {
