@@ -40,6 +40,17 @@ pub struct SolveArgs {
     /// The controller.
     #[arg(long, default_value = "qp", value_parser = crate::args::controller_parser())]
     pub controller: ControllerKind,
+    /// The friction coefficient the controller assumes; default: the model's.
+    #[arg(long)]
+    pub friction: Option<f64>,
+    /// The fraction of it the QP keeps in reserve, in [0, 1); default 0.1 (0: the paper's QP,
+    /// planning on the limit).
+    #[arg(long)]
+    pub friction_margin: Option<f64>,
+    /// Leave out the QP's torque-limit rows (the paper has none); by default the model's
+    /// torque limits are rows of the QP.
+    #[arg(long)]
+    pub no_torque_limits: bool,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -113,7 +124,37 @@ pub fn run(args: &SolveArgs) -> Result<String, SolveCliError> {
     let mut reference = Reference::at_rest(parse(configuration, "q-ref", &args.q_ref, nominal)?);
     reference.v = parse(velocity, "v-ref", &args.v_ref, VectorQ::zeros())?;
     let contacts: ContactSet = args.stance.parse()?;
-    let settings = Settings::for_model(&model);
+    let mut settings = Settings::for_model(&model);
+    if let Some(mu) = args.friction {
+        let max = quadbal::bounds::MAX_FRICTION_COEFFICIENT;
+        if mu > max {
+            return Err(ArgError {
+                flag: "friction",
+                message: format!("{mu} is more than {max}"),
+            }
+            .into());
+        }
+        settings.friction_coefficient = mu;
+    }
+    if let Some(margin) = args.friction_margin {
+        settings.friction_margin = margin;
+    }
+    settings.torque_limits &= !args.no_torque_limits;
+    // Checked here so that a bad value names its flag (the controller would name the field).
+    settings.validate().map_err(|e| match e {
+        ControlError::InvalidSettings { field, reason } => ArgError {
+            flag: match field {
+                "friction_coefficient" => "friction",
+                "friction_margin" => "friction-margin",
+                other => other,
+            },
+            message: reason.to_owned(),
+        },
+        other => ArgError {
+            flag: "settings",
+            message: other.to_string(),
+        },
+    })?;
     let dynamics = GeneratedDynamics::new(model)?;
     let out = match args.controller {
         ControllerKind::Qp => {

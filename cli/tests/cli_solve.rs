@@ -107,3 +107,81 @@ fn bad_input_gets_a_clear_error() {
         assert!(err.contains(expected), "`{err}` lacks `{expected}`");
     }
 }
+
+/// The largest |F_t| / F_z of the tick's forces.
+fn friction_ratio(j: &Value) -> f64 {
+    j["forces"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| {
+            let f: Vec<f64> = f
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_f64().unwrap())
+                .collect();
+            f[0].hypot(f[1]) / f[2]
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn friction_and_its_margin_are_options() {
+    // A sideways rush: the QP wants more friction than the feet have and takes all it may.
+    let v = "0,2,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0";
+    let default = friction_ratio(&json(&["--v", v]));
+    let paper = friction_ratio(&json(&["--v", v, "--friction-margin", "0"]));
+    let low = friction_ratio(&json(&[
+        "--v",
+        v,
+        "--friction",
+        "0.2",
+        "--friction-margin",
+        "0",
+    ]));
+    // The pyramid's corners touch the cone: per component mu / sqrt(2), the ratio at most mu.
+    assert!(
+        default <= 0.9 * 0.25 + 1e-9 && default > 0.9 * 0.25 / 2f64.sqrt() - 1e-9,
+        "{default}"
+    );
+    assert!(
+        paper <= 0.25 + 1e-9 && paper > default,
+        "{paper} vs {default}"
+    );
+    assert!(low <= 0.2 + 1e-9 && low < paper, "{low} vs {paper}");
+    let (ok, _, err) = run(&["--friction-margin", "1.5"]);
+    assert!(
+        !ok && err.contains("--friction-margin: must be in [0, 1)"),
+        "{err}"
+    );
+    let (ok, _, err) = run(&["--friction", "100"]);
+    assert!(
+        !ok && err.contains("--friction: 100 is more than 10"),
+        "{err}"
+    );
+}
+
+#[test]
+fn torque_limits_are_rows_unless_left_out() {
+    // Solo12's 2.7 N m joints, the body falling at 5 m/s: stopping it needs more.
+    let v = "0,0,-5,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0";
+    let max_tau = |j: &Value| {
+        j["tau"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|t| t.as_f64().unwrap().abs())
+            .fold(0.0, f64::max)
+    };
+    let limited = max_tau(&json(&["--robot", "solo12", "--v", v]));
+    let free = max_tau(&json(&[
+        "--robot",
+        "solo12",
+        "--v",
+        v,
+        "--no-torque-limits",
+    ]));
+    assert!(limited <= 2.7 * (1.0 + 1e-9), "{limited}");
+    assert!(free > 2.7, "without the rows the QP asks for {free} N m");
+}
