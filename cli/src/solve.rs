@@ -51,6 +51,11 @@ pub struct SolveArgs {
     /// torque limits are rows of the QP.
     #[arg(long)]
     pub no_torque_limits: bool,
+    /// A singular stance leg is an error (exit 1, no torques) instead of a hold: by default the
+    /// tick holds, zero accelerations under the least-norm static forces, with status
+    /// `singular_leg_hold`.
+    #[arg(long)]
+    pub strict: bool,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -140,6 +145,7 @@ pub fn run(args: &SolveArgs) -> Result<String, SolveCliError> {
         settings.friction_margin = margin;
     }
     settings.torque_limits &= !args.no_torque_limits;
+    settings.strict = args.strict;
     // Checked here so that a bad value names its flag (the controller would name the field).
     settings.validate().map_err(|e| match e {
         ControlError::InvalidSettings { field, reason } => ArgError {

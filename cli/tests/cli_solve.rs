@@ -99,12 +99,34 @@ fn bad_input_gets_a_clear_error() {
             "invalid value 'lqr' for '--controller <CONTROLLER>'\n  [possible values: qp, pseudo-inverse]",
         ),
         (vec!["--stance", "LF,XX"], "unknown leg `XX`"),
-        (vec!["--q", straight], "stance leg LF is singular"),
+        (vec!["--q", straight, "--strict"], "stance leg LF is singular"),
     ] {
         let (ok, out, err) = run(&args);
         assert!(!ok, "{args:?} must fail");
         assert!(out.is_empty(), "nothing on stdout on error: {out}");
         assert!(err.contains(expected), "`{err}` lacks `{expected}`");
+    }
+}
+
+#[test]
+fn a_singular_stance_leg_holds_unless_strict() {
+    let straight = "0,0,0.42,0,0,0,0,0,0,0,0.6,-1.2,0,0.6,-1.2,0,0.6,-1.2";
+    for controller in ["qp", "pseudo-inverse"] {
+        let (ok, out, err) = run(&["--q", straight, "--controller", controller]);
+        assert!(ok, "{controller}: {err}");
+        let j: Value = serde_json::from_str(&out).unwrap();
+        assert_eq!(j["status"]["kind"], "singular_leg_hold", "{out}");
+        assert_eq!(j["status"]["leg"], "LF", "{out}");
+        let tau = j["tau"].as_array().unwrap();
+        assert!(tau.len() == 12 && tau.iter().all(|t| t.as_f64().unwrap().is_finite()));
+        // The static forces carry the weight: sum F_z = m g (the paper's robot, 50 kg).
+        let fz: f64 = j["forces"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|f| f[2].as_f64().unwrap())
+            .sum();
+        assert!((fz - 50.0 * 9.81).abs() < 1e-6, "{fz}");
     }
 }
 

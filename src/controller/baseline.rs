@@ -6,9 +6,10 @@ use std::time::{Duration, Instant};
 use nalgebra::{SMatrix, SVector};
 
 use crate::controller::error::ControlError;
+use crate::controller::hold::LastForces;
 use crate::controller::pd::desired_accelerations;
 use crate::controller::polygon::{centre_of_pressure, SupportPolygon};
-use crate::controller::reference::{Command, QpStatus, Reference, State};
+use crate::controller::reference::{Command, QpStatus, Reference, SingularHold, State};
 use crate::controller::settings::Settings;
 use crate::controller::terms::{check_inputs, Terms};
 use crate::controller::BalanceController;
@@ -28,6 +29,8 @@ pub struct PseudoInverseController<D: Dynamics> {
     nominal_det: [f64; N_LEGS],
     terms: Terms,
     desired: VectorQ,
+    /// The last computed tick's forces, for a singular-leg hold.
+    last: LastForces,
 }
 
 impl<D: Dynamics> PseudoInverseController<D> {
@@ -46,6 +49,7 @@ impl<D: Dynamics> PseudoInverseController<D> {
             nominal_det,
             terms: Terms::default(),
             desired: VectorQ::zeros(),
+            last: LastForces::default(),
         })
     }
 
@@ -106,14 +110,23 @@ impl<D: Dynamics> BalanceController for PseudoInverseController<D> {
     ) -> Result<Command, ControlError> {
         let start = Instant::now();
         check_inputs(state, reference)?;
-        self.terms.evaluate(
+        match self.terms.evaluate(
             &self.dynamics,
             contacts,
             state,
             reference,
             &self.nominal_det,
             self.settings.singular_leg_ratio,
-        )?;
+        ) {
+            Ok(()) => {}
+            Err(ControlError::SingularLeg { leg, det, ratio }) if !self.settings.strict => {
+                let hold = SingularHold { leg, det, ratio };
+                return Ok(self
+                    .last
+                    .hold(&self.terms, contacts, &self.settings, hold, start));
+            }
+            Err(e) => return Err(e),
+        }
         desired_accelerations(
             &self.settings,
             contacts,
@@ -142,7 +155,7 @@ impl<D: Dynamics> BalanceController for PseudoInverseController<D> {
             &t.all.foot_positions,
             self.settings.margin(contacts.n_stance()),
         );
-        Ok(Command {
+        let command = Command {
             tau,
             contacts,
             n_ind: contacts.n_ind(),
@@ -158,6 +171,8 @@ impl<D: Dynamics> BalanceController for PseudoInverseController<D> {
             iterations: 0,
             solve_time: Duration::ZERO,
             tick_time: start.elapsed(),
-        })
+        };
+        self.last.record(&command);
+        Ok(command)
     }
 }

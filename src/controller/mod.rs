@@ -7,6 +7,7 @@
 
 pub mod baseline;
 pub mod error;
+pub mod hold;
 pub mod pd;
 pub mod polygon;
 pub mod qp;
@@ -20,7 +21,9 @@ pub use error::ControlError;
 pub use polygon::{HalfPlane, SupportPolygon};
 pub use qp::DenseProblem;
 pub use qp_controller::QpController;
-pub use reference::{Command, FootTarget, QpStatus, Reference, Relaxation, State, Torques};
+pub use reference::{
+    Command, FootTarget, QpStatus, Reference, Relaxation, SingularHold, State, Torques,
+};
 pub use settings::{
     stance_half_width, FrictionModel, Settings, SlackWeights, SolverSettings,
     PAPER_STANCE_HALF_WIDTH,

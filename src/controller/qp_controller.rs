@@ -18,10 +18,13 @@ use nalgebra::{SMatrix, SVector};
 
 use crate::controller::baseline::min_norm_forces;
 use crate::controller::error::ControlError;
+use crate::controller::hold::{project_on_friction_set, LastForces};
 use crate::controller::pd::desired_accelerations;
 use crate::controller::polygon::{centre_of_pressure, cop_coefficient, SupportPolygon};
 use crate::controller::qp::{qp_status, usable, DenseProblem, QpData, QpInstance, Scaling, NX};
-use crate::controller::reference::{Command, QpStatus, Reference, Relaxation, State, N_JOINTS};
+use crate::controller::reference::{
+    Command, QpStatus, Reference, Relaxation, SingularHold, State, N_JOINTS,
+};
 use crate::controller::settings::{FrictionModel, Settings};
 use crate::controller::terms::{check_inputs, clear_swing_forces, Terms};
 use crate::controller::BalanceController;
@@ -57,6 +60,8 @@ pub struct QpController<D: Dynamics> {
     primary: Vec<Option<QpInstance>>,
     relaxed: Vec<Option<QpInstance>>,
     ws: Workspace,
+    /// The last computed tick's forces, for a singular-leg hold.
+    last: LastForces,
 }
 
 impl<D: Dynamics> QpController<D> {
@@ -103,6 +108,7 @@ impl<D: Dynamics> QpController<D> {
                 g0: SVector::zeros(),
                 force_weight: 0.0,
             },
+            last: LastForces::default(),
         };
         let state = State {
             q: nominal,
@@ -352,26 +358,7 @@ impl<D: Dynamics> QpController<D> {
     /// removes the interior-point solver's feasibility residual (~tol_feas) so the friction
     /// rows hold to rounding.
     fn polish(&self, contacts: ContactSet, forces: &mut FootPositions) {
-        let mu = self.settings.friction_bound();
-        for leg in contacts.stance_legs() {
-            let mut f = forces.column_mut(leg.index());
-            f[2] = f[2].max(self.settings.min_normal_force);
-            let bound = mu * f[2];
-            match self.settings.friction_model {
-                FrictionModel::Pyramid => {
-                    f[0] = f[0].clamp(-bound, bound);
-                    f[1] = f[1].clamp(-bound, bound);
-                }
-                FrictionModel::Cone => {
-                    let t = (f[0] * f[0] + f[1] * f[1]).sqrt();
-                    if t > bound {
-                        let r = if t > 0.0 { bound / t } else { 0.0 };
-                        f[0] *= r;
-                        f[1] *= r;
-                    }
-                }
-            }
-        }
+        project_on_friction_set(contacts, &self.settings, forces);
     }
 
     /// How far `forces`, the COP and `tau` violate each constraint group.
@@ -421,7 +408,15 @@ impl<D: Dynamics> BalanceController for QpController<D> {
         contacts: ContactSet,
     ) -> Result<Command, ControlError> {
         let start = Instant::now();
-        let support = self.prepare(state, reference, contacts)?;
+        let support = match self.prepare(state, reference, contacts) {
+            Ok(support) => support,
+            Err(ControlError::SingularLeg { leg, det, ratio }) if !self.settings.strict => {
+                let hold = SingularHold { leg, det, ratio };
+                let t = &self.ws.terms;
+                return Ok(self.last.hold(t, contacts, &self.settings, hold, start));
+            }
+            Err(e) => return Err(e),
+        };
         let s = contacts.n_swing();
         let sc = Scaling::new(contacts, self.total_mass, self.gravity);
         let idx = contacts.bits() as usize;
@@ -533,7 +528,7 @@ impl<D: Dynamics> BalanceController for QpController<D> {
                 status: "non-finite torques",
             });
         }
-        Ok(Command {
+        let command = Command {
             tau,
             contacts,
             n_ind: contacts.n_ind(),
@@ -549,6 +544,8 @@ impl<D: Dynamics> BalanceController for QpController<D> {
             iterations,
             solve_time,
             tick_time: start.elapsed(),
-        })
+        };
+        self.last.record(&command);
+        Ok(command)
     }
 }

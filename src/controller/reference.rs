@@ -97,6 +97,25 @@ pub enum QpStatus {
     Inaccurate,
     /// No QP: the pseudo-inverse baseline of eq. (20-21).
     Unconstrained,
+    /// A stance leg was singular, so no accelerations could be computed: the controller held,
+    /// with zero accelerations under the previous tick's forces (see
+    /// [`controller::hold`](crate::controller::hold)). Only without
+    /// [`Settings::strict`](crate::controller::Settings::strict); with it the tick is
+    /// [`ControlError::SingularLeg`](crate::controller::ControlError::SingularLeg).
+    SingularLegHold(SingularHold),
+}
+
+/// Which stance leg made a tick hold, and how singular it was.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct SingularHold {
+    /// The first stance leg below the threshold.
+    #[serde(serialize_with = "crate::controller::hold::leg_name")]
+    pub leg: Leg,
+    /// Its det J_L at the measured state (m^3).
+    pub det: f64,
+    /// |det J_L| over its nominal-stance value (NaN if undefined), below
+    /// [`Settings::singular_leg_ratio`](crate::controller::Settings::singular_leg_ratio).
+    pub ratio: f64,
 }
 
 /// The result of one control tick.

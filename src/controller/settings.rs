@@ -163,8 +163,16 @@ pub struct Settings {
     /// default()`: off (the paper has none); [`Settings::for_model`]: on, as on a real robot.
     pub torque_limits: bool,
     /// A stance leg with |det J_L| below this fraction of its value in the nominal stance is
-    /// singular (an error naming the leg). Default 0.05.
+    /// singular. Default 0.05.
     pub singular_leg_ratio: f64,
+    /// A singular stance leg makes the tick an error ([`ControlError::SingularLeg`], no
+    /// torques) instead of a hold ([`QpStatus::SingularLegHold`]: zero accelerations under the
+    /// previous forces, finite torques). Default false: an external loop always has torques to
+    /// send, and the status says when they are a hold.
+    ///
+    /// [`ControlError::SingularLeg`]: crate::controller::ControlError::SingularLeg
+    /// [`QpStatus::SingularLegHold`]: crate::controller::QpStatus::SingularLegHold
+    pub strict: bool,
     /// Slack weights of the relaxed fallback QP.
     pub slack_weights: SlackWeights,
     /// Clarabel's settings.
@@ -363,6 +371,7 @@ impl Default for Settings {
             margin_two_feet: 0.03,
             torque_limits: false,
             singular_leg_ratio: 0.05,
+            strict: false,
             slack_weights: SlackWeights::default(),
             solver: SolverSettings::default(),
         }

@@ -65,6 +65,8 @@ pub struct StatusCounts {
     pub inaccurate: usize,
     /// [`QpStatus::Unconstrained`]: ticks of the pseudo-inverse baseline (no QP).
     pub unconstrained: usize,
+    /// [`QpStatus::SingularLegHold`]: a stance leg was singular and the controller held.
+    pub singular_leg_hold: usize,
 }
 
 /// The contents of `summary.json`.
@@ -218,6 +220,7 @@ impl Summary {
                 QpStatus::MaxIterations => status.max_iterations += 1,
                 QpStatus::Inaccurate => status.inaccurate += 1,
                 QpStatus::Unconstrained => status.unconstrained += 1,
+                QpStatus::SingularLegHold(_) => status.singular_leg_hold += 1,
             }
         }
         let finished = info.failure.is_none();
@@ -324,6 +327,14 @@ impl Summary {
             (Some(why), _) => format!("NOT recovered, the run stopped early ({why})"),
             (None, true) => "recovered".to_owned(),
             (None, false) => "NOT recovered".to_owned(),
+        };
+        // Ticks the controller could only hold are rare and matter: say so when there are any.
+        let outcome = match self.qp_status.singular_leg_hold {
+            0 => outcome,
+            n => format!(
+                "{outcome}, {n} singular-leg hold tick{}",
+                if n == 1 { "" } else { "s" }
+            ),
         };
         let timing = if self.qp_status.unconstrained == self.ticks && self.ticks > 0
             || self.controller == "pseudo-inverse"

@@ -56,6 +56,7 @@ pub fn status_name(s: &QpStatus) -> &'static str {
         QpStatus::MaxIterations => "max_iterations",
         QpStatus::Inaccurate => "inaccurate",
         QpStatus::Unconstrained => "unconstrained",
+        QpStatus::SingularLegHold(_) => "singular_leg_hold",
     }
 }
 

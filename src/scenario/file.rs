@@ -334,6 +334,12 @@ pub struct SettingsOverrides {
     /// [`Settings::friction_margin`]: the fraction of mu the QP keeps in reserve (default 0.1;
     /// 0 plans on the limit, as the paper does).
     pub friction_margin: Option<f64>,
+    /// [`Settings::torque_limits`]: the model's torque limits as QP rows (default true; false
+    /// is the paper's QP).
+    pub torque_limits: Option<bool>,
+    /// [`Settings::strict`]: a singular stance leg stops the run with an error instead of a
+    /// hold tick (default false).
+    pub strict: Option<bool>,
 }
 
 impl SettingsOverrides {
@@ -354,7 +360,9 @@ impl SettingsOverrides {
             min_normal_force,
             friction_model,
             friction_coefficient,
-            friction_margin
+            friction_margin,
+            torque_limits,
+            strict
         );
         base
     }

@@ -1,5 +1,5 @@
 //! Every failure case: non-finite state or reference (an error, no torques), a singular stance
-//! leg (an error naming the leg), an infeasible QP (the relaxed fallback: finite torques and a
+//! leg (a hold with finite torques and a status, or with `strict` an error naming the leg), an infeasible QP (the relaxed fallback: finite torques and a
 //! status saying what was relaxed and by how much), the iteration limit, invalid settings.
 
 use crate::support::*;
@@ -7,7 +7,7 @@ use quadbal::controller::{
     BalanceController, ControlError, FootTarget, PseudoInverseController, QpController, QpStatus,
     Reference, Settings, State,
 };
-use quadbal::dynamics::VectorQ;
+use quadbal::dynamics::{Dynamics, VectorQ};
 use quadbal::{Leg, NumericDynamics};
 
 fn rest() -> State {
@@ -123,12 +123,24 @@ fn non_finite_reference_is_an_error() {
     }
 }
 
+fn strict() -> Settings {
+    Settings {
+        strict: true,
+        ..settings()
+    }
+}
+
 #[test]
-fn singular_stance_leg_is_an_error_naming_the_leg() {
+fn singular_stance_leg_is_an_error_naming_the_leg_when_strict() {
     // RF's knee straight: J_L of RF is singular.
     let mut s = rest();
     s.q[Leg::RF.first_coordinate() + 2] = 0.0;
-    for r in both(&s, &at_rest()) {
+    let mut qp = QpController::new(dynamics(), strict()).unwrap();
+    let mut pinv = PseudoInverseController::new(dynamics(), strict()).unwrap();
+    for r in [
+        qp.step(&s, &at_rest(), four_feet()),
+        pinv.step(&s, &at_rest(), four_feet()),
+    ] {
         match r {
             Err(ControlError::SingularLeg { leg, det, ratio }) => {
                 assert_eq!(leg, Leg::RF);
@@ -140,7 +152,6 @@ fn singular_stance_leg_is_an_error_naming_the_leg() {
     // A straight knee on the swing leg is no error.
     let mut s = rest();
     s.q[Leg::LF.first_coordinate() + 2] = 0.0;
-    let (mut qp, mut pinv) = controllers();
     let a = qp.step(&s, &at_rest(), three_feet()).unwrap();
     let b = pinv.step(&s, &at_rest(), three_feet()).unwrap();
     assert!(a.tau.iter().chain(b.tau.iter()).all(|t| t.is_finite()));
@@ -153,6 +164,86 @@ fn singular_stance_leg_is_an_error_naming_the_leg() {
     ));
     s.q[Leg::RF.first_coordinate() + 2] = -0.3;
     assert!(qp.step(&s, &at_rest(), four_feet()).is_ok());
+}
+
+/// The hold's torques are inverse dynamics at zero acceleration under its forces, on the
+/// numeric dynamics: (h - J^T F)_a.
+fn assert_hold_torques(state: &State, cmd: &quadbal::controller::Command) {
+    let d = dynamics();
+    let mut h = VectorQ::zeros();
+    d.nonlinear_effects(&state.q, &state.v, &mut h);
+    let mut jac = quadbal::dynamics::FootJacobians::zeros();
+    d.foot_jacobians(&state.q, &mut jac);
+    let f = nalgebra::SVector::<f64, 12>::from_column_slice(cmd.forces.as_slice());
+    let gen = h - jac.transpose() * f;
+    for j in 0..12 {
+        let want = gen[6 + j];
+        assert!(
+            (cmd.tau[j] - want).abs() <= 1e-9 * (1.0 + want.abs()),
+            "tau[{j}] = {} against {want}",
+            cmd.tau[j]
+        );
+    }
+    assert!(cmd.qdd.iter().all(|a| *a == 0.0));
+}
+
+#[test]
+fn singular_stance_leg_holds_with_finite_torques_and_a_status() {
+    let mut singular = rest();
+    singular.q[Leg::RF.first_coordinate() + 2] = 0.0;
+    let weight = model().total_mass() * model().gravity;
+    let (mut qp, mut pinv) = controllers();
+    for (name, ctrl) in [
+        ("qp", &mut qp as &mut dyn BalanceController),
+        ("pseudo-inverse", &mut pinv),
+    ] {
+        // No previous tick: the least-norm forces that carry the body at rest.
+        let cmd = ctrl.step(&singular, &at_rest(), four_feet()).unwrap();
+        let QpStatus::SingularLegHold(hold) = cmd.status else {
+            panic!("{name}: expected a hold, got {:?}", cmd.status);
+        };
+        assert_eq!(hold.leg, Leg::RF, "{name}");
+        assert!(hold.ratio < 0.05, "{name}: {}", hold.ratio);
+        assert!(cmd.tau.iter().all(|t| t.is_finite()), "{name}");
+        let fz: f64 = (0..4).map(|j| cmd.forces[(2, j)]).sum();
+        assert!(
+            (fz - weight).abs() < 1e-6 * weight,
+            "{name}: {fz} against {weight}"
+        );
+        for j in 0..4 {
+            let f = cmd.forces.column(j);
+            let bound = settings().friction_bound() * f[2];
+            assert!(f[0].abs().max(f[1].abs()) <= bound + 1e-12, "{name}: {f}");
+        }
+        assert_hold_torques(&singular, &cmd);
+
+        // After a computed tick on the same feet, the hold keeps that tick's forces, on the
+        // friction pyramid of mu / sqrt(2) (the baseline's may be outside it).
+        let pushed = State {
+            q: nominal(),
+            v: VectorQ::from_fn(|i, _| if i == 0 { 0.3 } else { 0.0 }),
+        };
+        let before = ctrl.step(&pushed, &at_rest(), four_feet()).unwrap();
+        assert!(!matches!(before.status, QpStatus::SingularLegHold(_)));
+        let cmd = ctrl.step(&singular, &at_rest(), four_feet()).unwrap();
+        assert!(matches!(cmd.status, QpStatus::SingularLegHold(_)), "{name}");
+        let mut kept = before.forces;
+        for j in 0..4 {
+            let bound = settings().friction_bound() * kept[(2, j)];
+            kept[(0, j)] = kept[(0, j)].clamp(-bound, bound);
+            kept[(1, j)] = kept[(1, j)].clamp(-bound, bound);
+        }
+        assert_eq!(cmd.forces, kept, "{name}");
+        assert_hold_torques(&singular, &cmd);
+        // A hold does not replace the remembered forces, and a regular state computes again.
+        let again = ctrl.step(&singular, &at_rest(), four_feet()).unwrap();
+        assert_eq!(again.forces, kept, "{name}");
+        let back = ctrl.step(&rest(), &at_rest(), four_feet()).unwrap();
+        assert!(
+            !matches!(back.status, QpStatus::SingularLegHold(_)),
+            "{name}"
+        );
+    }
 }
 
 #[test]

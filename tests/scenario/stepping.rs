@@ -18,7 +18,8 @@ fn scenario(name: &str, plant: PlantKind, controller: ControllerKind) -> Scenari
 }
 
 /// The cases: standing and walking on both plants with the QP controller, and the
-/// pseudo-inverse on the compliant plant, which stops early on a singular stance leg.
+/// pseudo-inverse on the compliant plant with strict errors, which stops early on a singular
+/// stance leg.
 fn cases() -> Vec<Scenario> {
     let mut v = Vec::new();
     for name in ["standing-push", "walking-push"] {
@@ -26,11 +27,13 @@ fn cases() -> Vec<Scenario> {
             v.push(scenario(name, plant, ControllerKind::Qp));
         }
     }
-    v.push(scenario(
+    let mut strict = scenario(
         "walking-push",
         PlantKind::Compliant,
         ControllerKind::PseudoInverse,
-    ));
+    );
+    strict.controller_settings.strict = Some(true);
+    v.push(strict);
     v
 }
 

@@ -12,15 +12,16 @@ fn summary(name: &str, plant: PlantKind, controller: ControllerKind) -> Summary 
     Summary::new(&r.info, &r.samples)
 }
 
-/// The pseudo-inverse standing push on the compliant plant stops at 0.684 s on a singular
-/// stance leg.
+/// The pseudo-inverse standing push on the compliant plant, with strict errors, stops at
+/// 0.684 s on a singular stance leg.
 #[test]
 fn a_stopped_run_says_when_and_why() {
-    let s = summary(
-        "standing-push",
-        PlantKind::Compliant,
-        ControllerKind::PseudoInverse,
-    );
+    let mut scenario = Scenario::resolve("standing-push").unwrap();
+    scenario.plant = PlantKind::Compliant;
+    scenario.controller = ControllerKind::PseudoInverse;
+    scenario.controller_settings.strict = Some(true);
+    let r = run(&scenario).unwrap();
+    let s = Summary::new(&r.info, &r.samples);
     let v = s.verdict();
     let stop = s.stopped_at_s.expect("the run stops early");
     assert!((stop - 0.684).abs() < 1e-9, "{stop}");
@@ -38,6 +39,28 @@ fn a_stopped_run_says_when_and_why() {
         "{}",
         s.to_json()
     );
+}
+
+/// Without strict errors the same run holds on the ticks whose stance leg is singular, goes on
+/// to its end, and the verdict counts the holds.
+#[test]
+fn a_run_with_singular_leg_holds_goes_on_and_counts_them() {
+    let s = summary(
+        "standing-push",
+        PlantKind::Compliant,
+        ControllerKind::PseudoInverse,
+    );
+    assert_eq!(s.stopped_at_s, None);
+    let holds = s.qp_status.singular_leg_hold;
+    assert!(holds > 0, "{}", s.to_json());
+    let v = s.verdict();
+    assert!(
+        v.contains(&format!("NOT recovered, {holds} singular-leg hold tick")),
+        "{v}"
+    );
+    assert!(s
+        .to_json()
+        .contains(&format!("\"singular_leg_hold\": {holds}")));
 }
 
 #[test]

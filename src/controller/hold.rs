@@ -1,0 +1,117 @@
+//! The tick a controller cannot compute: a stance leg is singular (a straight knee), so chi,
+//! which needs J_L^-1, does not exist. Rather than no torques at all, which leaves a robot's
+//! external loop with nothing to send, the controller holds: zero accelerations, and the
+//! contact forces of the previous tick (or, with no previous tick on these feet, the smallest
+//! forces that carry the body at rest), projected onto the friction set. The torques are
+//! inverse dynamics of that hold, tau = (M 0 + h - J^T F)_a: only J_a^T appears, which exists
+//! at any singularity, so they are finite wherever the state is.
+//!
+//! The tick's status says so ([`QpStatus::SingularLegHold`]), naming the leg. A caller that
+//! prefers the error sets [`Settings::strict`](crate::controller::Settings::strict).
+
+use nalgebra::SVector;
+
+use crate::controller::baseline::min_norm_forces;
+use crate::controller::polygon::{centre_of_pressure, SupportPolygon};
+use crate::controller::reference::{Command, QpStatus, SingularHold};
+use crate::controller::settings::{FrictionModel, Settings};
+use crate::controller::terms::{clear_swing_forces, Terms};
+use crate::dynamics::{FootPositions, VectorQ};
+use crate::{ContactSet, Leg, N_BASE};
+
+/// The forces of the last tick that produced torques, kept for the hold.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct LastForces {
+    last: Option<(ContactSet, FootPositions)>,
+}
+
+impl LastForces {
+    /// Remembers the forces of a computed tick (not of a hold: a hold repeats them anyway).
+    pub(crate) fn record(&mut self, command: &Command) {
+        self.last = Some((command.contacts, command.forces));
+    }
+
+    /// The hold command for a tick whose stance leg `leg` is singular. `terms.all` must hold
+    /// the dynamics at the measured state (the singular-leg test runs after them).
+    pub(crate) fn hold(
+        &self,
+        terms: &Terms,
+        contacts: ContactSet,
+        settings: &Settings,
+        hold: SingularHold,
+        start: std::time::Instant,
+    ) -> Command {
+        let all = &terms.all;
+        let mut forces = match self.last {
+            Some((set, f)) if set == contacts => f,
+            // New feet, or the first tick: the least-norm forces of the body's base rows at
+            // zero acceleration, J_ua^T F = h_1 (J_ua is the base columns, never singular).
+            _ => {
+                let h1: SVector<f64, N_BASE> = all.nonlinear_effects.fixed_rows::<N_BASE>(0).into();
+                min_norm_forces(contacts, &all.foot_jacobians, &h1)
+            }
+        };
+        clear_swing_forces(contacts, &mut forces);
+        project_on_friction_set(contacts, settings, &mut forces);
+        let qdd = VectorQ::zeros();
+        let tau = terms.torques(&qdd, &forces);
+        let weight = all.nonlinear_effects[2].abs();
+        let support = SupportPolygon::new(
+            contacts,
+            &all.foot_positions,
+            settings.margin(contacts.n_stance()),
+        );
+        let cop = centre_of_pressure(contacts, &all.foot_positions, &forces, 1e-6 * weight);
+        Command {
+            tau,
+            contacts,
+            n_ind: contacts.n_ind(),
+            qdd_ind_desired: VectorQ::zeros(),
+            qdd_ind: VectorQ::zeros(),
+            qdd,
+            forces,
+            cop,
+            support,
+            status: QpStatus::SingularLegHold(hold),
+            polished: false,
+            warm_started: false,
+            iterations: 0,
+            solve_time: std::time::Duration::ZERO,
+            tick_time: start.elapsed(),
+        }
+    }
+}
+
+/// Each stance force onto {F_z >= f_min} and then its friction pyramid or cone of
+/// mu (1 - margin): the hold never asks a foot for more than the QP would.
+pub(crate) fn project_on_friction_set(
+    contacts: ContactSet,
+    settings: &Settings,
+    forces: &mut FootPositions,
+) {
+    let mu = settings.friction_bound();
+    for leg in contacts.stance_legs() {
+        let mut f = forces.column_mut(leg.index());
+        f[2] = f[2].max(settings.min_normal_force);
+        let bound = mu * f[2];
+        match settings.friction_model {
+            FrictionModel::Pyramid => {
+                f[0] = f[0].clamp(-bound, bound);
+                f[1] = f[1].clamp(-bound, bound);
+            }
+            FrictionModel::Cone => {
+                let t = (f[0] * f[0] + f[1] * f[1]).sqrt();
+                if t > bound {
+                    let r = if t > 0.0 { bound / t } else { 0.0 };
+                    f[0] *= r;
+                    f[1] *= r;
+                }
+            }
+        }
+    }
+}
+
+/// Serialises a leg by its name (`"RF"`), for the hold's status in JSON.
+pub(crate) fn leg_name<S: serde::Serializer>(leg: &Leg, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_str(leg.name())
+}
