@@ -5,16 +5,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-mod args;
-mod capability;
-mod dynamics;
-mod indexed_png;
-mod plots;
-mod polar;
-mod rows;
-mod simulate;
-mod solve;
-mod sweep;
+use quadbal_cli::{dynamics, simulate, solve, sweep};
 
 #[derive(Debug, Parser)]
 #[command(

@@ -4,6 +4,7 @@ use std::path::{Path, PathBuf};
 
 use quadbal::report::{self, Summary};
 use quadbal::scenario::{self, ControllerKind, PlantKind, Scenario, Simulation};
+use quadbal::sim::Plant;
 
 #[derive(Debug, clap::Args)]
 pub struct SimulateArgs {
@@ -73,15 +74,34 @@ pub fn simulate_to(
     out: &std::path::Path,
     plots: bool,
 ) -> Result<(Summary, scenario::Run), SimulateError> {
-    let io = |path: PathBuf| move |source| SimulateError::Io { path, source };
+    prepare_out(out)?;
+    write_run(Simulation::new(scenario)?, out, plots)
+}
+
+/// Makes `out` ready for a run's outputs: creates it if missing, refuses a file, removes
+/// what a previous run wrote there ([`OUTPUT_FILES`] and the plots its summary lists).
+pub fn prepare_out(out: &Path) -> Result<(), SimulateError> {
     if out.exists() && !out.is_dir() {
         return Err(SimulateError::OutIsFile {
             path: out.to_owned(),
         });
     }
-    std::fs::create_dir_all(out).map_err(io(out.to_owned()))?;
-    remove_previous_outputs(out)?;
-    let mut sim = Simulation::new(scenario)?;
+    std::fs::create_dir_all(out).map_err(|source| SimulateError::Io {
+        path: out.to_owned(),
+        source,
+    })?;
+    remove_previous_outputs(out)
+}
+
+/// Runs `sim` to its end on whatever plant it has and writes the outputs into `out` (made
+/// ready by [`prepare_out`]): the CSV, the plots if `plots`, and `summary.json` last, so a
+/// summary on disk always describes the files beside it.
+pub fn write_run<P: Plant>(
+    mut sim: Simulation<P>,
+    out: &Path,
+    plots: bool,
+) -> Result<(Summary, scenario::Run), SimulateError> {
+    let io = |path: PathBuf| move |source| SimulateError::Io { path, source };
     let mut samples = Vec::with_capacity(sim.ticks());
     // Each tick's sample is kept for the summary and the plots; a failure stops the loop and
     // is in the run's facts.

@@ -305,6 +305,11 @@ impl<P: Plant> Simulation<P> {
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn with_plant<Q: Plant>(self, plant: Q) -> Simulation<Q> {
+        let mut info = self.info;
+        info.plant = plant.name();
+        if let Some(mu) = plant.friction_coefficient() {
+            info.mu = mu;
+        }
         Simulation {
             dynamics: self.dynamics,
             controller: self.controller,
@@ -317,7 +322,7 @@ impl<P: Plant> Simulation<P> {
             stance: self.stance,
             waits_for_ground: self.waits_for_ground,
             ground_height: self.ground_height,
-            info: self.info,
+            info,
             stopped: self.stopped,
         }
     }

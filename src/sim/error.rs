@@ -6,6 +6,18 @@ use crate::{Joint, Leg};
 /// A simulation failure.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SimError {
+    /// A plant outside this crate (one given to
+    /// [`Simulation::with_plant`](crate::scenario::Simulation::with_plant), e.g. MuJoCo through
+    /// Python) failed; its own message.
+    #[error("{plant} plant at t = {time} s: {message}")]
+    External {
+        /// The plant's [`name`](crate::sim::Plant::name).
+        plant: &'static str,
+        /// Simulated time at the start of the failed step (s).
+        time: f64,
+        /// What went wrong, in the plant's words.
+        message: String,
+    },
     /// The initial q or v given to a plant's constructor has a NaN or infinite element.
     #[error("non-finite initial {which}[{coordinate}] = {value}")]
     NonFiniteInitial {

@@ -127,8 +127,13 @@ impl StepReport {
 ///
 /// Steps never allocate. A failed step leaves the state as it was.
 pub trait Plant {
-    /// A short name (`rigid`, `compliant`).
+    /// A short name (`rigid`, `compliant`, `mujoco`): the run's `plant` in its records.
     fn name(&self) -> &'static str;
+    /// The ground's friction coefficient, when the plant has one of its own (the run's
+    /// records then give it as the plant's mu); `None` keeps the scenario's.
+    fn friction_coefficient(&self) -> Option<f64> {
+        None
+    }
     /// The configuration q.
     fn q(&self) -> &VectorQ;
     /// The generalized velocity v = dq/dt.

@@ -1,0 +1,77 @@
+"""A scenario run with MuJoCo as the plant: `run(...)`, and `python -m quadbal.mujoco`."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+
+import quadbal
+
+from .mjcf import ContactOptions
+from .plant import MujocoPlant
+
+
+def run(scenario, out=None, *, controller: str | None = None, robot: str | None = None,
+        plots: bool = True, options: ContactOptions | None = None) -> dict:
+    """Runs `scenario` (a `quadbal.Scenario` or its name / path) on MuJoCo with the quadbal
+    controller in the loop at the scenario's control rate. Writes `timeseries.csv`,
+    `summary.json` and the figures into `out` if given; returns the summary (a dict, the
+    fields of `summary.json`, `plant` = `mujoco`).
+
+    The ground's friction is the scenario's (`[ground] friction_coefficient`); the MuJoCo model
+    is written from the robot's model file (`quadbal.mujoco.write_mjcf`), saved as
+    `model.xml` beside the outputs.
+    """
+    if not isinstance(scenario, quadbal.Scenario):
+        scenario = quadbal.Scenario.load(str(scenario))
+    if robot is not None:
+        scenario = scenario.with_robot(robot)
+    if controller is not None:
+        scenario.controller = controller
+    # MuJoCo's ground decides which feet are down, as the compliant plant's does: the
+    # simulation then waits for a swing foot to touch the ground before it counts as stance.
+    scenario.plant = "compliant"
+    sim = quadbal.Simulation(scenario)
+    q0, v0 = sim.initial_state()
+    mu = scenario.ground_friction
+    opts = options or ContactOptions(friction=mu)
+    plant = MujocoPlant(scenario.model, q0, v0, friction=opts.friction,
+                        ground_height=sim.ground_height, options=opts)
+    summary = sim.run(out=None if out is None else str(out), plots=plots, plant=plant)
+    if out is not None:
+        from pathlib import Path
+
+        Path(out, "model.xml").write_text(plant.xml)
+    return summary
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(
+        prog="python -m quadbal.mujoco",
+        description="Run a quadbal scenario with MuJoCo as the plant and the controller in the loop.",
+    )
+    p.add_argument("scenario", help="a shipped scenario (standing-push, oblique-push, walking-push) or a scenario file")
+    p.add_argument("--out", required=True, help="output directory (timeseries.csv, summary.json, figures, model.xml)")
+    p.add_argument("--controller", choices=["qp", "pseudo-inverse"], help="instead of the scenario's")
+    p.add_argument("--robot", choices=quadbal.robots(), help="instead of the scenario's")
+    p.add_argument("--no-plots", action="store_true", help="skip the figures")
+    args = p.parse_args(argv)
+    start = time.perf_counter()
+    try:
+        s = run(args.scenario, args.out, controller=args.controller, robot=args.robot,
+                plots=not args.no_plots)
+    except quadbal.QuadbalError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 1
+    wall = time.perf_counter() - start
+    verdict = "recovered" if s["recovered"] else "NOT recovered (" + "; ".join(s["not_recovered_because"]) + ")"
+    settle = "never" if s["settle_time_s"] is None else f"{s['settle_time_s']:.3f} s"
+    print(
+        f"{s['scenario']} ({s['robot']}) on mujoco with {s['controller']}: {verdict} "
+        f"(settle {settle}, max error {s['max_position_error_m'] * 1e3:.1f} mm / "
+        f"{s['max_angle_error_rad']:.4f} rad, slip {s['max_foot_slip_m'] * 1e3:.2f} mm, "
+        f"max torque ratio {s['max_torque_ratio']:.2f}, {s['duration_s'] / wall:.1f}x real time)\n"
+        f"wrote {args.out}"
+    )
+    return 0
