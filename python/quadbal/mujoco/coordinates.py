@@ -108,6 +108,12 @@ def from_mujoco(qpos: np.ndarray, qvel: np.ndarray, yaw_near: float = 0.0) -> tu
     q = np.concatenate([qpos[0:3], [yaw, pitch, roll], qpos[7:]])
     v = np.empty(NQ)
     v[0:3] = qvel[0:3]
-    v[3:6] = np.linalg.solve(euler_rate_map(pitch, roll), qvel[3:6])
+    # E^-1 omega in closed form (E is singular only at pitch = +-pi/2).
+    wx, wy, wz = qvel[3:6]
+    sr, cr = np.sin(roll), np.cos(roll)
+    yaw_rate = (sr * wy + cr * wz) / np.cos(pitch)
+    v[3] = yaw_rate
+    v[4] = cr * wy - sr * wz
+    v[5] = wx + np.sin(pitch) * yaw_rate
     v[6:] = qvel[6:]
     return q, v

@@ -52,6 +52,7 @@ class MujocoPlant:
         self._feet = [mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_GEOM, f"{leg}_foot") for leg in LEGS]
         self._sites = [mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_SITE, f"{leg}_foot") for leg in LEGS]
         self._foot_of_geom = {g: i for i, g in enumerate(self._feet)}
+        self._f6 = np.zeros(6)
         qpos, qvel = to_mujoco(q0, v0)
         self.data.qpos[:] = qpos
         self.data.qvel[:] = qvel
@@ -59,8 +60,8 @@ class MujocoPlant:
         self._q = np.array(q0, dtype=float)
         self._v = np.array(v0, dtype=float)
         self._contact = self._feet_in_contact()
-        self._touchdown = [self._site_xy(i) if c else None for i, c in enumerate(self._contact)]
-        self._force = np.zeros(6)
+        # Per foot on the ground: its slide since touch-down (2,), None off the ground.
+        self._touchdown = [np.zeros(2) if c else None for c in self._contact]
 
     # -- the quadbal.Plant protocol -------------------------------------------------------
 
@@ -81,7 +82,6 @@ class MujocoPlant:
         self.data.ctrl[:] = tau
         start_contact = list(self._contact)
         impulse = np.zeros((4, 3))
-        slipping = [False] * 4
         lifted = [False] * 4
         force = np.asarray(push.force, dtype=float)
         point = np.asarray(push.point, dtype=float)
@@ -89,28 +89,22 @@ class MujocoPlant:
             t = self.data.time
             # A window aligned with the ticks starts and ends on substep boundaries; the
             # tolerance keeps round-off in the accumulated time from moving it by a substep.
-            on = push.start - 1e-9 <= t < push.end - 1e-9 and push.duration > 0
-            if on:
+            if push.duration > 0 and push.start - 1e-9 <= t < push.end - 1e-9:
                 r = self.data.xmat[self._body].reshape(3, 3)
-                p = self.data.xpos[self._body] + r @ point
-                arm = p - self.data.xipos[self._body]
+                arm = self.data.xpos[self._body] + r @ point - self.data.xipos[self._body]
                 self.data.xfrc_applied[self._body, 0:3] = force
                 self.data.xfrc_applied[self._body, 3:6] = np.cross(arm, force)
             else:
                 self.data.xfrc_applied[self._body, :] = 0.0
             mujoco.mj_step(self.model, self.data)
-            forces = self._contact_forces()
-            impulse += forces * h
-            contact = self._feet_in_contact()
+            forces, contact = self._contacts()
+            impulse += forces
             for i in range(4):
                 if contact[i] and not self._contact[i]:
-                    self._touchdown[i] = self._site_xy(i)
-                if not contact[i]:
+                    self._touchdown[i] = np.zeros(2)
+                elif not contact[i]:
                     self._touchdown[i] = None
-                    if start_contact[i]:
-                        lifted[i] = True
-                elif self._tangential_speed(i) > SLIP_SPEED:
-                    slipping[i] = True
+                    lifted[i] |= start_contact[i]
             self._contact = contact
         self.data.xfrc_applied[self._body, :] = 0.0
         if not (np.all(np.isfinite(self.data.qpos)) and np.all(np.isfinite(self.data.qvel))):
@@ -121,20 +115,26 @@ class MujocoPlant:
             q, v = from_mujoco(self.data.qpos, self.data.qvel, yaw_near=self._q[3])
         self._q, self._v = q, v
         feet = []
-        anchors = []
-        mean = impulse / (n * h)
+        mean = impulse / n
         for i in range(4):
             c = self._contact[i]
             slip = 0.0
+            slipping = False
             anchor = None
-            if c and self._touchdown[i] is not None:
+            if c:
+                # How far the foot's material point at the contact has slid since touch-down:
+                # its tangential velocity integrated over the steps. Not the sphere centre's
+                # displacement, which a rolling foot moves without any slip.
+                vt = self._contact_point_velocity(i)
+                self._touchdown[i] = self._touchdown[i] + vt * dt
+                slip = float(np.hypot(*self._touchdown[i]))
+                slipping = bool(np.hypot(*vt) > SLIP_SPEED)
                 xy = self._site_xy(i)
-                slip = float(np.hypot(*(xy - self._touchdown[i])))
-                anchor = [*self._touchdown[i], self.ground_height + self.radii[i]]
+                anchor = [*(xy - self._touchdown[i]), self.ground_height + self.radii[i]]
             feet.append({
                 "contact": bool(c),
                 "force": mean[i].tolist(),
-                "slipping": bool(slipping[i]),
+                "slipping": slipping,
                 "lift_off": bool(lifted[i] and not c),
                 "slip": slip,
                 "anchor": anchor,
@@ -144,37 +144,49 @@ class MujocoPlant:
     # -- MuJoCo's contacts ----------------------------------------------------------------
 
     def _feet_in_contact(self) -> list[bool]:
-        down = [False] * 4
-        for k in range(self.data.ncon):
-            c = self.data.contact[k]
-            for g, other in ((c.geom1, c.geom2), (c.geom2, c.geom1)):
-                if other == self._ground and g in self._foot_of_geom and c.dist <= 0.0:
-                    down[self._foot_of_geom[g]] = True
-        return down
+        return self._contacts()[1]
 
-    def _contact_forces(self) -> np.ndarray:
-        """World-frame force of the ground on each foot (4, 3) at the current substep."""
+    def _contacts(self) -> tuple[np.ndarray, list[bool]]:
+        """World-frame force of the ground on each foot (4, 3) and which feet touch it, at the
+        current substep."""
         out = np.zeros((4, 3))
-        f6 = np.zeros(6)
-        for k in range(self.data.ncon):
-            c = self.data.contact[k]
-            if c.geom1 == self._ground and c.geom2 in self._foot_of_geom:
-                i, sign = self._foot_of_geom[c.geom2], 1.0
-            elif c.geom2 == self._ground and c.geom1 in self._foot_of_geom:
-                i, sign = self._foot_of_geom[c.geom1], -1.0
+        down = [False] * 4
+        ncon = self.data.ncon
+        if ncon == 0:
+            return out, down
+        con = self.data.contact
+        g1, g2 = con.geom1[:ncon], con.geom2[:ncon]
+        for k in range(ncon):
+            if g1[k] == self._ground and g2[k] in self._foot_of_geom:
+                i, sign = self._foot_of_geom[g2[k]], 1.0
+            elif g2[k] == self._ground and g1[k] in self._foot_of_geom:
+                i, sign = self._foot_of_geom[g1[k]], -1.0
             else:
                 continue
-            mujoco.mj_contactForce(self.model, self.data, k, f6)
-            # f6[:3] is in the contact frame (rows of `frame`: normal from geom1 to geom2, then
-            # the tangents): the force on geom2.
-            frame = np.asarray(c.frame).reshape(3, 3)
-            out[i] += sign * (frame.T @ f6[:3])
-        return out
+            if con.dist[k] > 0.0:
+                continue
+            down[i] = True
+            # The force in the contact frame (rows of `frame`: the normal from geom1 to geom2,
+            # then the tangents), on geom2. An elliptic cone's constraint rows are those
+            # components; a pyramid's need MuJoCo's conversion.
+            adr = con.efc_address[k]
+            if self.model.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC:
+                f3 = self.data.efc_force[adr:adr + 3]
+            else:
+                mujoco.mj_contactForce(self.model, self.data, k, self._f6)
+                f3 = self._f6[:3]
+            out[i] += sign * (con.frame[k].reshape(3, 3).T @ f3)
+        return out, down
 
     def _site_xy(self, i: int) -> np.ndarray:
         return np.array(self.data.site_xpos[self._sites[i], 0:2])
 
-    def _tangential_speed(self, i: int) -> float:
+    def _contact_point_velocity(self, i: int) -> np.ndarray:
+        """Horizontal velocity (2,) of the foot sphere's material point touching the ground:
+        the centre's velocity plus omega x (-r z)."""
         vel = np.zeros(6)
         mujoco.mj_objectVelocity(self.model, self.data, mujoco.mjtObj.mjOBJ_SITE, self._sites[i], vel, 0)
-        return float(np.hypot(vel[3], vel[4]))
+        w, vc = vel[0:3], vel[3:6]
+        r = self.radii[i]
+        # omega x (0, 0, -r) = (-r w_y, r w_x, 0)
+        return np.array([vc[0] - r * w[1], vc[1] + r * w[0]])
