@@ -7,9 +7,29 @@ use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyUntypedArrayMet
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
-/// `a` as an N-vector: exactly shape (N,), every entry finite.
-pub fn vector<const N: usize>(name: &str, a: &PyReadonlyArray1<'_, f64>) -> PyResult<SVector<f64, N>> {
-    let out = any_vector::<N>(name, a)?;
+/// `obj` as an N-vector: a float64 array of shape (N,) is read in place; anything else numpy
+/// can make one of (a list, an int array) is converted first. Exactly N entries, every one
+/// finite.
+pub fn vector<const N: usize>(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<SVector<f64, N>> {
+    let out = match obj.extract::<PyReadonlyArray1<'_, f64>>() {
+        Ok(a) => any_vector::<N>(name, &a)?,
+        Err(_) => {
+            let np = obj.py().import("numpy")?;
+            let kwargs = pyo3::types::PyDict::new(obj.py());
+            kwargs.set_item("dtype", "float64")?;
+            let converted = np
+                .call_method("asarray", (obj,), Some(&kwargs))
+                .map_err(|e| PyValueError::new_err(format!("{name}: not an array of numbers ({e})")))?;
+            let a = converted.extract::<PyReadonlyArray1<'_, f64>>().map_err(|_| {
+                let shape: Vec<usize> = converted
+                    .getattr("shape")
+                    .and_then(|s| s.extract())
+                    .unwrap_or_default();
+                PyValueError::new_err(format!("{name}: expected shape ({N},), got {shape:?}"))
+            })?;
+            any_vector::<N>(name, &a)?
+        }
+    };
     if let Some((i, x)) = out.iter().enumerate().find(|(_, x)| !x.is_finite()) {
         return Err(PyValueError::new_err(format!(
             "{name}[{i}] = {x} is not finite"

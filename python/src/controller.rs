@@ -2,7 +2,7 @@
 //! balance controller with its state (the QP solvers, built once, warm-started from tick to
 //! tick) kept between calls.
 
-use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1};
+use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -230,17 +230,17 @@ impl PyReference {
     #[new]
     #[pyo3(signature = (q, v = None, feedforward = None, swing_feet = None))]
     fn new(
-        q: PyReadonlyArray1<'_, f64>,
-        v: Option<PyReadonlyArray1<'_, f64>>,
-        feedforward: Option<PyReadonlyArray1<'_, f64>>,
+        q: &Bound<'_, PyAny>,
+        v: Option<&Bound<'_, PyAny>>,
+        feedforward: Option<&Bound<'_, PyAny>>,
         swing_feet: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
-        let mut r = Reference::at_rest(vector::<18>("q", &q)?);
+        let mut r = Reference::at_rest(vector::<18>("q", q)?);
         if let Some(v) = v {
-            r.v = vector::<18>("v", &v)?;
+            r.v = vector::<18>("v", v)?;
         }
         if let Some(a) = feedforward {
-            r.feedforward = vector::<18>("feedforward", &a)?;
+            r.feedforward = vector::<18>("feedforward", a)?;
         }
         if let Some(feet) = swing_feet {
             for (key, value) in feet.iter() {
@@ -273,9 +273,9 @@ impl PyReference {
 
     /// Hold `q` at rest.
     #[staticmethod]
-    fn at_rest(q: PyReadonlyArray1<'_, f64>) -> PyResult<Self> {
+    fn at_rest(q: &Bound<'_, PyAny>) -> PyResult<Self> {
         Ok(PyReference {
-            inner: Reference::at_rest(vector::<18>("q", &q)?),
+            inner: Reference::at_rest(vector::<18>("q", q)?),
         })
     }
 
@@ -500,14 +500,14 @@ impl PyController {
     #[pyo3(signature = (q, v, stance_legs = None, reference = None))]
     fn step(
         &mut self,
-        q: PyReadonlyArray1<'_, f64>,
-        v: PyReadonlyArray1<'_, f64>,
+        q: &Bound<'_, PyAny>,
+        v: &Bound<'_, PyAny>,
         stance_legs: Option<&Bound<'_, PyAny>>,
         reference: Option<&PyReference>,
     ) -> PyResult<PyTick> {
         let state = State {
-            q: vector::<18>("q", &q)?,
-            v: vector::<18>("v", &v)?,
+            q: vector::<18>("q", q)?,
+            v: vector::<18>("v", v)?,
         };
         let contacts = match stance_legs {
             Some(s) => stance(s)?,

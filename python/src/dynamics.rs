@@ -2,7 +2,7 @@
 //! chidot v of a contact set, from the generated code (bound to the model by its hash) or the
 //! numeric reference (RNEA/CRBA, any model).
 
-use numpy::{PyArray1, PyArray2, PyReadonlyArray1};
+use numpy::{PyArray1, PyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use quadbal::dynamics::{AllTerms, FootJacobians, FootPositions, FootVector, MatrixV};
@@ -137,9 +137,9 @@ impl PyDynamics {
     fn mass_matrix<'py>(
         &self,
         py: Python<'py>,
-        q: PyReadonlyArray1<'py, f64>,
+        q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let q = vector::<18>("q", &q)?;
+        let q = vector::<18>("q", q)?;
         let mut m = MatrixV::zeros();
         self.inner.mass_matrix(&q, &mut m);
         Ok(array2(py, &m))
@@ -149,10 +149,10 @@ impl PyDynamics {
     fn nonlinear_effects<'py>(
         &self,
         py: Python<'py>,
-        q: PyReadonlyArray1<'py, f64>,
-        v: PyReadonlyArray1<'py, f64>,
+        q: &Bound<'py, PyAny>,
+        v: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let (q, v) = (vector::<18>("q", &q)?, vector::<18>("v", &v)?);
+        let (q, v) = (vector::<18>("q", q)?, vector::<18>("v", v)?);
         let mut h = VectorQ::zeros();
         self.inner.nonlinear_effects(&q, &v, &mut h);
         Ok(array1(py, &h))
@@ -162,9 +162,9 @@ impl PyDynamics {
     fn gravity<'py>(
         &self,
         py: Python<'py>,
-        q: PyReadonlyArray1<'py, f64>,
+        q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let q = vector::<18>("q", &q)?;
+        let q = vector::<18>("q", q)?;
         let mut g = VectorQ::zeros();
         self.inner.gravity(&q, &mut g);
         Ok(array1(py, &g))
@@ -174,9 +174,9 @@ impl PyDynamics {
     fn foot_positions<'py>(
         &self,
         py: Python<'py>,
-        q: PyReadonlyArray1<'py, f64>,
+        q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let q = vector::<18>("q", &q)?;
+        let q = vector::<18>("q", q)?;
         let mut p = FootPositions::zeros();
         self.inner.foot_positions(&q, &mut p);
         Ok(array2_t(py, &p))
@@ -187,9 +187,9 @@ impl PyDynamics {
     fn foot_jacobians<'py>(
         &self,
         py: Python<'py>,
-        q: PyReadonlyArray1<'py, f64>,
+        q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let q = vector::<18>("q", &q)?;
+        let q = vector::<18>("q", q)?;
         let mut j = FootJacobians::zeros();
         self.inner.foot_jacobians(&q, &mut j);
         Ok(array2(py, &j))
@@ -199,10 +199,10 @@ impl PyDynamics {
     fn foot_jdot_v<'py>(
         &self,
         py: Python<'py>,
-        q: PyReadonlyArray1<'py, f64>,
-        v: PyReadonlyArray1<'py, f64>,
+        q: &Bound<'py, PyAny>,
+        v: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let (q, v) = (vector::<18>("q", &q)?, vector::<18>("v", &v)?);
+        let (q, v) = (vector::<18>("q", q)?, vector::<18>("v", v)?);
         let mut a = FootVector::zeros();
         self.inner.foot_jdot_v(&q, &v, &mut a);
         Ok(array1(py, &a))
@@ -212,9 +212,9 @@ impl PyDynamics {
     fn leg_jacobian_determinants<'py>(
         &self,
         py: Python<'py>,
-        q: PyReadonlyArray1<'py, f64>,
+        q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let q = vector::<18>("q", &q)?;
+        let q = vector::<18>("q", q)?;
         let d = self.inner.leg_jacobian_determinants(&q);
         Ok(array1(py, &nalgebra::SVector::<f64, N_LEGS>::from(d)))
     }
@@ -226,10 +226,10 @@ impl PyDynamics {
         &self,
         py: Python<'py>,
         stance_legs: &Bound<'py, PyAny>,
-        q: PyReadonlyArray1<'py, f64>,
+        q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let set = stance(stance_legs)?;
-        let q = vector::<18>("q", &q)?;
+        let q = vector::<18>("q", q)?;
         self.check_regular(set, &q)?;
         let mut chi = MatrixV::zeros();
         self.inner.chi(set, &q, &mut chi);
@@ -242,11 +242,11 @@ impl PyDynamics {
         &self,
         py: Python<'py>,
         stance_legs: &Bound<'py, PyAny>,
-        q: PyReadonlyArray1<'py, f64>,
-        v_ind: PyReadonlyArray1<'py, f64>,
+        q: &Bound<'py, PyAny>,
+        v_ind: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let set = stance(stance_legs)?;
-        let (q, v) = (vector::<18>("q", &q)?, vector::<18>("v_ind", &v_ind)?);
+        let (q, v) = (vector::<18>("q", q)?, vector::<18>("v_ind", v_ind)?);
         self.check_regular(set, &q)?;
         let mut out = VectorQ::zeros();
         self.inner.chidot_v(set, &q, &v, &mut out);

@@ -101,7 +101,7 @@ impl PyPlant {
             Ok(m) => Some(m.extract::<f64>()?),
             Err(_) => None,
         };
-        let (q, v, time): (PyReadonlyArray1<'_, f64>, PyReadonlyArray1<'_, f64>, f64) =
+        let (q, v, time): (Bound<'_, PyAny>, Bound<'_, PyAny>, f64) =
             o.call_method0("state")?.extract()?;
         Ok(PyPlant {
             q: vector::<18>("plant.state() q", &q)?,

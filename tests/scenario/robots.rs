@@ -2,7 +2,8 @@
 //! each robot's weight (0.41 m g for 0.1 s) and the crawl by its standing height, recover on
 //! both plants by the SPEC criteria (back within 5 mm and 0.01 rad within 2 s, no foot slipping
 //! more than 1 mm, no lift-off, no force outside the friction cone), with the controller's
-//! defaults for a real robot (the model's torque limits, a 0.1 friction margin).
+//! defaults for a real robot (the model's torque limits, a 0.1 friction margin), and no tick
+//! commands a torque above the model's limits.
 
 use quadbal::report::Summary;
 use quadbal::scenario::{run, ControllerKind, PlantKind, Scenario};
@@ -22,6 +23,14 @@ fn the_papers_scenarios_recover_on_every_robot_and_plant() {
                     failures.push(format!(
                         "{robot} {name} {plant:?}: {:?}",
                         sum.not_recovered_because
+                    ));
+                }
+                // Torque limits on: no tick commanded more than the model's limits (the QP's
+                // rows hold to its tolerance, relative to the limit).
+                if sum.max_torque_ratio > 1.0 + 1e-6 {
+                    failures.push(format!(
+                        "{robot} {name} {plant:?}: a torque of {} times its limit",
+                        sum.max_torque_ratio
                     ));
                 }
                 // The push acted with the robot's weight: 0.41 m g along its direction.

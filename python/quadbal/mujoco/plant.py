@@ -51,7 +51,10 @@ class MujocoPlant:
         self._ground = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_GEOM, "ground")
         self._feet = [mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_GEOM, f"{leg}_foot") for leg in LEGS]
         self._sites = [mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_SITE, f"{leg}_foot") for leg in LEGS]
-        self._foot_of_geom = {g: i for i, g in enumerate(self._feet)}
+        # The leg of each geom (-1: not a foot), for looking contacts up in bulk.
+        self._leg_of_geom = np.full(self.model.ngeom, -1)
+        self._leg_of_geom[self._feet] = np.arange(4)
+        self._elliptic = self.model.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC
         self._f6 = np.zeros(6)
         qpos, qvel = to_mujoco(q0, v0)
         self.data.qpos[:] = qpos
@@ -85,27 +88,32 @@ class MujocoPlant:
         lifted = [False] * 4
         force = np.asarray(push.force, dtype=float)
         point = np.asarray(push.point, dtype=float)
-        for _ in range(n):
-            t = self.data.time
-            # A window aligned with the ticks starts and ends on substep boundaries; the
-            # tolerance keeps round-off in the accumulated time from moving it by a substep.
-            if push.duration > 0 and push.start - 1e-9 <= t < push.end - 1e-9:
+        t0 = self.data.time
+        # The push is on over the whole step, off over it, or switches inside it (a window not
+        # aligned with the ticks): MuJoCo's substeps run in one call unless it switches.
+        on = [self._push_on(push, t0 + k * h) for k in range(n)]
+        runs = [(on[0], n)] if all(o == on[0] for o in on) else [(o, 1) for o in on]
+        for push_on, steps in runs:
+            if push_on:
                 r = self.data.xmat[self._body].reshape(3, 3)
                 arm = self.data.xpos[self._body] + r @ point - self.data.xipos[self._body]
                 self.data.xfrc_applied[self._body, 0:3] = force
                 self.data.xfrc_applied[self._body, 3:6] = np.cross(arm, force)
             else:
                 self.data.xfrc_applied[self._body, :] = 0.0
-            mujoco.mj_step(self.model, self.data)
-            forces, contact = self._contacts()
-            impulse += forces
-            for i in range(4):
-                if contact[i] and not self._contact[i]:
-                    self._touchdown[i] = np.zeros(2)
-                elif not contact[i]:
-                    self._touchdown[i] = None
-                    lifted[i] |= start_contact[i]
-            self._contact = contact
+            mujoco.mj_step(self.model, self.data, nstep=steps)
+        # The forces and contacts at the end of the step (MuJoCo's last substep), where the
+        # compliant plant reports the mean over its substeps; at 2 substeps per tick the two
+        # differ by the change of one substep.
+        forces, contact = self._contacts()
+        impulse += forces * n
+        for i in range(4):
+            if contact[i] and not self._contact[i]:
+                self._touchdown[i] = np.zeros(2)
+            elif not contact[i]:
+                self._touchdown[i] = None
+                lifted[i] |= start_contact[i]
+        self._contact = contact
         self.data.xfrc_applied[self._body, :] = 0.0
         if not (np.all(np.isfinite(self.data.qpos)) and np.all(np.isfinite(self.data.qvel))):
             # Returned as is: the simulation names the first non-finite coordinate.
@@ -141,6 +149,12 @@ class MujocoPlant:
             })
         return {"q": q, "v": v, "time": float(self.data.time), "substeps": n, "feet": feet}
 
+    @staticmethod
+    def _push_on(push, t: float) -> bool:
+        # A window aligned with the ticks starts and ends on substep boundaries; the tolerance
+        # keeps round-off in the accumulated time from moving it by a substep.
+        return push.duration > 0 and push.start - 1e-9 <= t < push.end - 1e-9
+
     # -- MuJoCo's contacts ----------------------------------------------------------------
 
     def _feet_in_contact(self) -> list[bool]:
@@ -148,34 +162,40 @@ class MujocoPlant:
 
     def _contacts(self) -> tuple[np.ndarray, list[bool]]:
         """World-frame force of the ground on each foot (4, 3) and which feet touch it, at the
-        current substep."""
+        current substep (vectorised over MuJoCo's contacts: this runs every substep)."""
         out = np.zeros((4, 3))
-        down = [False] * 4
         ncon = self.data.ncon
         if ncon == 0:
-            return out, down
+            return out, [False] * 4
         con = self.data.contact
         g1, g2 = con.geom1[:ncon], con.geom2[:ncon]
-        for k in range(ncon):
-            if g1[k] == self._ground and g2[k] in self._foot_of_geom:
-                i, sign = self._foot_of_geom[g2[k]], 1.0
-            elif g2[k] == self._ground and g1[k] in self._foot_of_geom:
-                i, sign = self._foot_of_geom[g1[k]], -1.0
-            else:
-                continue
-            if con.dist[k] > 0.0:
-                continue
-            down[i] = True
-            # The force in the contact frame (rows of `frame`: the normal from geom1 to geom2,
-            # then the tangents), on geom2. An elliptic cone's constraint rows are those
-            # components; a pyramid's need MuJoCo's conversion.
-            adr = con.efc_address[k]
-            if self.model.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC:
-                f3 = self.data.efc_force[adr:adr + 3]
-            else:
-                mujoco.mj_contactForce(self.model, self.data, k, self._f6)
-                f3 = self._f6[:3]
-            out[i] += sign * (con.frame[k].reshape(3, 3).T @ f3)
+        f1, f2 = self._leg_of_geom[g1], self._leg_of_geom[g2]
+        touching = con.dist[:ncon] <= 0.0
+        # The foot is geom2 (the force on it is the contact's) or geom1 (its opposite).
+        on2 = (g1 == self._ground) & (f2 >= 0) & touching
+        on1 = (g2 == self._ground) & (f1 >= 0) & touching
+        sel = on1 | on2
+        if not sel.any():
+            return out, [False] * 4
+        leg = np.where(on2, f2, f1)[sel]
+        sign = np.where(on2, 1.0, -1.0)[sel]
+        # The force in the contact frame (rows of `frame`: the normal from geom1 to geom2,
+        # then the tangents), on geom2. An elliptic cone's constraint rows are those
+        # components; a pyramid's need MuJoCo's conversion.
+        if self._elliptic:
+            adr = con.efc_address[:ncon][sel]
+            f = self.data.efc_force[adr[:, None] + np.arange(3)]
+        else:
+            f = np.empty((len(leg), 3))
+            for row, k in enumerate(np.flatnonzero(sel)):
+                mujoco.mj_contactForce(self.model, self.data, int(k), self._f6)
+                f[row] = self._f6[:3]
+        frames = con.frame[:ncon][sel].reshape(-1, 3, 3)
+        world = np.einsum("kji,kj->ki", frames, f) * sign[:, None]
+        np.add.at(out, leg, world)
+        down = [False] * 4
+        for i in leg:
+            down[int(i)] = True
         return out, down
 
     def _site_xy(self, i: int) -> np.ndarray:
