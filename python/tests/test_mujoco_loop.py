@@ -1,0 +1,66 @@
+"""The controller in the loop of MuJoCo: the standing and oblique pushes recover by the SPEC
+criteria with the QP controller, the pseudo-inverse baseline does not, the walking push is
+reported, no tick commands more than the model's torque limits, and the outputs are those of
+`quadbal simulate` (the same CSV columns and summary fields, the figures)."""
+
+from __future__ import annotations
+
+import csv
+import json
+import subprocess
+
+import pytest
+
+import quadbal
+import quadbal.mujoco
+from conftest import CLI, REPO
+
+
+def run(tmp_path, name, controller="qp", plots=False, robot=None):
+    out = tmp_path / f"{name}-{controller}-{robot or 'starleth'}"
+    s = quadbal.mujoco.run(name, out, controller=controller, plots=plots, robot=robot)
+    return s, out
+
+
+@pytest.mark.parametrize("name", ["standing-push", "oblique-push", "walking-push"])
+def test_the_qp_controller_recovers_in_mujoco(tmp_path, name):
+    s, out = run(tmp_path, name)
+    print(f"\n{name} on MuJoCo: recovered {s['recovered']}, settle {s['settle_time_s']}, "
+          f"max error {s['max_position_error_m'] * 1e3:.1f} mm / {s['max_angle_error_rad']:.4f} rad, "
+          f"slip {s['max_foot_slip_m'] * 1e3:.2f} mm, min Fz {s['min_normal_force_n']:.1f} N, "
+          f"torque ratio {s['max_torque_ratio']:.2f}, {s['realtime_factor']:.1f}x real time")
+    assert s["plant"] == "mujoco" and s["failure"] is None
+    assert s["recovered"], s["not_recovered_because"]
+    assert s["friction_coefficient"] == quadbal.Scenario.load(name).ground_friction
+    # Torque limits are rows of the QP: no tick asked for more.
+    assert s["max_torque_ratio"] <= 1.0 + 1e-6
+    assert (out / "model.xml").read_text().startswith("<mujoco")
+
+
+def test_the_baseline_does_not_recover_in_mujoco(tmp_path):
+    s, _ = run(tmp_path, "standing-push", controller="pseudo-inverse")
+    assert not s["recovered"]
+    assert any("slipped" in why or "lifted off" in why for why in s["not_recovered_because"]), s
+
+
+def test_the_outputs_are_those_of_quadbal_simulate(tmp_path):
+    s, out = run(tmp_path, "standing-push", plots=True)
+    ref = tmp_path / "cli"
+    subprocess.run([str(CLI), "simulate", "standing-push", "--plant", "compliant", "--out", str(ref)],
+                   check=True, capture_output=True, cwd=REPO)
+    with open(out / "timeseries.csv") as a, open(ref / "timeseries.csv") as b:
+        assert next(csv.reader(a)) == next(csv.reader(b))
+    ours = json.loads((out / "summary.json").read_text())
+    theirs = json.loads((ref / "summary.json").read_text())
+    assert ours.keys() == theirs.keys()
+    assert ours == s
+    assert sorted(ours["plots"]) == sorted(theirs["plots"])
+    for png in ours["plots"]:
+        assert (out / png).stat().st_size > 1000
+
+
+def test_another_robot_recovers_in_mujoco(tmp_path):
+    s, _ = run(tmp_path, "standing-push", robot="go1")
+    assert s["robot"] == "go1"
+    assert s["recovered"], s["not_recovered_because"]
+    assert s["max_torque_ratio"] <= 1.0 + 1e-6
