@@ -88,7 +88,7 @@ lint:
 	cargo check --quiet -p quadbal-generated --no-default-features --features go1
 	cargo check --quiet -p quadbal --no-default-features
 
-test: codegen-check import-check lint test-rust test-dependant test-outside test-python
+test: codegen-check import-check lint test-rust test-dependant test-outside test-python test-python-package
 
 bench:
 	cargo bench -p quadbal --bench dynamics --bench controller --bench simulation
@@ -145,3 +145,21 @@ bench-robots: venv
 	cargo bench -p quadbal --bench robots
 	scripts/bench_pinocchio.sh
 	python3 scripts/bench_robots.py target/criterion target/bench-pinocchio/results.txt
+
+# ---------------------------------------------------------------- Python package
+#   make python               the package (python/: PyO3 + maturin, release build) installed
+#                             into the venv with its test extras (pytest, MuJoCo)
+#   make test-python-package  its tests: the bindings against the command line, MuJoCo's model
+#                             against the generated dynamics, the controller in MuJoCo's loop
+#   make bench-python         Controller.step's overhead over the Rust tick; MuJoCo's real-time factor
+.PHONY: python test-python-package bench-python
+
+python: venv
+	$(VENV)/bin/pip install --quiet "./python[test]"
+
+test-python-package: python
+	cargo build --release --quiet -p quadbal-cli
+	$(PY) -m pytest python/tests -q
+
+bench-python: python
+	$(PY) scripts/bench_python.py

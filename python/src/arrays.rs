@@ -19,14 +19,18 @@ pub fn vector<const N: usize>(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<SV
             kwargs.set_item("dtype", "float64")?;
             let converted = np
                 .call_method("asarray", (obj,), Some(&kwargs))
-                .map_err(|e| PyValueError::new_err(format!("{name}: not an array of numbers ({e})")))?;
-            let a = converted.extract::<PyReadonlyArray1<'_, f64>>().map_err(|_| {
-                let shape: Vec<usize> = converted
-                    .getattr("shape")
-                    .and_then(|s| s.extract())
-                    .unwrap_or_default();
-                PyValueError::new_err(format!("{name}: expected shape ({N},), got {shape:?}"))
-            })?;
+                .map_err(|e| {
+                    PyValueError::new_err(format!("{name}: not an array of numbers ({e})"))
+                })?;
+            let a = converted
+                .extract::<PyReadonlyArray1<'_, f64>>()
+                .map_err(|_| {
+                    let shape: Vec<usize> = converted
+                        .getattr("shape")
+                        .and_then(|s| s.extract())
+                        .unwrap_or_default();
+                    PyValueError::new_err(format!("{name}: expected shape ({N},), got {shape:?}"))
+                })?;
             any_vector::<N>(name, &a)?
         }
     };
@@ -64,7 +68,10 @@ pub fn any_vector<const N: usize>(
 }
 
 /// A vector as a new 1-D array.
-pub fn array1<'py, const N: usize>(py: Python<'py>, v: &SVector<f64, N>) -> Bound<'py, PyArray1<f64>> {
+pub fn array1<'py, const N: usize>(
+    py: Python<'py>,
+    v: &SVector<f64, N>,
+) -> Bound<'py, PyArray1<f64>> {
     PyArray1::from_slice(py, v.as_slice())
 }
 

@@ -7,8 +7,8 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use quadbal::controller::{
-    BalanceController, Command, FootTarget, FrictionModel, PseudoInverseController,
-    QpController, QpStatus, Reference, Settings, State,
+    BalanceController, Command, FootTarget, FrictionModel, PseudoInverseController, QpController,
+    QpStatus, Reference, Settings, State,
 };
 use quadbal::{Leg, VectorQ};
 
@@ -220,7 +220,9 @@ fn vec3(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<nalgebra::Vector3<f64>> 
         .extract()
         .map_err(|_| PyValueError::new_err(format!("{name}: expected 3 numbers")))?;
     if let Some((i, x)) = a.iter().enumerate().find(|(_, x)| !x.is_finite()) {
-        return Err(PyValueError::new_err(format!("{name}[{i}] = {x} is not finite")));
+        return Err(PyValueError::new_err(format!(
+            "{name}[{i}] = {x} is not finite"
+        )));
     }
     Ok(nalgebra::Vector3::from(a))
 }
@@ -245,11 +247,14 @@ impl PyReference {
         if let Some(feet) = swing_feet {
             for (key, value) in feet.iter() {
                 let name: String = key.extract()?;
-                let leg = Leg::ALL.into_iter().find(|l| l.name() == name).ok_or_else(|| {
-                    PyValueError::new_err(format!(
-                        "swing_feet: unknown leg `{name}` (legs: LF, RF, LH, RH)"
-                    ))
-                })?;
+                let leg = Leg::ALL
+                    .into_iter()
+                    .find(|l| l.name() == name)
+                    .ok_or_else(|| {
+                        PyValueError::new_err(format!(
+                            "swing_feet: unknown leg `{name}` (legs: LF, RF, LH, RH)"
+                        ))
+                    })?;
                 let parts: Vec<Bound<'_, PyAny>> = value.extract().map_err(|_| {
                     PyValueError::new_err(format!(
                         "swing_feet[{name}]: expected (position, velocity, acceleration)"
@@ -305,7 +310,11 @@ impl PyReference {
             if let Some(t) = self.inner.swing_feet[leg.index()] {
                 d.set_item(
                     leg.name(),
-                    (array1(py, &t.position), array1(py, &t.velocity), array1(py, &t.acceleration)),
+                    (
+                        array1(py, &t.position),
+                        array1(py, &t.velocity),
+                        array1(py, &t.acceleration),
+                    ),
                 )?;
             }
         }
@@ -398,8 +407,7 @@ impl PyTick {
     #[getter]
     fn support_polygon<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
         let v = self.cmd.support.vertices();
-        numpy::ndarray::Array2::from_shape_fn((v.len(), 2), |(i, c)| v[i][c])
-            .into_pyarray(py)
+        numpy::ndarray::Array2::from_shape_fn((v.len(), 2), |(i, c)| v[i][c]).into_pyarray(py)
     }
 
     /// Clarabel's iterations (0 when the warm start solved the QP).

@@ -14,6 +14,9 @@ use crate::model::PyModel;
 use crate::stance::stance;
 
 /// Either implementation, chosen at run time.
+// One value inside each Dynamics or Controller object, never in a collection: the size of the
+// larger variant costs nothing, a box would cost an indirection on every call.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone)]
 pub enum AnyDynamics {
     Generated(GeneratedDynamics),

@@ -75,6 +75,15 @@ impl PyPush {
     }
 }
 
+/// What one `step` answer holds: q, v, the time, the feet's reports, their anchors.
+type StepAnswer = (
+    VectorQ,
+    VectorQ,
+    f64,
+    StepReport,
+    [Option<Vector3<f64>>; N_LEGS],
+);
+
 /// The plant object and what its last answer said.
 pub struct PyPlant {
     obj: Py<PyAny>,
@@ -118,7 +127,11 @@ impl PyPlant {
 
     fn fail(&self, py: Python<'_>, e: PyErr) -> SimError {
         let message = e.value(py).to_string();
-        let kind = e.get_type(py).name().map(|n| n.to_string()).unwrap_or_default();
+        let kind = e
+            .get_type(py)
+            .name()
+            .map(|n| n.to_string())
+            .unwrap_or_default();
         *self.error.borrow_mut() = Some(e);
         SimError::External {
             plant: self.name,
@@ -127,10 +140,7 @@ impl PyPlant {
         }
     }
 
-    fn read_step(
-        &self,
-        out: &Bound<'_, PyAny>,
-    ) -> PyResult<(VectorQ, VectorQ, f64, StepReport, [Option<Vector3<f64>>; N_LEGS])> {
+    fn read_step(&self, out: &Bound<'_, PyAny>) -> PyResult<StepAnswer> {
         let d = out.cast::<PyDict>()?;
         let get = |k: &str| {
             d.get_item(k)?.ok_or_else(|| {
@@ -238,7 +248,12 @@ impl Plant for PyPlant {
                 self.read_step(&out).map_err(|e| self.fail(py, e))?;
             // A plant that returns a non-finite state has diverged: the same check, and the
             // same error, as the built-in plants'.
-            if let Some((i, x)) = q.iter().chain(v.iter()).enumerate().find(|(_, x)| !x.is_finite()) {
+            if let Some((i, x)) = q
+                .iter()
+                .chain(v.iter())
+                .enumerate()
+                .find(|(_, x)| !x.is_finite())
+            {
                 let (which, coordinate) = if i < 18 { ("q", i) } else { ("v", i - 18) };
                 return Err(SimError::NonFiniteState {
                     which,

@@ -20,6 +20,9 @@ use crate::model::PyModel;
 use crate::plant::{PyPlant, PyPush};
 use crate::stance::names;
 
+/// A pair of new numpy vectors.
+type VectorPair<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
+
 /// A scenario: a shipped one by name (`standing-push`, `oblique-push`, `walking-push`) or a
 /// scenario file's path.
 #[pyclass(name = "Scenario", module = "quadbal")]
@@ -142,12 +145,9 @@ impl PyScenario {
     #[getter]
     fn push(&self) -> PyResult<Option<PyPush>> {
         let model = quadbal::builtin::robot_model(&self.inner.robot).map_err(errors::model)?;
-        Ok(self
-            .inner
-            .push
-            .map(|_| PyPush {
-                inner: self.inner.push_on(&model),
-            }))
+        Ok(self.inner.push.map(|_| PyPush {
+            inner: self.inner.push_on(&model),
+        }))
     }
 
     /// The file it was read from (or named after).
@@ -244,10 +244,7 @@ impl PySimulation {
 
     /// The initial state (q, v) a plant of your own starts from: the nominal stance at rest
     /// (on a compliant scenario lowered by the ground's static sink).
-    fn initial_state<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
+    fn initial_state<'py>(&self, py: Python<'py>) -> PyResult<VectorPair<'py>> {
         let s = self.sim()?.state();
         Ok((array1(py, &s.q), array1(py, &s.v)))
     }

@@ -22,7 +22,9 @@ pub fn stance(obj: &Bound<'_, PyAny>) -> PyResult<ContactSet> {
         let leg = Leg::ALL
             .into_iter()
             .find(|l| l.name() == n)
-            .ok_or_else(|| PyValueError::new_err(format!("stance: unknown leg `{n}` (legs: LF, RF, LH, RH)")))?;
+            .ok_or_else(|| {
+                PyValueError::new_err(format!("stance: unknown leg `{n}` (legs: LF, RF, LH, RH)"))
+            })?;
         set = set.with(leg);
     }
     Ok(set)
