@@ -69,6 +69,10 @@ pub struct StatusCounts {
     pub singular_leg_hold: usize,
 }
 
+/// How far past the model's torque limit (a fraction of it) a commanded torque may be and still
+/// count as within it: the QP's torque rows hold to its feasibility tolerance, not exactly.
+pub const TORQUE_LIMIT_TOLERANCE: f64 = 1e-6;
+
 /// The contents of `summary.json`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Summary {
@@ -256,6 +260,14 @@ impl Summary {
             why.push(format!(
                 "a stance foot needed a friction ratio of {max_ratio:.3} > mu = {}",
                 info.mu
+            ));
+        }
+        // A recovery that needs torques the robot does not have is none: with the model's
+        // limits as QP rows this can only come from a relaxed solve, without them (the paper's
+        // QP) from any tick.
+        if max_torque_ratio > 1.0 + TORQUE_LIMIT_TOLERANCE {
+            why.push(format!(
+                "a commanded torque was {max_torque_ratio:.3} times the model's limit"
             ));
         }
         if !rigid && max_slip > info.max_slip {
