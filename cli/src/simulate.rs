@@ -1,9 +1,12 @@
-//! `quadbal simulate`: run a scenario and write `timeseries.csv`, `summary.json` and the plots.
+//! `quadbal simulate`: run a scenario and write `timeseries.csv`, `summary.json`, the plots and
+//! the 3-D `replay.html`.
 
 use std::path::{Path, PathBuf};
 
+use nalgebra::Vector3;
+use quadbal::report::replay::ReplayOptions;
 use quadbal::report::{self, Summary};
-use quadbal::scenario::{self, ControllerKind, PlantKind, Scenario, Simulation};
+use quadbal::scenario::{self, ControllerKind, PlantKind, PushForce, Scenario, Simulation};
 
 #[derive(Debug, clap::Args)]
 pub struct SimulateArgs {
@@ -20,13 +23,37 @@ pub struct SimulateArgs {
     /// as fractions of the weight and its crawl's lengths scale to it.
     #[arg(long, value_parser = crate::args::robot_parser())]
     pub robot: Option<String>,
+    /// The push's magnitude in robot weights (m g), horizontal, along --push-direction: with
+    /// it and --push-start, one point of a capability map (`quadbal sweep`) as a full run.
+    #[arg(long, value_name = "WEIGHTS", requires = "push_direction")]
+    pub push_weights: Option<f64>,
+    /// The push's direction in the horizontal plane, degrees counter-clockwise from +x (the
+    /// map's `direction_deg`); needs --push-weights.
+    #[arg(long, value_name = "DEG", requires = "push_weights")]
+    pub push_direction: Option<f64>,
+    /// When the push starts (s, in the scenario's time, as the map's `push_start_s`).
+    #[arg(long, value_name = "S")]
+    pub push_start: Option<f64>,
     /// Output directory (created if missing). The files of a previous run there
-    /// (timeseries.csv, summary.json, the plots) are removed first; other files are kept.
+    /// (timeseries.csv, summary.json, replay.html, the plots) are removed first; other files
+    /// are kept.
     #[arg(long)]
     pub out: PathBuf,
     /// Skip the plots.
     #[arg(long)]
     pub no_plots: bool,
+    /// Skip the 3-D replay (replay.html).
+    #[arg(long)]
+    pub no_replay: bool,
+}
+
+/// Which of the optional outputs `simulate_to` writes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Outputs {
+    /// The PNG plots.
+    pub plots: bool,
+    /// `replay.html`.
+    pub replay: bool,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -45,6 +72,8 @@ pub enum SimulateError {
     OutIsFile { path: PathBuf },
     #[error("plot {path}: {message}")]
     Plot { path: PathBuf, message: String },
+    #[error("--{flag}: {message}")]
+    Flag { flag: &'static str, message: String },
 }
 
 /// Runs the scenario, writes the outputs and returns the one-line verdict.
@@ -59,7 +88,12 @@ pub fn run(args: &SimulateArgs) -> Result<String, SimulateError> {
     if let Some(robot) = &args.robot {
         scenario = scenario.with_robot(robot)?;
     }
-    let (summary, _) = simulate_to(&scenario, &args.out, !args.no_plots)?;
+    override_push(&mut scenario, args)?;
+    let outputs = Outputs {
+        plots: !args.no_plots,
+        replay: !args.no_replay,
+    };
+    let (summary, _) = simulate_to(&scenario, &args.out, outputs)?;
     Ok(format!(
         "{}\nwrote {}",
         summary.verdict(),
@@ -67,11 +101,60 @@ pub fn run(args: &SimulateArgs) -> Result<String, SimulateError> {
     ))
 }
 
+/// The push flags on the scenario's push: the force as `quadbal sweep` sets it (horizontal,
+/// per weight), the start in the scenario's time. Each value is checked here, naming its flag.
+fn override_push(scenario: &mut Scenario, args: &SimulateArgs) -> Result<(), SimulateError> {
+    if args.push_weights.is_none() && args.push_start.is_none() {
+        return Ok(());
+    }
+    let flag = if args.push_weights.is_some() {
+        "push-weights"
+    } else {
+        "push-start"
+    };
+    let duration = scenario.duration;
+    let fail = |flag, message: String| SimulateError::Flag { flag, message };
+    let Some(push) = scenario.push.as_mut() else {
+        return Err(fail(
+            flag,
+            format!("the scenario {} has no push to change", scenario.name),
+        ));
+    };
+    if let (Some(w), Some(deg)) = (args.push_weights, args.push_direction) {
+        let max = quadbal::bounds::MAX_PUSH_WEIGHTS;
+        if !(w.is_finite() && (0.0..=max).contains(&w)) {
+            return Err(fail(
+                "push-weights",
+                format!("{w} is not within 0 to {max} weights"),
+            ));
+        }
+        if !(deg.is_finite() && deg.abs() <= 360.0) {
+            return Err(fail(
+                "push-direction",
+                format!("{deg} is not within -360 to 360 degrees"),
+            ));
+        }
+        let a = deg.to_radians();
+        push.force = PushForce::PerWeight(Vector3::new(a.cos(), a.sin(), 0.0) * w);
+    }
+    if let Some(start) = args.push_start {
+        if !(start.is_finite() && (0.0..duration).contains(&start)) {
+            return Err(fail(
+                "push-start",
+                format!("{start} s is not within the simulated 0 to {duration} s"),
+            ));
+        }
+        push.start = start;
+    }
+    scenario.check()?;
+    Ok(())
+}
+
 /// Runs `scenario` and writes its outputs into `out`; returns the summary and the run.
 pub fn simulate_to(
     scenario: &Scenario,
     out: &std::path::Path,
-    plots: bool,
+    outputs: Outputs,
 ) -> Result<(Summary, scenario::Run), SimulateError> {
     let io = |path: PathBuf| move |source| SimulateError::Io { path, source };
     if out.exists() && !out.is_dir() {
@@ -89,6 +172,15 @@ pub fn simulate_to(
         Ok(_) => {}
         Err(never) => match never {},
     }
+    let model = quadbal::builtin::robot_model(&scenario.robot)
+        .expect("Simulation::new accepted the scenario's robot");
+    // What the samples do not hold: the plant's ground, the push point, the friction model.
+    let replay_options = ReplayOptions {
+        ground_height: Some(sim.ground_height()),
+        push_point: Some(sim.push().point),
+        friction_model: scenario::run::settings(scenario, &model).friction_model,
+        ..ReplayOptions::default()
+    };
     let run = scenario::Run {
         info: sim.into_info(),
         samples,
@@ -96,7 +188,12 @@ pub fn simulate_to(
     let mut summary = Summary::new(&run.info, &run.samples);
     let csv = out.join("timeseries.csv");
     report::timeseries::write(&csv, &run.samples).map_err(io(csv.clone()))?;
-    if plots {
+    if outputs.replay {
+        let html = out.join("replay.html");
+        report::replay::write(&html, &run.info, &run.samples, &model, &replay_options)
+            .map_err(io(html.clone()))?;
+    }
+    if outputs.plots {
         summary.plots = crate::plots::write_all(out, &run.info, &run.samples)
             .map_err(|(path, message)| SimulateError::Plot { path, message })?;
     }
@@ -107,9 +204,10 @@ pub fn simulate_to(
 
 /// The files `quadbal simulate` writes into its output directory, besides the plots named in
 /// its `summary.json`: every plot `plots::write_all` can write (keep in step with it).
-pub const OUTPUT_FILES: [&str; 9] = [
+pub const OUTPUT_FILES: [&str; 10] = [
     "timeseries.csv",
     "summary.json",
+    "replay.html",
     "body_pose.png",
     "accelerations.png",
     "joint_torques.png",

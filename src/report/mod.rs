@@ -1,8 +1,9 @@
 //! The outputs of a simulation: the per-tick record ([`record`]), `timeseries.csv`
-//! ([`timeseries`]) and `summary.json` ([`summary`]), each written
-//! atomically (a temporary file in the same directory, then a rename).
+//! ([`timeseries`]), `summary.json` ([`summary`]) and the 3-D `replay.html` ([`replay`]), each
+//! written atomically (a temporary file in the same directory, then a rename).
 
 pub mod record;
+pub mod replay;
 pub mod summary;
 pub mod timeseries;
 
