@@ -4,7 +4,8 @@
 #                       -> Rust emitter -> generated/src/<robot>/; then the crate's index (stops,
 #                       writing nothing, on a bad model); ROBOT=go1 for one robot
 #   make codegen-check  regenerate into target/ and fail if generated/ differs (CI)
-#   make test           everything CI checks: freshness, Rust tests, Python tests vs Pinocchio
+#   make test           everything CI checks: freshness, Rust tests, Python tests vs Pinocchio,
+#                       the 3-D replay in headless Chromium (make test-replay)
 #   make bench          criterion benchmarks
 #
 # Python is needed only for codegen and its tests; it lives in a virtual environment made here.
@@ -88,7 +89,7 @@ lint:
 	cargo check --quiet -p quadbal-generated --no-default-features --features go1
 	cargo check --quiet -p quadbal --no-default-features
 
-test: codegen-check import-check lint test-rust test-dependant test-outside test-python
+test: codegen-check import-check lint test-rust test-dependant test-outside test-python test-replay
 
 bench:
 	cargo bench -p quadbal --bench dynamics --bench controller --bench simulation
@@ -145,3 +146,23 @@ bench-robots: venv
 	cargo bench -p quadbal --bench robots
 	scripts/bench_pinocchio.sh
 	python3 scripts/bench_robots.py target/criterion target/bench-pinocchio/results.txt
+
+# ---------------------------------------------------------------- 3-D replay
+# replay.html (quadbal simulate) in headless Chromium, Debian's /usr/bin/chromium driven by
+# Playwright (tests/browser/test_replay.py; a missing chromium fails it). Its Python packages,
+# pinned in tests/browser/requirements.txt, go into the same virtual environment.
+#   make test-replay          build the CLI, run the browser test
+#   make replay-screenshots   the same, keeping the README's docs/figures/replay-*.png
+.PHONY: test-replay replay-screenshots
+
+$(VENV)/.stamp-browser: $(VENV)/.stamp tests/browser/requirements.txt
+	$(VENV)/bin/pip install --quiet -r tests/browser/requirements.txt
+	touch $@
+
+test-replay: $(VENV)/.stamp-browser
+	cargo build --release --quiet -p quadbal-cli
+	$(PY) -m pytest tests/browser -q -p no:cacheprovider
+
+replay-screenshots: $(VENV)/.stamp-browser
+	cargo build --release --quiet -p quadbal-cli
+	REPLAY_SCREENSHOTS=docs/figures $(PY) -m pytest tests/browser -q -p no:cacheprovider
