@@ -249,3 +249,82 @@ fn the_push_flags_rerun_one_point_of_a_map() {
         assert!(stderr.contains(message), "{args:?}: {stderr}");
     }
 }
+
+#[test]
+fn a_rerun_of_a_map_point_has_the_maps_verdict() {
+    // A coarse map, then each of its points rerun by `simulate` with the push flags: the
+    // bracket's ends, which the bisection simulated, are recovered from and not.
+    let dir = out_dir("map");
+    let map = dir.join("map");
+    let out = quadbal(&[
+        "sweep",
+        "--robot",
+        "go1",
+        "--controller",
+        "qp",
+        "--directions",
+        "2",
+        "--resolution",
+        "0.25",
+        "--swing-pushes",
+        "1",
+        "--out",
+        map.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(map.join("capability.csv")).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|c| *c == name).unwrap();
+    let mut reruns = 0;
+    for line in lines {
+        let row: Vec<&str> = line.split(',').collect();
+        let scenario = match row[col("case")] {
+            "standing" => "standing-push",
+            "walking" => "walking-push",
+            other => panic!("case {other}"),
+        };
+        let ends = [
+            (row[col("max_push_weights")], true),
+            (row[col("failed_at_weights")], false),
+        ];
+        for (weights, recovered) in ends {
+            // An empty upper end: nothing failed; a zero lower end was never simulated.
+            if weights.is_empty() || weights.parse::<f64>().unwrap() == 0.0 {
+                continue;
+            }
+            let point = dir.join(format!("point-{reruns}"));
+            simulate(&[
+                "simulate",
+                scenario,
+                "--robot",
+                row[col("robot")],
+                "--plant",
+                "compliant",
+                "--controller",
+                row[col("controller")],
+                "--push-weights",
+                weights,
+                "--push-direction",
+                row[col("direction_deg")],
+                "--push-start",
+                row[col("push_start_s")],
+                "--no-plots",
+                "--no-replay",
+                "--out",
+                point.to_str().unwrap(),
+            ]);
+            let summary: serde_json::Value =
+                serde_json::from_str(&std::fs::read_to_string(point.join("summary.json")).unwrap())
+                    .unwrap();
+            assert_eq!(summary["recovered"], recovered, "{line}: {weights} weights");
+            reruns += 1;
+        }
+    }
+    assert!(reruns >= 4, "{reruns} reruns");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
