@@ -192,6 +192,7 @@ pub fn simulate_to(
         let html = out.join("replay.html");
         report::replay::write(&html, &run.info, &run.samples, &model, &replay_options)
             .map_err(io(html.clone()))?;
+        summary.replay = Some("replay.html".to_owned());
     }
     if outputs.plots {
         summary.plots = crate::plots::write_all(out, &run.info, &run.samples)

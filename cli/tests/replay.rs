@@ -166,6 +166,9 @@ fn no_replay_skips_it_and_a_reused_out_loses_the_old_one() {
     simulate(&["simulate", "standing-push", "--no-plots", "--out", d]);
     let page = dir.join("replay.html");
     assert!(page.exists());
+    let listed: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(listed["replay"], "replay.html");
     let html = std::fs::read_to_string(&page).unwrap();
     assert!(html.starts_with("<!DOCTYPE html>"));
     assert!(html.contains("three.js r187"), "the library is inlined");
@@ -182,6 +185,10 @@ fn no_replay_skips_it_and_a_reused_out_loses_the_old_one() {
         d,
     ]);
     assert!(!page.exists(), "the previous run's replay is removed");
+    let summary = |dir: &Path| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
+    };
+    assert_eq!(summary(&dir)["replay"], serde_json::Value::Null);
     assert!(dir.join("timeseries.csv").exists() && dir.join("summary.json").exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -153,6 +153,9 @@ pub struct Summary {
     /// The plot files written (names in the output directory); empty until the caller that
     /// writes them fills it in.
     pub plots: Vec<String>,
+    /// The 3-D replay written (`replay.html`, [`super::replay`]), if any; `None` until the
+    /// caller that writes it fills it in.
+    pub replay: Option<String>,
 }
 
 /// Position and angle errors of the body at `s` against its desired pose.
@@ -307,6 +310,7 @@ impl Summary {
             failure: info.failure.clone(),
             stopped_at_s: info.stopped_at,
             plots: Vec::new(),
+            replay: None,
         }
     }
 
