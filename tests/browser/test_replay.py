@@ -21,8 +21,9 @@ from playwright.sync_api import sync_playwright
 REPO = Path(__file__).resolve().parents[2]
 TARGET = Path(os.environ.get("CARGO_TARGET_DIR", REPO / "target"))
 QUADBAL = Path(os.environ.get("QUADBAL_BIN", TARGET / "release" / "quadbal"))
-# Headless without a GPU: --disable-gpu leaves WebGL to SwiftShader, which Chromium only
-# enables for WebGL with --enable-unsafe-swiftshader (through ANGLE).
+# Headless without a GPU: --disable-gpu leaves WebGL to SwiftShader (through ANGLE). Chromium
+# 148 falls back to it by itself; the last two flags ask for it, so the test does not rest on
+# that automatic fallback, which upstream has deprecated.
 CHROMIUM_ARGS = [
     "--headless",
     "--no-sandbox",
