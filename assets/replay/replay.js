@@ -17,7 +17,15 @@
 
   // ---------------------------------------------------------------- renderer, scene, light
   const view = document.getElementById("view");
-  const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+  let renderer;
+  try {
+    renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+  } catch (e) {
+    // Say so on the page rather than leave it blank; the error still reaches the console.
+    document.getElementById("label").textContent =
+      "This browser gives the page no WebGL, which the 3-D replay needs: " + e.message;
+    throw e;
+  }
   renderer.setPixelRatio(window.devicePixelRatio || 1);
   view.appendChild(renderer.domElement);
   const scene = new THREE.Scene();
