@@ -255,6 +255,30 @@ fn the_push_flags_rerun_one_point_of_a_map() {
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert!(stderr.contains(message), "{args:?}: {stderr}");
     }
+
+    // A scenario without a push has none to change.
+    let shipped = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/standing-push.toml");
+    let text = std::fs::read_to_string(shipped).unwrap();
+    let (before, after) = text.split_once("[push]").unwrap();
+    let rest = &after[after.find("\n[").unwrap()..];
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("no-push.toml");
+    std::fs::write(&file, format!("{before}{rest}")).unwrap();
+    let out = quadbal(&[
+        "simulate",
+        file.to_str().unwrap(),
+        "--push-start",
+        "0.5",
+        "--out",
+        d,
+    ]);
+    assert!(!out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("--push-start: the scenario standing-push has no push to change"),
+        "{stderr}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
