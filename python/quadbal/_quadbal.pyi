@@ -257,5 +257,6 @@ class Simulation:
         out: str | PathLike[str] | None = None,
         plots: bool = True,
         plant: Any | None = None,
+        replay: bool = True,
     ) -> dict[str, Any]:
         """The summary (the fields of summary.json); writes the outputs into `out` if given."""

@@ -13,6 +13,8 @@ use quadbal::report::Summary;
 use quadbal::scenario::{self, ControllerKind, Gait, PlantKind, Scenario, Simulation, Stop};
 use quadbal::Dynamics;
 
+use quadbal_cli::simulate::Outputs;
+
 use crate::arrays::array1;
 use crate::controller::{PyReference, PySettings};
 use crate::errors;
@@ -268,17 +270,20 @@ impl PySimulation {
 
     /// Runs to the end (or the first failure, recorded in the summary) and returns the summary
     /// as a dict, the fields of `summary.json`. With `out`, writes `timeseries.csv`,
-    /// `summary.json` and (if `plots`) the figures there, as `quadbal simulate` does. With
+    /// `summary.json`, (if `replay`) the 3-D `replay.html` and (if `plots`) the figures there,
+    /// as `quadbal simulate` does. With
     /// `plant`, the run is on that Python plant instead of the scenario's; an exception it
     /// raises is raised again here, after the outputs are written.
-    #[pyo3(signature = (out = None, plots = true, plant = None))]
+    #[pyo3(signature = (out = None, plots = true, plant = None, replay = true))]
     fn run<'py>(
         &mut self,
         py: Python<'py>,
         out: Option<PathBuf>,
         plots: bool,
         plant: Option<Py<PyAny>>,
+        replay: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
+        let outputs = Outputs { plots, replay };
         let sim = self
             .sim
             .take()
@@ -287,11 +292,11 @@ impl PySimulation {
             quadbal_cli::simulate::prepare_out(dir).map_err(errors::simulation)?;
         }
         let (summary, error) = match plant {
-            None => (finish(sim, out.as_deref(), plots)?, None),
+            None => (finish(sim, out.as_deref(), outputs)?, None),
             Some(obj) => {
                 let plant = PyPlant::new(py, obj)?;
                 let error = plant.error.clone();
-                let summary = finish(sim.with_plant(plant), out.as_deref(), plots)?;
+                let summary = finish(sim.with_plant(plant), out.as_deref(), outputs)?;
                 let raised = error.borrow_mut().take();
                 (summary, raised)
             }
@@ -308,10 +313,10 @@ impl PySimulation {
 fn finish<P: quadbal::sim::Plant>(
     mut sim: Simulation<P>,
     out: Option<&std::path::Path>,
-    plots: bool,
+    outputs: Outputs,
 ) -> PyResult<Summary> {
     match out {
-        Some(dir) => quadbal_cli::simulate::write_run(sim, dir, plots)
+        Some(dir) => quadbal_cli::simulate::write_run(sim, dir, outputs)
             .map(|(summary, _)| summary)
             .map_err(errors::simulation),
         None => {

@@ -147,6 +147,8 @@ pub struct Simulation<P: Plant = Box<dyn Plant>> {
     /// The scenario's robot's dynamics: the controller's, and the recording's.
     dynamics: GeneratedDynamics,
     controller: Box<dyn BalanceController>,
+    /// The controller's settings (the scenario's, validated).
+    settings: Settings,
     plant: P,
     gait: Gait,
     push: Push,
@@ -258,6 +260,7 @@ impl Simulation {
         Ok(Simulation {
             dynamics,
             controller,
+            settings,
             plant,
             gait,
             push,
@@ -313,6 +316,7 @@ impl<P: Plant> Simulation<P> {
         Simulation {
             dynamics: self.dynamics,
             controller: self.controller,
+            settings: self.settings,
             plant,
             gait: self.gait,
             push: self.push,
@@ -452,6 +456,17 @@ impl<P: Plant> Simulation<P> {
     /// Why the simulation stopped, if it did.
     pub fn stopped(&self) -> Option<&Stop> {
         self.stopped.as_ref()
+    }
+
+    /// The robot's model.
+    pub fn model(&self) -> &Model {
+        self.dynamics.model()
+    }
+
+    /// The controller's settings: the robot's defaults with the scenario's
+    /// `[controller_settings]`.
+    pub fn settings(&self) -> &Settings {
+        &self.settings
     }
 
     /// The plant.

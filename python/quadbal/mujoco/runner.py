@@ -13,10 +13,10 @@ from .plant import MujocoPlant
 
 
 def run(scenario, out=None, *, controller: str | None = None, robot: str | None = None,
-        plots: bool = True, options: ContactOptions | None = None) -> dict:
+        plots: bool = True, replay: bool = True, options: ContactOptions | None = None) -> dict:
     """Runs `scenario` (a `quadbal.Scenario` or its name / path) on MuJoCo with the quadbal
     controller in the loop at the scenario's control rate. Writes `timeseries.csv`,
-    `summary.json` and the figures into `out` if given; returns the summary (a dict, the
+    `summary.json`, the 3-D `replay.html` and the figures into `out` if given; returns the summary (a dict, the
     fields of `summary.json`, `plant` = `mujoco`).
 
     The ground's friction is the scenario's (`[ground] friction_coefficient`); the MuJoCo model
@@ -38,7 +38,7 @@ def run(scenario, out=None, *, controller: str | None = None, robot: str | None 
     opts = options or ContactOptions(friction=mu)
     plant = MujocoPlant(scenario.model, q0, v0, friction=opts.friction,
                         ground_height=sim.ground_height, options=opts)
-    summary = sim.run(out=None if out is None else str(out), plots=plots, plant=plant)
+    summary = sim.run(out=None if out is None else str(out), plots=plots, plant=plant, replay=replay)
     if out is not None:
         from pathlib import Path
 
@@ -56,11 +56,12 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--controller", choices=["qp", "pseudo-inverse"], help="instead of the scenario's")
     p.add_argument("--robot", choices=quadbal.robots(), help="instead of the scenario's")
     p.add_argument("--no-plots", action="store_true", help="skip the figures")
+    p.add_argument("--no-replay", action="store_true", help="skip the 3-D replay (replay.html)")
     args = p.parse_args(argv)
     start = time.perf_counter()
     try:
         s = run(args.scenario, args.out, controller=args.controller, robot=args.robot,
-                plots=not args.no_plots)
+                plots=not args.no_plots, replay=not args.no_replay)
     except quadbal.QuadbalError as e:
         print(f"error: {e}", file=sys.stderr)
         return 1
