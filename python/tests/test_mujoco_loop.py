@@ -55,6 +55,9 @@ def test_the_outputs_are_those_of_quadbal_simulate(tmp_path):
     assert ours.keys() == theirs.keys()
     assert ours == s
     assert sorted(ours["plots"]) == sorted(theirs["plots"])
+    # The 3-D replay of the MuJoCo run, as quadbal simulate writes one.
+    assert ours["replay"] == theirs["replay"] == "replay.html"
+    assert (out / "replay.html").stat().st_size > 100_000
     for png in ours["plots"]:
         assert (out / png).stat().st_size > 1000
 

@@ -95,7 +95,26 @@ pub enum Stop {
         #[source]
         source: SimError,
     },
+    /// The robot had fallen at the start of the tick at `t`: its body below
+    /// [`FALL_HEIGHT_FRACTION`] of its standing height, or tilted more than [`FALL_TILT`]. No
+    /// balance controller recovers from there without stepping, and integrating on would only
+    /// fill the record with a falling robot (and, on a compliant ground, a diverging one).
+    #[error("the robot fell at t = {t:.3} s (body {height:.3} m above the ground, tilted {tilt:.2} rad)")]
+    Fell {
+        /// Time at the start of the tick (s).
+        t: f64,
+        /// The body frame's height above the ground (m).
+        height: f64,
+        /// The angle between the body's z axis and the world's (rad).
+        tilt: f64,
+    },
 }
+
+/// A body lower than this fraction of its standing height above the ground has fallen
+/// ([`Stop::Fell`]).
+pub const FALL_HEIGHT_FRACTION: f64 = 0.5;
+/// A body tilted more than this (rad, 60 degrees) has fallen ([`Stop::Fell`]).
+pub const FALL_TILT: f64 = std::f64::consts::FRAC_PI_3;
 
 impl Stop {
     /// Whether the simulation stopped early (not [`Stop::Finished`]).
@@ -107,7 +126,7 @@ impl Stop {
     pub fn time(&self) -> Option<f64> {
         match self {
             Stop::Finished => None,
-            Stop::Controller { t, .. } | Stop::Plant { t, .. } => Some(*t),
+            Stop::Controller { t, .. } | Stop::Plant { t, .. } | Stop::Fell { t, .. } => Some(*t),
         }
     }
 }
@@ -149,6 +168,9 @@ pub struct Simulation<P: Plant = Box<dyn Plant>> {
     controller: Box<dyn BalanceController>,
     /// The controller's settings (the scenario's, validated).
     settings: Settings,
+    /// The body frame's height above the ground in the nominal stance (m), the reference of
+    /// the fall test.
+    standing_height: f64,
     plant: P,
     gait: Gait,
     push: Push,
@@ -257,10 +279,12 @@ impl Simulation {
             failure: None,
             stopped_at: None,
         };
+        let standing_height = model.nominal.base_height;
         Ok(Simulation {
             dynamics,
             controller,
             settings,
+            standing_height,
             plant,
             gait,
             push,
@@ -317,6 +341,7 @@ impl<P: Plant> Simulation<P> {
             dynamics: self.dynamics,
             controller: self.controller,
             settings: self.settings,
+            standing_height: self.standing_height,
             plant,
             gait: self.gait,
             push: self.push,
@@ -524,6 +549,15 @@ impl<P: Plant> Simulation<P> {
             self.stance = g.contacts;
         }
         let state = self.state();
+        let height = state.q[2] - self.ground_height;
+        // The body's z axis in the world is (.., .., cos(pitch) cos(roll)) for Z-Y-X angles.
+        let tilt = (state.q[4].cos() * state.q[5].cos())
+            .clamp(-1.0, 1.0)
+            .acos();
+        if height < FALL_HEIGHT_FRACTION * self.standing_height || tilt > FALL_TILT || tilt.is_nan()
+        {
+            return Err(self.fail(Stop::Fell { t, height, tilt }));
+        }
         let command = match self.controller.step(&state, &g.reference, g.contacts) {
             Ok(c) => c,
             Err(source) => return Err(self.fail(Stop::Controller { t, source })),

@@ -220,7 +220,11 @@ fn a_plant_of_ones_own_reproduces_the_built_in_run() {
             }
         }
         assert_same(&tag, &whole.samples, &samples);
-        assert_eq!(untimed(sim.info()), untimed(&whole.info), "{tag}");
+        // The same facts, but for the plant's name: the record names the plant that ran.
+        assert_eq!(sim.info().plant, "watched", "{tag}");
+        let mut info = untimed(sim.info());
+        info.plant = whole.info.plant;
+        assert_eq!(info, untimed(&whole.info), "{tag}");
         let plant = sim.into_plant();
         assert_eq!(plant.steps, samples.len(), "{tag}");
         assert_eq!(plant.stance_changes, changes, "{tag}");

@@ -63,6 +63,26 @@ fn a_run_with_singular_leg_holds_goes_on_and_counts_them() {
         .contains(&format!("\"singular_leg_hold\": {holds}")));
 }
 
+/// The baseline's oblique push on the compliant plant ends with the robot on its side: the run
+/// stops there, saying so, instead of integrating a falling (and then diverging) robot.
+#[test]
+fn a_fallen_robot_stops_the_run() {
+    let s = summary(
+        "oblique-push",
+        PlantKind::Compliant,
+        ControllerKind::PseudoInverse,
+    );
+    let stop = s.stopped_at_s.expect("the run stops early");
+    let v = s.verdict();
+    assert!(
+        v.contains(&format!("the robot fell at t = {stop:.3} s")),
+        "{v}"
+    );
+    // The record ends on the last tick before the fall: sane numbers, no divergence.
+    assert!(s.max_position_error_m < 1.0, "{}", s.max_position_error_m);
+    assert!(s.max_angle_error_rad <= quadbal::scenario::simulation::FALL_TILT + 0.1);
+}
+
 #[test]
 fn a_finished_qp_run_has_qp_timing_and_no_stop() {
     let s = summary("standing-push", PlantKind::Rigid, ControllerKind::Qp);
