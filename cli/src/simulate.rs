@@ -46,6 +46,14 @@ pub struct SimulateArgs {
     /// Skip the 3-D replay (replay.html).
     #[arg(long)]
     pub no_replay: bool,
+    /// The fraction of mu the QP keeps in reserve, instead of the scenario's (default 0.1; 0:
+    /// the paper's QP, planning on the limit).
+    #[arg(long)]
+    pub friction_margin: Option<f64>,
+    /// Leave out the QP's torque-limit rows (the paper has none). The verdict still counts a
+    /// torque above the model's limits as not recovered.
+    #[arg(long)]
+    pub no_torque_limits: bool,
 }
 
 /// Which of the optional outputs `simulate_to` writes.
@@ -90,6 +98,12 @@ pub fn run(args: &SimulateArgs) -> Result<String, SimulateError> {
         scenario = scenario.with_robot(robot)?;
     }
     override_push(&mut scenario, args)?;
+    if let Some(margin) = args.friction_margin {
+        scenario.controller_settings.friction_margin = Some(margin);
+    }
+    if args.no_torque_limits {
+        scenario.controller_settings.torque_limits = Some(false);
+    }
     let outputs = Outputs {
         plots: !args.no_plots,
         replay: !args.no_replay,

@@ -95,3 +95,52 @@ fn out_pointing_at_a_file_is_refused_by_name() {
     assert_eq!(std::fs::read_to_string(&file).unwrap(), "not a directory");
     std::fs::remove_file(&file).unwrap();
 }
+
+/// `--friction-margin` and `--no-torque-limits` reach the run (its summary's friction bound and
+/// the paper's faster settling), and a bad margin is refused naming the field.
+#[test]
+fn friction_margin_and_torque_limits_are_flags_of_simulate() {
+    let dir = out_dir("settings");
+    let d = dir.to_str().unwrap();
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "simulate",
+            "standing-push",
+            "--out",
+            d,
+            "--no-plots",
+            "--no-replay",
+        ];
+        args.extend_from_slice(extra);
+        let out = quadbal(&args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let text = std::fs::read_to_string(dir.join("summary.json")).unwrap();
+        serde_json::from_str::<serde_json::Value>(&text).unwrap()
+    };
+    let defaults = run(&[]);
+    let paper = run(&["--friction-margin", "0", "--no-torque-limits"]);
+    let bound = |j: &serde_json::Value| j["controller_friction_bound"].as_f64().unwrap();
+    assert!((bound(&defaults) - 0.25 * 0.9 / 2f64.sqrt()).abs() < 1e-15);
+    assert!((bound(&paper) - 0.25 / 2f64.sqrt()).abs() < 1e-15);
+    let settle = |j: &serde_json::Value| j["settle_time_s"].as_f64().unwrap();
+    assert!(settle(&paper) < settle(&defaults), "{paper} {defaults}");
+    let bad = quadbal(&[
+        "simulate",
+        "standing-push",
+        "--out",
+        d,
+        "--friction-margin",
+        "1.5",
+    ]);
+    assert!(!bad.status.success());
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert!(
+        err.contains("field `friction_margin` must be in [0, 1)"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -213,6 +213,16 @@ class Scenario:
     @staticmethod
     def load(name_or_path: str) -> Scenario: ...
     def with_robot(self, robot: str) -> Scenario: ...
+    def override_settings(
+        self,
+        *,
+        friction_margin: float | None = None,
+        torque_limits: bool | None = None,
+        strict: bool | None = None,
+        friction_coefficient: float | None = None,
+        min_normal_force: float | None = None,
+    ) -> None:
+        """Overrides keys of the scenario's [controller_settings] (None keeps one)."""
     def settings(self) -> Settings: ...
     @property
     def name(self) -> str: ...

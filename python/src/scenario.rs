@@ -126,6 +126,26 @@ impl PyScenario {
         Ok(())
     }
 
+    /// Overrides the scenario's `[controller_settings]` (None keeps a key as it is): the
+    /// friction margin, the torque-limit rows, strict singular-leg errors, the controller's mu,
+    /// the minimum normal force. Checked when the simulation is built.
+    #[pyo3(signature = (*, friction_margin = None, torque_limits = None, strict = None, friction_coefficient = None, min_normal_force = None))]
+    fn override_settings(
+        &mut self,
+        friction_margin: Option<f64>,
+        torque_limits: Option<bool>,
+        strict: Option<bool>,
+        friction_coefficient: Option<f64>,
+        min_normal_force: Option<f64>,
+    ) {
+        let c = &mut self.inner.controller_settings;
+        c.friction_margin = friction_margin.or(c.friction_margin);
+        c.torque_limits = torque_limits.or(c.torque_limits);
+        c.strict = strict.or(c.strict);
+        c.friction_coefficient = friction_coefficient.or(c.friction_coefficient);
+        c.min_normal_force = min_normal_force.or(c.min_normal_force);
+    }
+
     /// The controller's settings for this scenario: the robot's defaults with the scenario's
     /// `[controller_settings]`.
     fn settings(&self) -> PyResult<PySettings> {

@@ -66,6 +66,18 @@ def test_scenario_settings_and_push_are_the_robots():
         s.plant = "mujoco"
 
 
+def test_controller_settings_are_overridable_and_checked():
+    s = quadbal.Scenario.load("standing-push")
+    s.override_settings(friction_margin=0.0, torque_limits=False)
+    st = s.settings()
+    assert st.friction_margin == 0.0 and not st.torque_limits
+    paper = quadbal.Simulation(s).run(plots=False)
+    assert paper["controller_friction_bound"] == pytest.approx(0.25 / np.sqrt(2), rel=1e-15)
+    s.override_settings(friction_margin=1.5)
+    with pytest.raises(quadbal.ScenarioError, match="friction_margin"):
+        quadbal.Simulation(s)
+
+
 class Replay:
     """A plant that replays a built-in run's states, then raises: a Python plant's error must
     reach the caller."""

@@ -13,7 +13,8 @@ from .plant import MujocoPlant
 
 
 def run(scenario, out=None, *, controller: str | None = None, robot: str | None = None,
-        plots: bool = True, replay: bool = True, options: ContactOptions | None = None) -> dict:
+        plots: bool = True, replay: bool = True, options: ContactOptions | None = None,
+        friction_margin: float | None = None, torque_limits: bool | None = None) -> dict:
     """Runs `scenario` (a `quadbal.Scenario` or its name / path) on MuJoCo with the quadbal
     controller in the loop at the scenario's control rate. Writes `timeseries.csv`,
     `summary.json`, the 3-D `replay.html` and the figures into `out` if given; returns the summary (a dict, the
@@ -29,6 +30,7 @@ def run(scenario, out=None, *, controller: str | None = None, robot: str | None 
         scenario = scenario.with_robot(robot)
     if controller is not None:
         scenario.controller = controller
+    scenario.override_settings(friction_margin=friction_margin, torque_limits=torque_limits)
     # MuJoCo's ground decides which feet are down, as the compliant plant's does: the
     # simulation then waits for a swing foot to touch the ground before it counts as stance.
     scenario.plant = "compliant"
@@ -57,11 +59,17 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--robot", choices=quadbal.robots(), help="instead of the scenario's")
     p.add_argument("--no-plots", action="store_true", help="skip the figures")
     p.add_argument("--no-replay", action="store_true", help="skip the 3-D replay (replay.html)")
+    p.add_argument("--friction-margin", type=float,
+                   help="the fraction of mu the QP keeps in reserve (default 0.1; 0: the paper's QP)")
+    p.add_argument("--no-torque-limits", action="store_true",
+                   help="leave out the QP's torque-limit rows (the paper has none)")
     args = p.parse_args(argv)
     start = time.perf_counter()
     try:
         s = run(args.scenario, args.out, controller=args.controller, robot=args.robot,
-                plots=not args.no_plots, replay=not args.no_replay)
+                plots=not args.no_plots, replay=not args.no_replay,
+                friction_margin=args.friction_margin,
+                torque_limits=False if args.no_torque_limits else None)
     except quadbal.QuadbalError as e:
         print(f"error: {e}", file=sys.stderr)
         return 1
