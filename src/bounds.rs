@@ -90,6 +90,33 @@ pub const MAX_DAMPING_GAIN: f64 = 4e3;
 /// Largest COP margin of the controller (m): larger than any support polygon of the robot.
 pub const MAX_MARGIN: f64 = 1.0;
 
+// ---------------------------------------------------------------- scenario: perturbed plant
+
+/// Range of `perturbation.body_mass_scale` and `perturbation.link_mass_scale`: from a fifth to
+/// five times the model's masses (a robot built of other materials, not a different robot).
+pub const MASS_SCALE: (f64, f64) = (0.2, 5.0);
+/// Heaviest `perturbation.payload_mass`, in the robot's total masses: a robot carries at most
+/// about its own mass.
+pub const MAX_PAYLOAD_MASSES: f64 = 1.0;
+/// Farthest `perturbation.payload_position` from the body frame's origin, in body diagonals
+/// (the payload sits on or in the body, as a push acts on it).
+pub const MAX_PAYLOAD_DIAGONALS: f64 = 1.0;
+/// Largest `perturbation.com_offset`, in body diagonals: the centre of mass stays inside the
+/// body (a tenth of the diagonal is about 6 cm on the paper's robot, three times the issue's
+/// 2 cm).
+pub const MAX_COM_OFFSET_DIAGONALS: f64 = 0.5;
+/// Range of `perturbation.ground_friction_scale`: from a hundredth of the model's mu (ice) up
+/// to [`MAX_FRICTION_COEFFICIENT`] (checked on the scaled mu).
+pub const MIN_FRICTION_SCALE: f64 = 0.01;
+/// Largest noise standard deviation of a position or angle (`sensors.*_position`,
+/// `sensors.base_orientation`; m or rad): 0.1, beyond any estimator worth running.
+pub const MAX_POSITION_NOISE: f64 = 0.1;
+/// Largest noise standard deviation of a velocity (`sensors.*_velocity`; m/s or rad/s).
+pub const MAX_VELOCITY_NOISE: f64 = 10.0;
+/// Longest `sensors.actuation_delay` (s): 0.1 s, a hundred ticks at 1 kHz; no balance loop
+/// survives more.
+pub const MAX_ACTUATION_DELAY: f64 = 0.1;
+
 // ---------------------------------------------------------------- sweep
 
 /// Most push directions of a sweep: one per degree.

@@ -124,6 +124,11 @@ pub struct RunInfo {
     /// When it stopped early: the start of the failing tick (s), which was not done (the
     /// samples end one control period before); `None` when it ran to the end.
     pub stopped_at: Option<f64>,
+    /// How the plant differs from the controller's model (`[perturbation]`; `None`: it does
+    /// not).
+    pub perturbation: Option<crate::scenario::Perturbation>,
+    /// The noise and delay of the sensors and actuators (`[sensors]`; `None`: exact).
+    pub sensors: Option<crate::scenario::Sensors>,
 }
 
 /// One control tick as the simulation did it, before recording: what the controller was given
@@ -137,7 +142,8 @@ pub struct Tick {
     pub contacts: ContactSet,
     /// The reference the controller tracked.
     pub reference: Reference,
-    /// The plant's state at the start of the tick (after its stance change, if any).
+    /// The plant's state at the start of the tick (after its stance change, if any): the true
+    /// state, which the controller saw with the sensors' noise if the scenario has any.
     pub state: State,
     /// The controller's command.
     pub command: Command,

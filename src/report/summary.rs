@@ -153,6 +153,13 @@ pub struct Summary {
     /// The plot files written (names in the output directory); empty until the caller that
     /// writes them fills it in.
     pub plots: Vec<String>,
+    /// How the plant differed from the controller's model (`[perturbation]`); absent when it
+    /// did not.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub perturbation: Option<crate::scenario::Perturbation>,
+    /// The sensors' noise and the actuation delay (`[sensors]`); absent when exact.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sensors: Option<crate::scenario::Sensors>,
 }
 
 /// Position and angle errors of the body at `s` against its desired pose.
@@ -307,6 +314,8 @@ impl Summary {
             failure: info.failure.clone(),
             stopped_at_s: info.stopped_at,
             plots: Vec::new(),
+            perturbation: info.perturbation,
+            sensors: info.sensors,
         }
     }
 

@@ -24,7 +24,9 @@
 //!
 //! Optional tables `[recovery]` (the criteria of `recovered`), `[controller_settings]` (gains,
 //! margins, the friction coefficient the controller assumes) and `[ground]` (the compliant
-//! ground) override the documented defaults. Unknown keys, values of the wrong type, and values
+//! ground) override the documented defaults; `[perturbation]` and `[sensors]` make the plant
+//! differ from the controller's model and the measurements from the plant's state
+//! ([`perturbation`](super::perturbation)). Unknown keys, values of the wrong type, and values
 //! out of range are errors naming the field; the physical bounds of every value (the longest
 //! run, the shortest substep, the largest push, ...) are the constants of [`crate::bounds`].
 
@@ -33,6 +35,7 @@ use std::path::{Path, PathBuf};
 use nalgebra::{Vector2, Vector3};
 use serde::Deserialize;
 
+use super::perturbation::{Perturbation, RawPerturbation, RawSensors, Sensors};
 use crate::bounds;
 use crate::controller::{FrictionModel, Settings};
 use crate::sim::{GroundParams, Push, COMPLIANT_SUBSTEP, RIGID_SUBSTEP};
@@ -435,6 +438,12 @@ pub struct Scenario {
     /// The `[ground]` table, applied to [`GroundParams::for_model`] when the run starts; used
     /// by the compliant plant only.
     pub ground: GroundOverrides,
+    /// The `[perturbation]` table: how the plant differs from the controller's model
+    /// (default: not at all).
+    pub perturbation: Perturbation,
+    /// The `[sensors]` table: the noise on what the controller measures, and the actuation
+    /// delay (default: exact, immediate).
+    pub sensors: Sensors,
 }
 
 /// The force of a push: in newtons, or as a fraction of the robot's weight m g (the paper's
@@ -700,6 +709,8 @@ struct RawScenario {
     recovery: Option<RawRecovery>,
     controller_settings: Option<SettingsOverrides>,
     ground: Option<GroundOverrides>,
+    perturbation: Option<RawPerturbation>,
+    sensors: Option<RawSensors>,
 }
 
 #[derive(Deserialize)]
@@ -907,6 +918,11 @@ impl Validator<'_> {
                 self.within(field, x, 0.0, bounds::MAX_GROUND_DAMPING)?;
             }
         }
+        let perturbation =
+            super::perturbation::perturbation(raw.perturbation.unwrap_or_default(), &model)
+                .map_err(|(field, m)| self.fail(field, m))?;
+        let sensors = super::perturbation::sensors(raw.sensors.unwrap_or_default(), period)
+            .map_err(|(field, m)| self.fail(field, m))?;
         Ok(Scenario {
             name,
             description: raw.description.unwrap_or_default(),
@@ -922,6 +938,8 @@ impl Validator<'_> {
             recovery,
             controller_settings,
             ground,
+            perturbation,
+            sensors,
         })
     }
 

@@ -4,6 +4,7 @@
 
 pub mod file;
 pub mod gait;
+pub mod perturbation;
 pub mod run;
 pub mod simulation;
 
@@ -12,5 +13,6 @@ pub use file::{
     Scenario, ScenarioError,
 };
 pub use gait::{Gait, GaitError, GaitSample};
+pub use perturbation::{Perturbation, Sensors};
 pub use run::{run, Run};
 pub use simulation::{RunError, Simulation, Stop};

@@ -43,8 +43,10 @@ use crate::controller::{
 use crate::dynamics::{Dynamics, FootPositions, VectorQ};
 use crate::report::record::{RunInfo, Sample, Tick};
 use crate::report::Recorder;
-use crate::sim::{CompliantPlant, GroundParams, Plant, Push, RigidPlant, SimError};
-use crate::{ContactSet, GeneratedDynamics, Leg, Model, N_LEGS};
+use crate::sim::{
+    ActuationDelay, CompliantPlant, GroundParams, Plant, Push, RigidPlant, SensorNoise, SimError,
+};
+use crate::{ContactSet, GeneratedDynamics, Leg, Model, NumericDynamics, N_LEGS};
 
 /// Why a simulation could not start.
 #[derive(Debug, thiserror::Error)]
@@ -164,6 +166,10 @@ pub struct Simulation<P: Plant = Box<dyn Plant>> {
     ground_height: f64,
     info: RunInfo,
     stopped: Option<Stop>,
+    /// The sensors' noise (`[sensors]`); `None`: the controller sees the plant's state.
+    noise: Option<SensorNoise>,
+    /// The actuation delay (`[sensors] actuation_delay`; zero ticks: none).
+    delay: ActuationDelay,
 }
 
 impl Simulation {
@@ -213,17 +219,23 @@ impl Simulation {
                 settings.clone(),
             )?),
         };
-        let plant: Box<dyn Plant> = match scenario.plant {
-            PlantKind::Rigid => Box::new(
-                RigidPlant::new(dynamics.clone(), q0, VectorQ::zeros(), first.contacts)?
-                    .with_substep(scenario.physics.rigid_substep)?
-                    .with_ground(ground_height)?,
-            ),
-            PlantKind::Compliant => Box::new(
-                CompliantPlant::new(dynamics.clone(), q0, VectorQ::zeros(), ground)?
-                    .with_substep(scenario.physics.compliant_substep)?,
-            ),
+        // The plant: the controller's own dynamics unless `[perturbation]` changes the robot,
+        // then the numeric dynamics of the changed model (the generated code is bound to the
+        // unchanged one).
+        let perturbation = &scenario.perturbation;
+        let mut plant_ground = ground;
+        plant_ground.friction_coefficient *= perturbation.ground_friction_scale;
+        let start = (q0, first.contacts, ground_height, plant_ground);
+        let plant: Box<dyn Plant> = if perturbation.is_none() {
+            scenario_plant(scenario, dynamics.clone(), start)?
+        } else {
+            let perturbed = NumericDynamics::new(perturbation.apply(&model));
+            scenario_plant(scenario, perturbed, start)?
         };
+        let sensors = &scenario.sensors;
+        let noise =
+            (!sensors.noise.is_zero()).then(|| SensorNoise::new(sensors.noise, sensors.seed));
+        let delay = ActuationDelay::new(sensors.delay_ticks);
 
         let push = scenario.push_on(&model);
         let dt = scenario.control_period();
@@ -239,10 +251,11 @@ impl Simulation {
             duration: ticks as f64 * dt,
             control_period: dt,
             substep: scenario.substep(),
-            mu: match scenario.plant {
-                PlantKind::Rigid => model.friction_coefficient,
-                PlantKind::Compliant => ground.friction_coefficient,
-            },
+            mu: perturbation.ground_friction_scale
+                * match scenario.plant {
+                    PlantKind::Rigid => model.friction_coefficient,
+                    PlantKind::Compliant => ground.friction_coefficient,
+                },
             mu_controller,
             push: scenario.push.map(|_| (push.start, push.end())),
             push_force: push.force,
@@ -254,6 +267,8 @@ impl Simulation {
             wall_time: 0.0,
             failure: None,
             stopped_at: None,
+            perturbation: (!perturbation.is_none()).then_some(*perturbation),
+            sensors: (!sensors.is_exact()).then_some(*sensors),
         };
         Ok(Simulation {
             dynamics,
@@ -269,6 +284,8 @@ impl Simulation {
             ground_height,
             info,
             stopped: None,
+            noise,
+            delay,
         })
     }
 }
@@ -319,6 +336,8 @@ impl<P: Plant> Simulation<P> {
             ground_height: self.ground_height,
             info: self.info,
             stopped: self.stopped,
+            noise: self.noise,
+            delay: self.delay,
         }
     }
 
@@ -504,11 +523,16 @@ impl<P: Plant> Simulation<P> {
             self.stance = g.contacts;
         }
         let state = self.state();
-        let command = match self.controller.step(&state, &g.reference, g.contacts) {
+        let measured = match &mut self.noise {
+            Some(noise) => noise.measure(&state),
+            None => state,
+        };
+        let command = match self.controller.step(&measured, &g.reference, g.contacts) {
             Ok(c) => c,
             Err(source) => return Err(self.fail(Stop::Controller { t, source })),
         };
-        let report = match self.plant.step(&command.tau, &self.push, self.dt) {
+        let tau = self.delay.push(&command.tau);
+        let report = match self.plant.step(&tau, &self.push, self.dt) {
             Ok(r) => r,
             Err(source) => return Err(self.fail(Stop::Plant { t, source })),
         };
@@ -522,6 +546,26 @@ impl<P: Plant> Simulation<P> {
             report,
         })
     }
+}
+
+/// The scenario's plant kind on `dynamics`, started at `(q0, stance, rigid ground height,
+/// compliant ground)` at rest.
+fn scenario_plant<D: Dynamics + 'static>(
+    scenario: &Scenario,
+    dynamics: D,
+    (q0, stance, ground_height, ground): (VectorQ, ContactSet, f64, GroundParams),
+) -> Result<Box<dyn Plant>, SimError> {
+    Ok(match scenario.plant {
+        PlantKind::Rigid => Box::new(
+            RigidPlant::new(dynamics, q0, VectorQ::zeros(), stance)?
+                .with_substep(scenario.physics.rigid_substep)?
+                .with_ground(ground_height)?,
+        ),
+        PlantKind::Compliant => Box::new(
+            CompliantPlant::new(dynamics, q0, VectorQ::zeros(), ground)?
+                .with_substep(scenario.physics.compliant_substep)?,
+        ),
+    })
 }
 
 /// Speed (m/s) at which a swing foot that has not reached the ground at its planned

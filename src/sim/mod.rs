@@ -11,15 +11,19 @@
 
 pub mod arrowhead;
 pub mod compliant;
+pub mod delay;
 pub mod error;
 pub mod ground;
+pub mod noise;
 pub mod plant;
 pub mod push;
 pub mod rigid;
 
 pub use compliant::{CompliantPlant, COMPLIANT_SUBSTEP};
+pub use delay::ActuationDelay;
 pub use error::SimError;
 pub use ground::{FootContact, GroundParams};
+pub use noise::{NoiseLevels, NoiseRng, SensorNoise};
 pub use plant::{
     force_roundoff, friction_ratio, without_roundoff, FootReport, JointTorques, Plant, StepReport,
     FORCE_ROUNDOFF_ULPS,

@@ -45,6 +45,12 @@ body_margin = 0.05
 
 [ground]
 #ground
+
+[perturbation]
+#perturbation
+
+[sensors]
+#sensors
 "#;
 
 /// The backquoted words of `text` after its first "expected".
@@ -100,6 +106,8 @@ fn every_key_the_parser_accepts_is_documented_and_no_other() {
         ("recovery", "`[recovery]`"),
         ("controller_settings", "`[controller_settings]`"),
         ("ground", "`[ground]`"),
+        ("perturbation", "`[perturbation]`"),
+        ("sensors", "`[sensors]`"),
     ] {
         let mut keys = accepted(table);
         if table == "top" {
@@ -111,6 +119,8 @@ fn every_key_the_parser_accepts_is_documented_and_no_other() {
                 "recovery",
                 "controller_settings",
                 "ground",
+                "perturbation",
+                "sensors",
             ] {
                 assert!(keys.remove(t), "no table {t} in {keys:?}");
             }

@@ -100,3 +100,33 @@ fn simulation_steps_without_allocating() {
         }
     }
 }
+
+/// A perturbed plant (the numeric dynamics of a changed model), noisy sensors and an actuation
+/// delay add no allocation to a simulation's step: the walking push on the compliant plant.
+#[test]
+fn perturbed_noisy_delayed_simulation_steps_without_allocating() {
+    use quadbal::scenario::{PlantKind, Scenario, Simulation};
+    let text = format!(
+        "{}\n[perturbation]\npayload_mass = 5.0\ncom_offset = [0.01, 0.01, 0.0]\n\
+         [sensors]\nseed = 3\nbase_linear_velocity = 0.02\njoint_position = 0.001\n\
+         actuation_delay = 0.003\n",
+        include_str!("../../scenarios/walking-push.toml")
+    );
+    let mut s = Scenario::from_toml_str(&text, "perturbed.toml").unwrap();
+    s.plant = PlantKind::Compliant;
+    let mut sim = Simulation::new(&s).unwrap();
+    let mut seen: Vec<ContactSet> = Vec::with_capacity(64);
+    let (mut checked, mut allocated) = (0, 0);
+    loop {
+        let (a, sample) = allocations(|| sim.step());
+        let Ok(sample) = sample else { break };
+        if seen.contains(&sample.contacts) {
+            checked += 1;
+            allocated += a.count;
+        } else {
+            seen.push(sample.contacts);
+        }
+    }
+    assert_eq!(allocated, 0, "{allocated} allocations in {checked} steps");
+    assert!(checked > 300, "{checked}");
+}

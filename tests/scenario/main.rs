@@ -7,6 +7,7 @@
 mod baseline;
 mod file;
 mod friction_margin;
+mod perturbed_plant;
 mod recovery;
 mod robots;
 mod stepping;
