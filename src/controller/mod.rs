@@ -7,24 +7,30 @@
 
 pub mod baseline;
 pub mod error;
+pub mod integral;
 pub mod pd;
 pub mod polygon;
 pub mod qp;
 pub mod qp_controller;
 pub mod reference;
+pub mod robust;
 pub mod settings;
 pub mod terms;
+pub mod velocity_filter;
 
 pub use baseline::PseudoInverseController;
 pub use error::ControlError;
+pub use integral::BodyIntegral;
 pub use polygon::{HalfPlane, SupportPolygon};
 pub use qp::DenseProblem;
 pub use qp_controller::QpController;
 pub use reference::{Command, FootTarget, QpStatus, Reference, Relaxation, State, Torques};
+pub use robust::Robust;
 pub use settings::{
-    stance_half_width, FrictionModel, Settings, SlackWeights, SolverSettings,
-    PAPER_STANCE_HALF_WIDTH,
+    min_normal_force, stance_half_width, FrictionModel, Settings, SlackWeights, SolverSettings,
+    MIN_NORMAL_FORCE_SHARE, PAPER_STANCE_HALF_WIDTH,
 };
+pub use velocity_filter::VelocityFilter;
 
 use crate::ContactSet;
 

@@ -150,7 +150,9 @@ pub struct Settings {
     /// a friction coefficient known only roughly). `Settings::default()`: 0 (the paper plans on
     /// the limit); [`Settings::for_model`]: 0.1.
     pub friction_margin: f64,
-    /// Minimum normal force per stance foot (N). Default 0 (the paper's F_z >= 0).
+    /// Minimum normal force per stance foot (N). `Settings::default()`: 0 (the paper's
+    /// F_z >= 0); [`Settings::for_model`]: [`min_normal_force`] of the model, a tenth of a
+    /// foot's share of the weight (12.3 N on the paper's robot).
     pub min_normal_force: f64,
     /// Stability margin (m) by which the support polygon is shrunk with four feet. SPEC: 0.02.
     pub margin_four_feet: f64,
@@ -167,6 +169,29 @@ pub struct Settings {
     pub singular_leg_ratio: f64,
     /// Slack weights of the relaxed fallback QP.
     pub slack_weights: SlackWeights,
+    /// Integral gains K_i on the body pose error, x, y, z, yaw, pitch, roll (1/s^3), applied by
+    /// the [`Robust`](crate::controller::Robust) wrapper (`quadbal simulate` wraps every
+    /// controller; see `controller::integral`): the integral of the error, added to the desired
+    /// accelerations, removes the steady error of a constant model error (a payload, a COM off
+    /// the model's). `Settings::default()`: all 0 (the paper's PD); [`Settings::for_model`]:
+    /// 300 on z, pitch and roll (the directions gravity loads; x, y and yaw hold no steady
+    /// error at rest), a slow pole near 3.5 /s beside the PD's. Each must stay below
+    /// `kv_body * kp_body` (stability).
+    pub integral_gain: [f64; 6],
+    /// The error integrated is clamped to +-this per coordinate (m, rad), so that a push's
+    /// large transient does not wind the integral up. Default 0.02 m, 0.05 rad.
+    pub integral_band: [f64; 6],
+    /// Anti-windup: the integral is clamped to +-this (m/s^2, rad/s^2). Default 3 m/s^2 (a
+    /// load 30 % of the weight) and 20 rad/s^2.
+    pub integral_limit: [f64; 6],
+    /// The integral integrates only while the body's linear speed (as the controller sees it)
+    /// is below this (m/s): a load's error is there at rest, a push's is a transient. 0: always.
+    /// Default 0.05 m/s.
+    pub integral_speed_gate: f64,
+    /// Cutoff (Hz) of a first-order low-pass filter on the base velocity the controller sees
+    /// (applied by the [`Robust`](crate::controller::Robust) wrapper); 0: none (the default,
+    /// the paper's exact state).
+    pub velocity_filter: f64,
     /// Clarabel's settings.
     pub solver: SolverSettings,
 }
@@ -188,6 +213,17 @@ pub fn stance_half_width(model: &Model) -> f64 {
         hi - lo
     };
     0.5 * extent(0).min(extent(1))
+}
+
+/// The fraction of a foot's share of the weight (m g / 4) that [`Settings::for_model`] asks
+/// of every stance foot as its minimum normal force: a foot planned at F_z = 0 is one a small
+/// model error lifts or slides (the mass x0.8 oblique push slid a hind foot 8 mm at F_z = 0).
+pub const MIN_NORMAL_FORCE_SHARE: f64 = 0.1;
+
+/// [`MIN_NORMAL_FORCE_SHARE`] of a foot's share of `model`'s weight (N), rounded to 0.1 N.
+pub fn min_normal_force(model: &Model) -> f64 {
+    let share = model.total_mass() * model.gravity / crate::N_LEGS as f64;
+    (MIN_NORMAL_FORCE_SHARE * share * 10.0).round() / 10.0
 }
 
 impl Settings {
@@ -212,6 +248,8 @@ impl Settings {
             margin_two_feet: margin(d.margin_two_feet),
             torque_limits: true,
             friction_margin: 0.1,
+            integral_gain: [0.0, 0.0, 300.0, 0.0, 300.0, 300.0],
+            min_normal_force: min_normal_force(model),
             ..d
         }
     }
@@ -330,6 +368,7 @@ impl Settings {
             return bad("solver.max_step_fraction", "must be in (0, 1)");
         }
         positive("solver.polish_tol", self.solver.polish_tol)?;
+        crate::controller::robust::validate(self)?;
         if self.solver.tol_gap >= 1e-2 {
             return bad("solver.tol_gap", "must be < 1e-2");
         }
@@ -364,6 +403,11 @@ impl Default for Settings {
             torque_limits: false,
             singular_leg_ratio: 0.05,
             slack_weights: SlackWeights::default(),
+            integral_gain: [0.0; 6],
+            integral_band: [0.02, 0.02, 0.02, 0.05, 0.05, 0.05],
+            integral_limit: [3.0, 3.0, 3.0, 20.0, 20.0, 20.0],
+            integral_speed_gate: 0.05,
+            velocity_filter: 0.0,
             solver: SolverSettings::default(),
         }
     }

@@ -337,6 +337,18 @@ pub struct SettingsOverrides {
     /// [`Settings::friction_margin`]: the fraction of mu the QP keeps in reserve (default 0.1;
     /// 0 plans on the limit, as the paper does).
     pub friction_margin: Option<f64>,
+    /// [`Settings::integral_gain`]: K_i on the body pose error, x, y, z, yaw, pitch, roll
+    /// (1/s^3).
+    pub integral_gain: Option<[f64; 6]>,
+    /// [`Settings::integral_band`]: the clamp on the integrated error (m, rad).
+    pub integral_band: Option<[f64; 6]>,
+    /// [`Settings::integral_limit`]: the clamp on the integral (m/s^2, rad/s^2).
+    pub integral_limit: Option<[f64; 6]>,
+    /// [`Settings::integral_speed_gate`]: the integral runs only below this body speed (m/s;
+    /// 0: always).
+    pub integral_speed_gate: Option<f64>,
+    /// [`Settings::velocity_filter`]: the base-velocity filter's cutoff (Hz; 0: none).
+    pub velocity_filter: Option<f64>,
 }
 
 impl SettingsOverrides {
@@ -357,7 +369,12 @@ impl SettingsOverrides {
             min_normal_force,
             friction_model,
             friction_coefficient,
-            friction_margin
+            friction_margin,
+            integral_gain,
+            integral_band,
+            integral_limit,
+            integral_speed_gate,
+            velocity_filter
         );
         base
     }
@@ -955,7 +972,13 @@ impl Validator<'_> {
         let f = |k: &str| format!("controller_settings.{k}");
         let kp = bounds::MAX_STIFFNESS_GAIN;
         let kv = bounds::MAX_DAMPING_GAIN;
-        let body = [("kp_body", s.kp_body, kp), ("kv_body", s.kv_body, kv)];
+        let body = [
+            ("kp_body", s.kp_body, kp),
+            ("kv_body", s.kv_body, kv),
+            ("integral_gain", s.integral_gain, kp * kv),
+            ("integral_band", s.integral_band, bounds::MAX_MARGIN),
+            ("integral_limit", s.integral_limit, bounds::MAX_INTEGRAL),
+        ];
         for (name, gains, hi) in body {
             for x in gains.iter().flatten() {
                 self.within(&f(name), *x, 0.0, hi)?;
@@ -977,6 +1000,16 @@ impl Validator<'_> {
                 "friction_coefficient",
                 s.friction_coefficient,
                 bounds::MAX_FRICTION_COEFFICIENT,
+            ),
+            (
+                "velocity_filter",
+                s.velocity_filter,
+                bounds::MAX_CONTROL_RATE,
+            ),
+            (
+                "integral_speed_gate",
+                s.integral_speed_gate,
+                bounds::MAX_LINEAR_VELOCITY,
             ),
         ] {
             if let Some(x) = x {

@@ -37,8 +37,8 @@ use nalgebra::Vector3;
 use super::file::{ControllerKind, PlantKind, Scenario, ScenarioError};
 use super::gait::{Gait, GaitError, GaitSample};
 use crate::controller::{
-    BalanceController, ControlError, FootTarget, PseudoInverseController, QpController, Settings,
-    State,
+    BalanceController, ControlError, FootTarget, PseudoInverseController, QpController, Robust,
+    Settings, State,
 };
 use crate::dynamics::{Dynamics, FootPositions, VectorQ};
 use crate::report::record::{RunInfo, Sample, Tick};
@@ -219,6 +219,12 @@ impl Simulation {
                 settings.clone(),
             )?),
         };
+        // The integral action and the velocity filter of the settings, around either.
+        let controller: Box<dyn BalanceController> = Box::new(Robust::new(
+            controller,
+            &settings,
+            scenario.control_period(),
+        ));
         // The plant: the controller's own dynamics unless `[perturbation]` changes the robot,
         // then the numeric dynamics of the changed model (the generated code is bound to the
         // unchanged one).

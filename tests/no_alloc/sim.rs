@@ -102,14 +102,15 @@ fn simulation_steps_without_allocating() {
 }
 
 /// A perturbed plant (the numeric dynamics of a changed model), noisy sensors and an actuation
-/// delay add no allocation to a simulation's step: the walking push on the compliant plant.
+/// delay, with the integral action and the velocity filter, add no allocation to a
+/// simulation's step: the walking push on the compliant plant.
 #[test]
 fn perturbed_noisy_delayed_simulation_steps_without_allocating() {
     use quadbal::scenario::{PlantKind, Scenario, Simulation};
     let text = format!(
         "{}\n[perturbation]\npayload_mass = 5.0\ncom_offset = [0.01, 0.01, 0.0]\n\
          [sensors]\nseed = 3\nbase_linear_velocity = 0.02\njoint_position = 0.001\n\
-         actuation_delay = 0.003\n",
+         actuation_delay = 0.003\n[controller_settings]\nvelocity_filter = 50.0\n",
         include_str!("../../scenarios/walking-push.toml")
     );
     let mut s = Scenario::from_toml_str(&text, "perturbed.toml").unwrap();

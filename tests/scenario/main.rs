@@ -10,6 +10,7 @@ mod friction_margin;
 mod perturbed_plant;
 mod recovery;
 mod robots;
+mod robust;
 mod stepping;
 mod sweep;
 mod timeseries;

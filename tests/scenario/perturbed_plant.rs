@@ -88,13 +88,18 @@ fn the_rigid_plant_carries_the_payload() {
     let fz = total_fz(r.samples.last().unwrap());
     assert!((fz - weight).abs() < 1e-3 * weight, "{fz} vs {weight}");
     assert_eq!(r.info.perturbation.unwrap().payload_mass, 10.0);
-    // The body sags by about dm g / (m kp) (no integral action).
+    // The integral action (the default) has taken the sag out ...
     let last = r.samples.last().unwrap();
-    assert!(
-        last.q[2] - last.q_des[2] < -0.01,
-        "{}",
-        last.q[2] - last.q_des[2]
-    );
+    let sag = last.q_des[2] - last.q[2];
+    assert!(sag.abs() < 1e-3, "{sag}");
+    // ... which without it is about dm g / (m kp), 20 mm.
+    s.controller_settings.integral_gain = Some([0.0; 6]);
+    let r = run(&s).unwrap();
+    let last = r.samples.last().unwrap();
+    let sag = last.q_des[2] - last.q[2];
+    assert!(sag > 0.015, "{sag}");
+    let fz = total_fz(last);
+    assert!((fz - weight).abs() < 1e-3 * weight, "{fz} vs {weight}");
 }
 
 #[test]

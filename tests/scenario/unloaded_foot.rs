@@ -22,6 +22,7 @@ fn an_unloaded_stance_foot_is_not_a_lift_off_on_the_rigid_plant() {
         push.start = start;
         // The paper's QP, which plans on the friction limit and so unloads a foot.
         s.controller_settings.friction_margin = Some(0.0);
+        s.controller_settings.min_normal_force = Some(0.0);
         let r = run(&s).unwrap();
         let sum = Summary::new(&r.info, &r.samples);
         let tag = format!("push at {start} s");
