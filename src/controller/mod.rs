@@ -15,6 +15,7 @@ pub mod qp_controller;
 pub mod reference;
 pub mod robust;
 pub mod settings;
+pub mod slip;
 pub mod terms;
 pub mod velocity_filter;
 

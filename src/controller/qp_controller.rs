@@ -310,6 +310,8 @@ impl<D: Dynamics> QpController<D> {
             }
         }
         ws.data.fz_min = st.min_normal_force / sc.force;
+        ws.data.friction_scale =
+            crate::controller::slip::friction_scales(st, contacts, &t.all.foot_jacobians, state);
 
         // Torque rows: tau = M_2 chi qdd_ind + (M_2 chidot v + h_a) - J_a^T F, with qdd_ind
         // = [gx x + g0; a_s], scaled by 1/tau_max and x = D z.
@@ -353,10 +355,10 @@ impl<D: Dynamics> QpController<D> {
     /// rows hold to rounding.
     fn polish(&self, contacts: ContactSet, forces: &mut FootPositions) {
         let mu = self.settings.friction_bound();
-        for leg in contacts.stance_legs() {
+        for (i, leg) in contacts.stance_legs().enumerate() {
             let mut f = forces.column_mut(leg.index());
             f[2] = f[2].max(self.settings.min_normal_force);
-            let bound = mu * f[2];
+            let bound = mu * self.ws.data.friction_scale[i] * f[2];
             match self.settings.friction_model {
                 FrictionModel::Pyramid => {
                     f[0] = f[0].clamp(-bound, bound);
@@ -383,9 +385,9 @@ impl<D: Dynamics> QpController<D> {
         cop: Option<&nalgebra::Vector2<f64>>,
         tau: &SVector<f64, N_JOINTS>,
     ) -> Relaxation {
-        let mu = self.settings.friction_bound();
         let mut r = Relaxation::default();
-        for leg in contacts.stance_legs() {
+        for (i, leg) in contacts.stance_legs().enumerate() {
+            let mu = self.settings.friction_bound() * self.ws.data.friction_scale[i];
             let f = forces.column(leg.index());
             if self.settings.min_normal_force > 0.0 {
                 r.normal_force = r.normal_force.max(self.settings.min_normal_force - f[2]);

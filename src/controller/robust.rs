@@ -118,6 +118,12 @@ pub(crate) fn validate(s: &Settings) -> Result<(), ControlError> {
     if !(s.integral_speed_gate.is_finite() && s.integral_speed_gate >= 0.0) {
         return bad("integral_speed_gate", "must be finite and >= 0");
     }
+    if !(s.slip_speed.is_finite() && s.slip_speed >= 0.0) {
+        return bad("slip_speed", "must be finite and >= 0");
+    }
+    if !(s.slip_friction_scale > 0.0 && s.slip_friction_scale <= 1.0) {
+        return bad("slip_friction_scale", "must be in (0, 1]");
+    }
     if !(s.velocity_filter.is_finite() && s.velocity_filter >= 0.0) {
         return bad("velocity_filter", "must be finite and >= 0");
     }

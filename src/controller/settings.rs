@@ -192,6 +192,13 @@ pub struct Settings {
     /// (applied by the [`Robust`](crate::controller::Robust) wrapper); 0: none (the default,
     /// the paper's exact state).
     pub velocity_filter: f64,
+    /// A stance foot whose measured horizontal speed exceeds this (m/s) is slipping and gets
+    /// its friction bound scaled by `slip_friction_scale` for the tick (`controller::slip`).
+    /// `Settings::default()`: 0, off (the paper's); [`Settings::for_model`]: 0.1 m/s, above
+    /// what a holding foot on the compliant ground moves (its stiction spring's deflection).
+    pub slip_speed: f64,
+    /// The factor on a slipping foot's friction bound, in (0, 1]. Default 0.5.
+    pub slip_friction_scale: f64,
     /// Clarabel's settings.
     pub solver: SolverSettings,
 }
@@ -250,6 +257,7 @@ impl Settings {
             friction_margin: 0.1,
             integral_gain: [0.0, 0.0, 300.0, 0.0, 300.0, 300.0],
             min_normal_force: min_normal_force(model),
+            slip_speed: 0.1,
             ..d
         }
     }
@@ -408,6 +416,8 @@ impl Default for Settings {
             integral_limit: [3.0, 3.0, 3.0, 20.0, 20.0, 20.0],
             integral_speed_gate: 0.05,
             velocity_filter: 0.0,
+            slip_speed: 0.0,
+            slip_friction_scale: 0.5,
             solver: SolverSettings::default(),
         }
     }

@@ -349,6 +349,10 @@ pub struct SettingsOverrides {
     pub integral_speed_gate: Option<f64>,
     /// [`Settings::velocity_filter`]: the base-velocity filter's cutoff (Hz; 0: none).
     pub velocity_filter: Option<f64>,
+    /// [`Settings::slip_speed`]: a stance foot faster than this (m/s) is slipping (0: off).
+    pub slip_speed: Option<f64>,
+    /// [`Settings::slip_friction_scale`]: the factor on a slipping foot's friction bound.
+    pub slip_friction_scale: Option<f64>,
 }
 
 impl SettingsOverrides {
@@ -374,7 +378,9 @@ impl SettingsOverrides {
             integral_band,
             integral_limit,
             integral_speed_gate,
-            velocity_filter
+            velocity_filter,
+            slip_speed,
+            slip_friction_scale
         );
         base
     }
@@ -1011,6 +1017,7 @@ impl Validator<'_> {
                 s.integral_speed_gate,
                 bounds::MAX_LINEAR_VELOCITY,
             ),
+            ("slip_speed", s.slip_speed, bounds::MAX_LINEAR_VELOCITY),
         ] {
             if let Some(x) = x {
                 self.within(&f(name), x, f64::NEG_INFINITY, hi)?;

@@ -13,6 +13,7 @@ mod fresh_vs_updated;
 mod kkt;
 mod min_normal_force;
 mod robots;
+mod robust_terms;
 mod support;
 mod torque_limits;
 mod tuning;

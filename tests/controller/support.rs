@@ -23,14 +23,15 @@ pub fn nominal() -> VectorQ {
 }
 
 /// The paper's QP (eq. 37): the defaults for the model without the rows and terms a real robot
-/// adds (torque limits, a friction margin, a minimum normal force, the integral action), which
-/// their own tests turn on.
+/// adds (torque limits, a friction margin, a minimum normal force, the integral action, the
+/// slip reaction), which their own tests turn on.
 pub fn settings() -> Settings {
     Settings {
         torque_limits: false,
         friction_margin: 0.0,
         min_normal_force: 0.0,
         integral_gain: [0.0; 6],
+        slip_speed: 0.0,
         ..Settings::for_model(&model())
     }
 }

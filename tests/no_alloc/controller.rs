@@ -88,6 +88,17 @@ fn step_does_not_allocate() {
         "QpController (torque limits, f_min)",
         &count(&mut qp, &sets, &states),
     );
+    // The real-robot defaults: the integral and the velocity filter (the Robust wrapper) and
+    // the slip reaction (random states move the feet, so some ticks have slipping feet).
+    let mut s = quadbal::controller::Settings::for_model(&model());
+    s.velocity_filter = 20.0;
+    s.slip_speed = 0.5;
+    let qp = QpController::new(dynamics(), s.clone()).unwrap();
+    let mut robust = quadbal::controller::Robust::new(qp, &s, 1e-3);
+    check(
+        "Robust<QpController> (integral, filter, slip reaction)",
+        &count(&mut robust, &sets, &states),
+    );
     // The relaxed fallback every tick.
     let mut s = settings();
     s.margin_four_feet = 0.3;

@@ -111,3 +111,43 @@ fn without_the_integral_a_payload_leaves_a_steady_sag() {
     let last = r.samples.last().unwrap();
     assert!((last.q_des[2] - last.q[2]).abs() < 5e-4, "{}", last.q[2]);
 }
+
+#[test]
+fn the_slip_reaction_keeps_a_robot_on_a_slippery_ground_standing() {
+    // The oblique push on a ground with 70 % of the friction the controller assumes: without
+    // the reaction the feet slide on and a leg goes singular; with it they stop within a few
+    // centimetres and the body settles (the 1 mm slip criterion itself is out of reach).
+    let p = Perturbation {
+        ground_friction_scale: 0.7,
+        ..Perturbation::default()
+    };
+    let mut off = perturbed("oblique-push", p);
+    off.controller_settings.slip_speed = Some(0.0);
+    let r = run(&off).unwrap();
+    assert!(r.info.failure.is_some(), "it stood without the reaction");
+    let s = summary(&perturbed("oblique-push", p));
+    assert_eq!(s.failure, None);
+    assert!(
+        s.settle_time_s.is_some_and(|t| t < 1.5),
+        "{:?}",
+        s.settle_time_s
+    );
+    assert!(s.max_foot_slip_m < 0.1, "{}", s.max_foot_slip_m);
+}
+
+#[test]
+fn without_error_the_integral_and_the_slip_reaction_change_little() {
+    // The paper's three pushes on the compliant plant: the real-robot defaults settle within
+    // 10 ms of the same controller without the integral and the slip reaction.
+    for name in ["standing-push", "oblique-push", "walking-push"] {
+        let mut plain = Scenario::resolve(name).unwrap();
+        plain.plant = PlantKind::Compliant;
+        let with = summary(&plain);
+        plain.controller_settings.integral_gain = Some([0.0; 6]);
+        plain.controller_settings.slip_speed = Some(0.0);
+        let without = summary(&plain);
+        assert!(with.recovered && without.recovered, "{name}");
+        let (a, b) = (with.settle_time_s.unwrap(), without.settle_time_s.unwrap());
+        assert!((a - b).abs() <= 0.010, "{name}: {a} vs {b}");
+    }
+}

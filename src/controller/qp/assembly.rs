@@ -25,6 +25,9 @@ pub struct QpData {
     pub tau_b: SVector<f64, NX>,
     /// f_min / f_ref.
     pub fz_min: f64,
+    /// Factor on each stance foot's friction bound (stance order; 1: the settings' bound), the
+    /// slip reaction's (`controller::slip`).
+    pub friction_scale: [f64; N_LEGS],
 }
 
 impl Default for QpData {
@@ -36,6 +39,7 @@ impl Default for QpData {
             tau_a: SMatrix::from_element(1.0),
             tau_b: SVector::zeros(),
             fz_min: 0.0,
+            friction_scale: [1.0; N_LEGS],
         }
     }
 }
@@ -175,7 +179,7 @@ impl Buffers {
                         for (u, sign) in [(0usize, 1.0), (1, -1.0)] {
                             let r = l.row_tan + 4 * i + 2 * t + u;
                             a.set(r, l.force_col(i, comp), sign);
-                            a.set(r, l.force_col(i, 2), -mu);
+                            a.set(r, l.force_col(i, 2), -mu * d.friction_scale[i]);
                             if let Some(c) = sl.friction {
                                 a.set(r, c, -1.0);
                             }
@@ -187,7 +191,7 @@ impl Buffers {
             FrictionModel::Cone => {
                 for i in 0..l.p {
                     let r = l.row_soc + 3 * i;
-                    a.set(r, l.force_col(i, 2), -mu);
+                    a.set(r, l.force_col(i, 2), -mu * d.friction_scale[i]);
                     if let Some(c) = sl.friction {
                         a.set(r, c, -1.0);
                     }
