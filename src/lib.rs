@@ -53,6 +53,7 @@ pub mod builtin;
 pub mod controller;
 pub mod dynamics;
 pub mod report;
+pub mod robustness;
 pub mod scenario;
 pub mod sim;
 pub mod sweep;

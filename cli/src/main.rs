@@ -11,6 +11,7 @@ mod dynamics;
 mod indexed_png;
 mod plots;
 mod polar;
+mod robustness;
 mod rows;
 mod simulate;
 mod solve;
@@ -37,6 +38,9 @@ enum Command {
     Simulate(simulate::SimulateArgs),
     /// Push-recovery capability map: the largest push recovered from, per direction.
     Sweep(sweep::SweepArgs),
+    /// Robustness map: the largest model error or sensor imperfection of each kind under which
+    /// the paper's three pushes recover, with and without the real-robot terms.
+    Robustness(robustness::RobustnessArgs),
 }
 
 fn main() -> ExitCode {
@@ -46,6 +50,7 @@ fn main() -> ExitCode {
         Command::Solve(args) => solve::run(args).map_err(|e| e.to_string()),
         Command::Simulate(args) => simulate::run(args).map_err(|e| e.to_string()),
         Command::Sweep(args) => sweep::run(args),
+        Command::Robustness(args) => robustness::run(args),
     };
     match result {
         // A closed pipe (`quadbal ... | head`) is the reader's choice, not a crash.

@@ -11,6 +11,7 @@ mod perturbed_plant;
 mod recovery;
 mod robots;
 mod robust;
+mod robustness_map;
 mod stepping;
 mod sweep;
 mod timeseries;
