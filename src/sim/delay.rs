@@ -4,11 +4,14 @@
 use crate::sim::JointTorques;
 
 /// A first-in, first-out line of torques, `ticks` long, allocated once: [`push`](Self::push)
-/// hands back the torques of `ticks` calls before (zero torques until the line has filled,
-/// as a robot whose drivers have not yet received a command).
+/// hands back the torques of `ticks` calls before. The first push fills the whole line with
+/// its torques: a scenario starts with the robot standing under control, its drivers holding
+/// the command of the standing pose, not with the joints limp for the length of the delay.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ActuationDelay {
     line: Vec<JointTorques>,
+    /// Whether anything was pushed yet.
+    primed: bool,
     /// The slot of the oldest torques, which the next push replaces.
     next: usize,
 }
@@ -18,6 +21,7 @@ impl ActuationDelay {
     pub fn new(ticks: usize) -> Self {
         ActuationDelay {
             line: vec![JointTorques::zeros(); ticks],
+            primed: false,
             next: 0,
         }
     }
@@ -32,6 +36,10 @@ impl ActuationDelay {
     pub fn push(&mut self, tau: &JointTorques) -> JointTorques {
         if self.line.is_empty() {
             return *tau;
+        }
+        if !self.primed {
+            self.line.fill(*tau);
+            self.primed = true;
         }
         let out = std::mem::replace(&mut self.line[self.next], *tau);
         self.next = (self.next + 1) % self.line.len();
@@ -48,8 +56,8 @@ mod tests {
     fn torques_come_out_after_the_delay() {
         let mut d = ActuationDelay::new(2);
         let t = |x: f64| JointTorques::from_element(x);
-        assert_eq!(d.push(&t(1.0)), t(0.0));
-        assert_eq!(d.push(&t(2.0)), t(0.0));
+        assert_eq!(d.push(&t(1.0)), t(1.0));
+        assert_eq!(d.push(&t(2.0)), t(1.0));
         assert_eq!(d.push(&t(3.0)), t(1.0));
         assert_eq!(d.push(&t(4.0)), t(2.0));
         let mut none = ActuationDelay::new(0);
