@@ -668,7 +668,8 @@ pub fn check_push_point(point: &Vector3<f64>, model: &Model) -> Result<(), Strin
 
 impl Scenario {
     /// Re-checks what a caller may have changed after reading the file (the public fields):
-    /// the tick count, both substeps against the control period, and the push. `quadbal sweep`
+    /// the tick count, both substeps against the control period, the push, the perturbation
+    /// and the sensors. `quadbal sweep`
     /// checks its cases (and its `--substep`) with this, so one rule holds everywhere.
     pub fn check(&self) -> Result<(), ScenarioError> {
         let fail = |field: &str, message: String| ScenarioError::Invalid {
@@ -688,6 +689,12 @@ impl Scenario {
             check_push_force(&p.force, &model).map_err(|m| fail("push.force", m))?;
             check_push_point(&p.point, &model).map_err(|m| fail("push.point", m))?;
         }
+        self.perturbation
+            .check(&model)
+            .map_err(|(field, m)| fail(field, m))?;
+        self.sensors
+            .check(period)
+            .map_err(|(field, m)| fail(field, m))?;
         Ok(())
     }
 

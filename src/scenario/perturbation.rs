@@ -144,6 +144,41 @@ pub(crate) struct RawSensors {
     actuation_delay: Option<f64>,
 }
 
+impl Perturbation {
+    /// Checks the values against the bounds the scenario file has (for a perturbation set in
+    /// code, as the robustness map does); errors are (field, message).
+    pub fn check(&self, model: &Model) -> Result<(), (&'static str, String)> {
+        let raw = RawPerturbation {
+            body_mass_scale: Some(self.body_mass_scale),
+            payload_mass: Some(self.payload_mass),
+            payload_position: (self.payload_mass > 0.0).then_some(self.payload_position),
+            com_offset: Some(self.com_offset),
+            link_mass_scale: Some(self.link_mass_scale),
+            ground_friction_scale: Some(self.ground_friction_scale),
+        };
+        perturbation(raw, model).map(|_| ())
+    }
+}
+
+impl Sensors {
+    /// Checks the values against the scenario file's bounds at the control period `period`
+    /// (s); errors are (field, message).
+    pub fn check(&self, period: f64) -> Result<(), (&'static str, String)> {
+        let n = &self.noise;
+        let raw = RawSensors {
+            seed: Some(self.seed),
+            base_position: Some(n.base_position),
+            base_orientation: Some(n.base_orientation),
+            base_linear_velocity: Some(n.base_linear_velocity),
+            base_angular_velocity: Some(n.base_angular_velocity),
+            joint_position: Some(n.joint_position),
+            joint_velocity: Some(n.joint_velocity),
+            actuation_delay: Some(self.delay_ticks as f64 * period),
+        };
+        sensors(raw, period).map(|_| ())
+    }
+}
+
 /// `x` finite and within [lo, hi], or the message naming the bounds.
 fn within(x: f64, lo: f64, hi: f64) -> Result<f64, String> {
     if x.is_finite() && (lo..=hi).contains(&x) {

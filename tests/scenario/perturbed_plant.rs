@@ -213,3 +213,15 @@ fn the_shipped_robust_scenarios_parse() {
     }
     assert!(n >= 8, "{n}");
 }
+
+#[test]
+fn a_perturbation_set_in_code_is_checked_when_the_run_starts() {
+    let mut s = standing("", 1.0, "compliant");
+    s.perturbation.body_mass_scale = 0.0;
+    let e = run(&s).unwrap_err().to_string();
+    assert!(e.contains("field `perturbation.body_mass_scale`"), "{e}");
+    let mut s = standing("", 1.0, "compliant");
+    s.sensors.delay_ticks = 1000;
+    let e = run(&s).unwrap_err().to_string();
+    assert!(e.contains("field `sensors.actuation_delay`"), "{e}");
+}

@@ -151,3 +151,21 @@ fn without_error_the_integral_and_the_slip_reaction_change_little() {
         assert!((a - b).abs() <= 0.010, "{name}: {a} vs {b}");
     }
 }
+
+#[test]
+fn the_shipped_robust_scenarios_do_what_the_readme_says() {
+    // Every file in scenarios/robust/ recovers with the defaults, but the mu x0.7 oblique
+    // push, which stands (no failure, settled) with feet that slid more than 1 mm.
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/robust");
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        let s = summary(&Scenario::from_file(&path).unwrap());
+        if s.scenario == "friction-0.7-oblique" {
+            assert_eq!(s.failure, None);
+            assert!(s.settle_time_s.is_some());
+            assert!(!s.recovered);
+        } else {
+            assert!(s.recovered, "{}: {:?}", s.scenario, s.not_recovered_because);
+        }
+    }
+}
