@@ -15,5 +15,6 @@ mod min_normal_force;
 mod robots;
 mod robust_terms;
 mod support;
+mod tick_time;
 mod torque_limits;
 mod tuning;
