@@ -13,7 +13,10 @@
 //! is not a load; a load's error is there at rest); the integrated error is clamped to a band (a push's large transient error does
 //! not wind the integral up; it integrates at most `band` per second); the integral itself is
 //! clamped (anti-windup: it never asks for more than `limit`); it is reset when no foot is on
-//! the ground (there is no load to estimate in flight, and the touch-down starts afresh).
+//! the ground (there is no load to estimate in flight, and the touch-down starts afresh), and
+//! optionally on every change of the contact set (`integral_reset_on_contact_change`; off by
+//! default: a payload's weight does not change when a foot lifts, and a crawl that forgets it
+//! at every lift-off and touch-down sags again each time).
 //! Without a model error the error is zero at rest and the integral stays at zero.
 
 use crate::controller::pd::wrap_angle;
@@ -29,8 +32,11 @@ pub struct BodyIntegral {
     band: [f64; N_BASE],
     limit: [f64; N_BASE],
     speed_gate: f64,
+    reset_on_contact_change: bool,
     dt: f64,
     value: [f64; N_BASE],
+    /// The contact set of the last update.
+    last: Option<ContactSet>,
 }
 
 impl BodyIntegral {
@@ -42,8 +48,10 @@ impl BodyIntegral {
             band: settings.integral_band,
             limit: settings.integral_limit,
             speed_gate: settings.integral_speed_gate,
+            reset_on_contact_change: settings.integral_reset_on_contact_change,
             dt,
             value: [0.0; N_BASE],
+            last: None,
         }
     }
 
@@ -70,7 +78,9 @@ impl BodyIntegral {
         reference: &Reference,
         contacts: ContactSet,
     ) -> &[f64; N_BASE] {
-        if contacts.n_stance() == 0 {
+        let changed = self.last.is_some_and(|c| c != contacts);
+        self.last = Some(contacts);
+        if contacts.n_stance() == 0 || (self.reset_on_contact_change && changed) {
             self.reset();
             return &self.value;
         }

@@ -188,6 +188,9 @@ pub struct Settings {
     /// is below this (m/s): a load's error is there at rest, a push's is a transient. 0: always.
     /// Default 0.05 m/s.
     pub integral_speed_gate: f64,
+    /// Reset the integral whenever the contact set changes (it is always reset in flight).
+    /// Default false: the load it estimates is the same whichever feet carry it.
+    pub integral_reset_on_contact_change: bool,
     /// Cutoff (Hz) of a first-order low-pass filter on the base velocity the controller sees
     /// (applied by the [`Robust`](crate::controller::Robust) wrapper); 0: none (the default,
     /// the paper's exact state).
@@ -415,6 +418,7 @@ impl Default for Settings {
             integral_band: [0.02, 0.02, 0.02, 0.05, 0.05, 0.05],
             integral_limit: [3.0, 3.0, 3.0, 20.0, 20.0, 20.0],
             integral_speed_gate: 0.05,
+            integral_reset_on_contact_change: false,
             velocity_filter: 0.0,
             slip_speed: 0.0,
             slip_friction_scale: 0.5,

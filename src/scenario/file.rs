@@ -347,6 +347,9 @@ pub struct SettingsOverrides {
     /// [`Settings::integral_speed_gate`]: the integral runs only below this body speed (m/s;
     /// 0: always).
     pub integral_speed_gate: Option<f64>,
+    /// [`Settings::integral_reset_on_contact_change`]: reset the integral on every change of
+    /// the contact set.
+    pub integral_reset_on_contact_change: Option<bool>,
     /// [`Settings::velocity_filter`]: the base-velocity filter's cutoff (Hz; 0: none).
     pub velocity_filter: Option<f64>,
     /// [`Settings::slip_speed`]: a stance foot faster than this (m/s) is slipping (0: off).
@@ -378,6 +381,7 @@ impl SettingsOverrides {
             integral_band,
             integral_limit,
             integral_speed_gate,
+            integral_reset_on_contact_change,
             velocity_filter,
             slip_speed,
             slip_friction_scale

@@ -132,3 +132,26 @@ fn bad_terms_name_their_field() {
         assert!(e.contains(field), "{field}: {e}");
     }
 }
+
+#[test]
+fn the_integral_carries_over_stance_changes_unless_told_otherwise() {
+    let mut low = rest_state();
+    low.q[2] -= 0.01;
+    for reset in [false, true] {
+        let s = Settings {
+            integral_reset_on_contact_change: reset,
+            ..real()
+        };
+        let mut i = BodyIntegral::new(&s, 1e-3);
+        for _ in 0..10 {
+            i.update(&low, &at_rest(), four_feet());
+        }
+        let before = i.value()[2];
+        i.update(&low, &at_rest(), three_feet());
+        if reset {
+            assert_eq!(i.value(), &[0.0; 6]);
+        } else {
+            assert!(i.value()[2] > before, "{:?}", i.value());
+        }
+    }
+}
