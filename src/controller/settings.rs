@@ -175,7 +175,7 @@ pub struct Settings {
     /// accelerations, removes the steady error of a constant model error (a payload, a COM off
     /// the model's). `Settings::default()`: all 0 (the paper's PD); [`Settings::for_model`]:
     /// 300 on z, pitch and roll (the directions gravity loads; x, y and yaw hold no steady
-    /// error at rest), a slow pole near 3.5 /s beside the PD's. Each must stay below
+    /// error at rest), a slow pole near -3.9 /s beside the PD's. Each must stay below
     /// `kv_body * kp_body` (stability).
     pub integral_gain: [f64; 6],
     /// The error integrated is clamped to +-this per coordinate (m, rad), so that a push's
