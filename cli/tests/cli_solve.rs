@@ -141,15 +141,18 @@ fn friction_and_its_margin_are_options() {
         "0",
     ]));
     // The pyramid's corners touch the cone: per component mu / sqrt(2), the ratio at most mu.
+    // The feet move with the body at 2 m/s, so the slip reaction (`slip_speed`, 0.1 m/s by
+    // default) halves every foot's bound.
+    let slip = 0.5;
     assert!(
-        default <= 0.9 * 0.25 + 1e-9 && default > 0.9 * 0.25 / 2f64.sqrt() - 1e-9,
+        default <= slip * 0.9 * 0.25 + 1e-9 && default > slip * 0.9 * 0.25 / 2f64.sqrt() - 1e-9,
         "{default}"
     );
     assert!(
-        paper <= 0.25 + 1e-9 && paper > default,
+        paper <= slip * 0.25 + 1e-9 && paper > default,
         "{paper} vs {default}"
     );
-    assert!(low <= 0.2 + 1e-9 && low < paper, "{low} vs {paper}");
+    assert!(low <= slip * 0.2 + 1e-9 && low < paper, "{low} vs {paper}");
     let (ok, _, err) = run(&["--friction-margin", "1.5"]);
     assert!(
         !ok && err.contains("--friction-margin: must be in [0, 1)"),
