@@ -9,6 +9,7 @@ pub mod dynamics;
 mod indexed_png;
 pub mod plots;
 mod polar;
+pub mod robustness;
 mod rows;
 pub mod simulate;
 pub mod solve;

@@ -104,6 +104,14 @@ class Settings:
     torque_limits: bool
     singular_leg_ratio: float
     strict: bool
+    integral_gain: list[float]
+    integral_band: list[float]
+    integral_limit: list[float]
+    integral_speed_gate: float
+    integral_reset_on_contact_change: bool
+    velocity_filter: float
+    slip_speed: float
+    slip_friction_scale: float
     warm_start: bool
     max_iter: int
     @staticmethod
@@ -178,7 +186,9 @@ class Controller:
         settings: Settings | None = None,
         kind: str = "qp",
         dynamics: str = "generated",
-    ) -> None: ...
+        dt: float = 0.001,
+    ) -> None:
+        """`dt`: the control period the settings' integral action and velocity filter use."""
     def step(
         self,
         q: ArrayLike,

@@ -8,7 +8,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use quadbal::controller::{
     BalanceController, Command, FootTarget, FrictionModel, PseudoInverseController, QpController,
-    QpStatus, Reference, Settings, State,
+    QpStatus, Reference, Robust, Settings, State,
 };
 use quadbal::{Leg, VectorQ};
 
@@ -88,6 +88,30 @@ pub struct PySettings {
     /// Clarabel's iteration limit.
     #[pyo3(get, set)]
     pub max_iter: u32,
+    /// Integral gain on the body pose error per coordinate (1/s^3); 0: the paper's PD law.
+    #[pyo3(get, set)]
+    pub integral_gain: [f64; 6],
+    /// Clamp on the integrated error (m, rad).
+    #[pyo3(get, set)]
+    pub integral_band: [f64; 6],
+    /// Anti-windup clamp on the integral (m/s^2, rad/s^2).
+    #[pyo3(get, set)]
+    pub integral_limit: [f64; 6],
+    /// The integral runs only below this body speed (m/s; 0: always).
+    #[pyo3(get, set)]
+    pub integral_speed_gate: f64,
+    /// Reset the integral on every contact change.
+    #[pyo3(get, set)]
+    pub integral_reset_on_contact_change: bool,
+    /// Cutoff of the base-velocity low-pass filter (Hz; 0: off).
+    #[pyo3(get, set)]
+    pub velocity_filter: f64,
+    /// A stance foot faster than this (m/s) is slipping: its friction bound is scaled (0: off).
+    #[pyo3(get, set)]
+    pub slip_speed: f64,
+    /// The factor on a slipping foot's friction bound.
+    #[pyo3(get, set)]
+    pub slip_friction_scale: f64,
     /// Everything not mirrored here keeps the value of the settings this came from.
     rest: Settings,
 }
@@ -118,6 +142,14 @@ impl PySettings {
             singular_leg_ratio: s.singular_leg_ratio,
             strict: s.strict,
             warm_start: s.solver.warm_start,
+            integral_gain: s.integral_gain,
+            integral_band: s.integral_band,
+            integral_limit: s.integral_limit,
+            integral_speed_gate: s.integral_speed_gate,
+            integral_reset_on_contact_change: s.integral_reset_on_contact_change,
+            velocity_filter: s.velocity_filter,
+            slip_speed: s.slip_speed,
+            slip_friction_scale: s.slip_friction_scale,
             max_iter: s.solver.max_iter,
             rest: s,
         }
@@ -158,6 +190,14 @@ impl PySettings {
             torque_limits: self.torque_limits,
             singular_leg_ratio: self.singular_leg_ratio,
             strict: self.strict,
+            integral_gain: self.integral_gain,
+            integral_band: self.integral_band,
+            integral_limit: self.integral_limit,
+            integral_speed_gate: self.integral_speed_gate,
+            integral_reset_on_contact_change: self.integral_reset_on_contact_change,
+            velocity_filter: self.velocity_filter,
+            slip_speed: self.slip_speed,
+            slip_friction_scale: self.slip_friction_scale,
             solver,
             ..self.rest.clone()
         };
@@ -449,16 +489,20 @@ impl PyTick {
     }
 }
 
+// Either controller inside the wrapper of a real robot's terms (the integral action and the
+// velocity filter of its settings), as the simulation runs them.
 enum AnyController {
-    Qp(Box<QpController<AnyDynamics>>),
-    PseudoInverse(Box<PseudoInverseController<AnyDynamics>>),
+    Qp(Box<Robust<QpController<AnyDynamics>>>),
+    PseudoInverse(Box<Robust<PseudoInverseController<AnyDynamics>>>),
 }
 
 /// The balance controller of one model, with its state between ticks.
 ///
 /// `kind="qp"` (default): the QP of SPEC section 4 (Clarabel, one solver per contact set
 /// built here, warm-started from tick to tick); `kind="pseudo-inverse"`: the paper's baseline.
-/// `dynamics="generated"` (default, built-in robots) or `"numeric"` (any model).
+/// `dynamics="generated"` (default, built-in robots) or `"numeric"` (any model). `dt` is the
+/// control period (s) that the integral action and the velocity filter of the settings
+/// integrate over: call `step` once per `dt`.
 #[pyclass(name = "Controller", module = "quadbal", unsendable)]
 pub struct PyController {
     inner: AnyController,
@@ -469,25 +513,35 @@ pub struct PyController {
 #[pymethods]
 impl PyController {
     #[new]
-    #[pyo3(signature = (model, settings = None, kind = "qp", dynamics = "generated"))]
+    #[pyo3(signature = (model, settings = None, kind = "qp", dynamics = "generated", dt = 0.001))]
     fn new(
         model: &PyModel,
         settings: Option<&PySettings>,
         kind: &str,
         dynamics: &str,
+        dt: f64,
     ) -> PyResult<Self> {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(PyValueError::new_err(format!(
+                "dt = {dt} must be finite and > 0"
+            )));
+        }
         let settings = match settings {
             Some(s) => s.to_settings()?,
             None => Settings::for_model(&model.inner),
         };
         let d = AnyDynamics::new(model.inner.clone(), dynamics)?;
         let inner = match kind {
-            "qp" => AnyController::Qp(Box::new(
+            "qp" => AnyController::Qp(Box::new(Robust::new(
                 QpController::new(d, settings.clone()).map_err(errors::control)?,
-            )),
-            "pseudo-inverse" => AnyController::PseudoInverse(Box::new(
+                &settings,
+                dt,
+            ))),
+            "pseudo-inverse" => AnyController::PseudoInverse(Box::new(Robust::new(
                 PseudoInverseController::new(d, settings.clone()).map_err(errors::control)?,
-            )),
+                &settings,
+                dt,
+            ))),
             other => {
                 return Err(PyValueError::new_err(format!(
                     "kind: `{other}` is neither `qp` nor `pseudo-inverse`"

@@ -200,3 +200,21 @@ def test_a_model_file_outside_the_build_runs_on_the_numeric_dynamics(tmp_path):
         quadbal.Dynamics(model)
     c = quadbal.Controller(model, dynamics="numeric")
     assert c.step(model.nominal_q, np.zeros(18)).status == "solved"
+
+
+def test_the_integral_action_of_the_settings_runs_between_steps():
+    # The body 1 cm low and at rest: the real robot's defaults integrate the error from tick to
+    # tick (the controller keeps the integral), so the same state gets growing z torque; the
+    # paper's settings have no integral and repeat the same tick.
+    model = quadbal.Model.builtin("starleth")
+    q = model.nominal_q.copy()
+    q[2] -= 0.01
+    for settings, grows in [(quadbal.Settings.for_model(model), True), (quadbal.Settings.paper(), False)]:
+        c = quadbal.Controller(model, settings, dt=0.001)
+        fz = [c.step(q, np.zeros(18)).forces[:, 2].sum() for _ in range(50)]
+        if grows:
+            assert fz[-1] > fz[0] + 1.0 and all(b >= a for a, b in zip(fz, fz[1:])), fz[::10]
+        else:
+            assert max(fz) - min(fz) < 1e-9, fz[::10]
+    with pytest.raises(ValueError, match="dt"):
+        quadbal.Controller(model, dt=0.0)

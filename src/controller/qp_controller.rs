@@ -18,7 +18,7 @@ use nalgebra::{SMatrix, SVector};
 
 use crate::controller::baseline::min_norm_forces;
 use crate::controller::error::ControlError;
-use crate::controller::hold::{project_on_friction_set, LastForces};
+use crate::controller::hold::LastForces;
 use crate::controller::pd::desired_accelerations;
 use crate::controller::polygon::{centre_of_pressure, cop_coefficient, SupportPolygon};
 use crate::controller::qp::{qp_status, usable, DenseProblem, QpData, QpInstance, Scaling, NX};
@@ -316,6 +316,8 @@ impl<D: Dynamics> QpController<D> {
             }
         }
         ws.data.fz_min = st.min_normal_force / sc.force;
+        ws.data.friction_scale =
+            crate::controller::slip::friction_scales(st, contacts, &t.all.foot_jacobians, state);
 
         // Torque rows: tau = M_2 chi qdd_ind + (M_2 chidot v + h_a) - J_a^T F, with qdd_ind
         // = [gx x + g0; a_s], scaled by 1/tau_max and x = D z.
@@ -358,7 +360,26 @@ impl<D: Dynamics> QpController<D> {
     /// removes the interior-point solver's feasibility residual (~tol_feas) so the friction
     /// rows hold to rounding.
     fn polish(&self, contacts: ContactSet, forces: &mut FootPositions) {
-        project_on_friction_set(contacts, &self.settings, forces);
+        let mu = self.settings.friction_bound();
+        for (i, leg) in contacts.stance_legs().enumerate() {
+            let mut f = forces.column_mut(leg.index());
+            f[2] = f[2].max(self.settings.min_normal_force);
+            let bound = mu * self.ws.data.friction_scale[i] * f[2];
+            match self.settings.friction_model {
+                FrictionModel::Pyramid => {
+                    f[0] = f[0].clamp(-bound, bound);
+                    f[1] = f[1].clamp(-bound, bound);
+                }
+                FrictionModel::Cone => {
+                    let t = (f[0] * f[0] + f[1] * f[1]).sqrt();
+                    if t > bound {
+                        let r = if t > 0.0 { bound / t } else { 0.0 };
+                        f[0] *= r;
+                        f[1] *= r;
+                    }
+                }
+            }
+        }
     }
 
     /// How far `forces`, the COP and `tau` violate each constraint group.
@@ -370,9 +391,9 @@ impl<D: Dynamics> QpController<D> {
         cop: Option<&nalgebra::Vector2<f64>>,
         tau: &SVector<f64, N_JOINTS>,
     ) -> Relaxation {
-        let mu = self.settings.friction_bound();
         let mut r = Relaxation::default();
-        for leg in contacts.stance_legs() {
+        for (i, leg) in contacts.stance_legs().enumerate() {
+            let mu = self.settings.friction_bound() * self.ws.data.friction_scale[i];
             let f = forces.column(leg.index());
             if self.settings.min_normal_force > 0.0 {
                 r.normal_force = r.normal_force.max(self.settings.min_normal_force - f[2]);

@@ -162,6 +162,13 @@ pub struct Summary {
     /// The 3-D replay written (`replay.html`, [`super::replay`]), if any; `None` until the
     /// caller that writes it fills it in.
     pub replay: Option<String>,
+    /// How the plant differed from the controller's model (`[perturbation]`); absent when it
+    /// did not.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub perturbation: Option<crate::scenario::Perturbation>,
+    /// The sensors' noise and the actuation delay (`[sensors]`); absent when exact.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sensors: Option<crate::scenario::Sensors>,
 }
 
 /// Position and angle errors of the body at `s` against its desired pose.
@@ -326,6 +333,8 @@ impl Summary {
             stopped_at_s: info.stopped_at,
             plots: Vec::new(),
             replay: None,
+            perturbation: info.perturbation,
+            sensors: info.sensors,
         }
     }
 

@@ -24,7 +24,9 @@
 //!
 //! Optional tables `[recovery]` (the criteria of `recovered`), `[controller_settings]` (gains,
 //! margins, the friction coefficient the controller assumes) and `[ground]` (the compliant
-//! ground) override the documented defaults. Unknown keys, values of the wrong type, and values
+//! ground) override the documented defaults; `[perturbation]` and `[sensors]` make the plant
+//! differ from the controller's model and the measurements from the plant's state
+//! ([`perturbation`](super::perturbation)). Unknown keys, values of the wrong type, and values
 //! out of range are errors naming the field; the physical bounds of every value (the longest
 //! run, the shortest substep, the largest push, ...) are the constants of [`crate::bounds`].
 
@@ -33,6 +35,7 @@ use std::path::{Path, PathBuf};
 use nalgebra::{Vector2, Vector3};
 use serde::Deserialize;
 
+use super::perturbation::{Perturbation, RawPerturbation, RawSensors, Sensors};
 use crate::bounds;
 use crate::controller::{FrictionModel, Settings};
 use crate::sim::{GroundParams, Push, COMPLIANT_SUBSTEP, RIGID_SUBSTEP};
@@ -340,6 +343,25 @@ pub struct SettingsOverrides {
     /// [`Settings::strict`]: a singular stance leg stops the run with an error instead of a
     /// hold tick (default false).
     pub strict: Option<bool>,
+    /// [`Settings::integral_gain`]: K_i on the body pose error, x, y, z, yaw, pitch, roll
+    /// (1/s^3).
+    pub integral_gain: Option<[f64; 6]>,
+    /// [`Settings::integral_band`]: the clamp on the integrated error (m, rad).
+    pub integral_band: Option<[f64; 6]>,
+    /// [`Settings::integral_limit`]: the clamp on the integral (m/s^2, rad/s^2).
+    pub integral_limit: Option<[f64; 6]>,
+    /// [`Settings::integral_speed_gate`]: the integral runs only below this body speed (m/s;
+    /// 0: always).
+    pub integral_speed_gate: Option<f64>,
+    /// [`Settings::integral_reset_on_contact_change`]: reset the integral on every change of
+    /// the contact set.
+    pub integral_reset_on_contact_change: Option<bool>,
+    /// [`Settings::velocity_filter`]: the base-velocity filter's cutoff (Hz; 0: none).
+    pub velocity_filter: Option<f64>,
+    /// [`Settings::slip_speed`]: a stance foot faster than this (m/s) is slipping (0: off).
+    pub slip_speed: Option<f64>,
+    /// [`Settings::slip_friction_scale`]: the factor on a slipping foot's friction bound.
+    pub slip_friction_scale: Option<f64>,
 }
 
 impl SettingsOverrides {
@@ -362,7 +384,15 @@ impl SettingsOverrides {
             friction_coefficient,
             friction_margin,
             torque_limits,
-            strict
+            strict,
+            integral_gain,
+            integral_band,
+            integral_limit,
+            integral_speed_gate,
+            integral_reset_on_contact_change,
+            velocity_filter,
+            slip_speed,
+            slip_friction_scale
         );
         base
     }
@@ -443,6 +473,12 @@ pub struct Scenario {
     /// The `[ground]` table, applied to [`GroundParams::for_model`] when the run starts; used
     /// by the compliant plant only.
     pub ground: GroundOverrides,
+    /// The `[perturbation]` table: how the plant differs from the controller's model
+    /// (default: not at all).
+    pub perturbation: Perturbation,
+    /// The `[sensors]` table: the noise on what the controller measures, and the actuation
+    /// delay (default: exact, immediate).
+    pub sensors: Sensors,
 }
 
 /// The force of a push: in newtons, or as a fraction of the robot's weight m g (the paper's
@@ -644,7 +680,8 @@ pub fn check_push_point(point: &Vector3<f64>, model: &Model) -> Result<(), Strin
 
 impl Scenario {
     /// Re-checks what a caller may have changed after reading the file (the public fields):
-    /// the tick count, both substeps against the control period, and the push. `quadbal sweep`
+    /// the tick count, both substeps against the control period, the push, the perturbation
+    /// and the sensors. `quadbal sweep`
     /// checks its cases (and its `--substep`) with this, so one rule holds everywhere.
     pub fn check(&self) -> Result<(), ScenarioError> {
         let fail = |field: &str, message: String| ScenarioError::Invalid {
@@ -664,6 +701,12 @@ impl Scenario {
             check_push_force(&p.force, &model).map_err(|m| fail("push.force", m))?;
             check_push_point(&p.point, &model).map_err(|m| fail("push.point", m))?;
         }
+        self.perturbation
+            .check(&model)
+            .map_err(|(field, m)| fail(field, m))?;
+        self.sensors
+            .check(period)
+            .map_err(|(field, m)| fail(field, m))?;
         Ok(())
     }
 
@@ -708,6 +751,8 @@ struct RawScenario {
     recovery: Option<RawRecovery>,
     controller_settings: Option<SettingsOverrides>,
     ground: Option<GroundOverrides>,
+    perturbation: Option<RawPerturbation>,
+    sensors: Option<RawSensors>,
 }
 
 #[derive(Deserialize)]
@@ -915,6 +960,11 @@ impl Validator<'_> {
                 self.within(field, x, 0.0, bounds::MAX_GROUND_DAMPING)?;
             }
         }
+        let perturbation =
+            super::perturbation::perturbation(raw.perturbation.unwrap_or_default(), &model)
+                .map_err(|(field, m)| self.fail(field, m))?;
+        let sensors = super::perturbation::sensors(raw.sensors.unwrap_or_default(), period)
+            .map_err(|(field, m)| self.fail(field, m))?;
         Ok(Scenario {
             name,
             description: raw.description.unwrap_or_default(),
@@ -930,6 +980,8 @@ impl Validator<'_> {
             recovery,
             controller_settings,
             ground,
+            perturbation,
+            sensors,
         })
     }
 
@@ -945,7 +997,13 @@ impl Validator<'_> {
         let f = |k: &str| format!("controller_settings.{k}");
         let kp = bounds::MAX_STIFFNESS_GAIN;
         let kv = bounds::MAX_DAMPING_GAIN;
-        let body = [("kp_body", s.kp_body, kp), ("kv_body", s.kv_body, kv)];
+        let body = [
+            ("kp_body", s.kp_body, kp),
+            ("kv_body", s.kv_body, kv),
+            ("integral_gain", s.integral_gain, kp * kv),
+            ("integral_band", s.integral_band, bounds::MAX_MARGIN),
+            ("integral_limit", s.integral_limit, bounds::MAX_INTEGRAL),
+        ];
         for (name, gains, hi) in body {
             for x in gains.iter().flatten() {
                 self.within(&f(name), *x, 0.0, hi)?;
@@ -968,6 +1026,17 @@ impl Validator<'_> {
                 s.friction_coefficient,
                 bounds::MAX_FRICTION_COEFFICIENT,
             ),
+            (
+                "velocity_filter",
+                s.velocity_filter,
+                bounds::MAX_CONTROL_RATE,
+            ),
+            (
+                "integral_speed_gate",
+                s.integral_speed_gate,
+                bounds::MAX_LINEAR_VELOCITY,
+            ),
+            ("slip_speed", s.slip_speed, bounds::MAX_LINEAR_VELOCITY),
         ] {
             if let Some(x) = x {
                 self.within(&f(name), x, f64::NEG_INFINITY, hi)?;

@@ -13,6 +13,8 @@ mod fresh_vs_updated;
 mod kkt;
 mod min_normal_force;
 mod robots;
+mod robust_terms;
 mod support;
+mod tick_time;
 mod torque_limits;
 mod tuning;

@@ -7,8 +7,11 @@
 mod baseline;
 mod file;
 mod friction_margin;
+mod perturbed_plant;
 mod recovery;
 mod robots;
+mod robust;
+mod robustness_map;
 mod stepping;
 mod sweep;
 mod timeseries;
