@@ -249,7 +249,11 @@ class Scenario:
     @property
     def ticks(self) -> int: ...
     @property
-    def ground_friction(self) -> float: ...
+    def ground_friction(self) -> float:
+        """The plant's mu: [ground] friction_coefficient x [perturbation] ground_friction_scale."""
+    @property
+    def plant_model(self) -> Model:
+        """The model with the scenario's [perturbation] applied (the plant's robot)."""
     @property
     def push(self) -> Push | None: ...
     @property

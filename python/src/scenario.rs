@@ -156,11 +156,24 @@ impl PyScenario {
         )))
     }
 
-    /// The ground's friction coefficient (the compliant plant's, `[ground]`).
+    /// The plant's ground friction coefficient: `[ground] friction_coefficient` times
+    /// `[perturbation] ground_friction_scale`.
     #[getter]
     fn ground_friction(&self) -> PyResult<f64> {
         let model = quadbal::builtin::robot_model(&self.inner.robot).map_err(errors::model)?;
-        Ok(scenario::simulation::ground(&self.inner, &model).friction_coefficient)
+        let mu = scenario::simulation::ground(&self.inner, &model).friction_coefficient;
+        Ok(mu * self.inner.perturbation.ground_friction_scale)
+    }
+
+    /// The robot the plant simulates: the model with the scenario's `[perturbation]` (mass
+    /// scales, payload, COM offset) applied; the model itself when it has none. The controller
+    /// keeps the unperturbed model.
+    #[getter]
+    fn plant_model(&self) -> PyResult<PyModel> {
+        let model = quadbal::builtin::robot_model(&self.inner.robot).map_err(errors::model)?;
+        Ok(PyModel {
+            inner: self.inner.perturbation.apply(&model),
+        })
     }
 
     /// The push on this robot (force in N), or None.

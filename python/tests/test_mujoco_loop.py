@@ -67,3 +67,20 @@ def test_another_robot_recovers_in_mujoco(tmp_path):
     assert s["robot"] == "go1"
     assert s["recovered"], s["not_recovered_because"]
     assert s["max_torque_ratio"] <= 1.0 + 1e-6
+
+
+@pytest.mark.parametrize("name", ["payload-10kg", "com-y-2cm"])
+def test_a_perturbed_robot_recovers_in_mujoco(tmp_path, name):
+    # [perturbation] reaches MuJoCo's model (the plant's robot), not the controller's.
+    path = REPO / "scenarios" / "robust" / f"{name}.toml"
+    scenario = quadbal.Scenario.load(str(path))
+    nominal, plant = scenario.model, scenario.plant_model
+    if name == "payload-10kg":
+        assert plant.total_mass == pytest.approx(nominal.total_mass + 10.0, rel=1e-12)
+    s = quadbal.mujoco.run(scenario, tmp_path / name, plots=False, replay=False)
+    import mujoco
+
+    m = mujoco.MjModel.from_xml_path(str(tmp_path / name / "model.xml"))
+    assert m.body_subtreemass[1] == pytest.approx(plant.total_mass, rel=1e-12)
+    assert s["recovered"], s["not_recovered_because"]
+    assert s["perturbation"] is not None

@@ -20,9 +20,11 @@ def run(scenario, out=None, *, controller: str | None = None, robot: str | None 
     `summary.json`, the 3-D `replay.html` and the figures into `out` if given; returns the summary (a dict, the
     fields of `summary.json`, `plant` = `mujoco`).
 
-    The ground's friction is the scenario's (`[ground] friction_coefficient`); the MuJoCo model
-    is written from the robot's model file (`quadbal.mujoco.write_mjcf`), saved as
-    `model.xml` beside the outputs.
+    The ground's friction is the scenario's (`[ground] friction_coefficient`, times its
+    `[perturbation] ground_friction_scale`); the MuJoCo model is written from the robot's model
+    file with the scenario's `[perturbation]` applied (`Scenario.plant_model`,
+    `quadbal.mujoco.write_mjcf`) and saved as `model.xml` beside the outputs. The `[sensors]`
+    noise and delay act between MuJoCo and the controller, as on the project's plants.
     """
     if not isinstance(scenario, quadbal.Scenario):
         scenario = quadbal.Scenario.load(str(scenario))
@@ -38,7 +40,7 @@ def run(scenario, out=None, *, controller: str | None = None, robot: str | None 
     q0, v0 = sim.initial_state()
     mu = scenario.ground_friction
     opts = options or ContactOptions(friction=mu)
-    plant = MujocoPlant(scenario.model, q0, v0, friction=opts.friction,
+    plant = MujocoPlant(scenario.plant_model, q0, v0, friction=opts.friction,
                         ground_height=sim.ground_height, options=opts)
     summary = sim.run(out=None if out is None else str(out), plots=plots, plant=plant, replay=replay)
     if out is not None:
