@@ -24,7 +24,8 @@ done
 # The README shows the standing push on the rigid plant (what its first command runs), the other
 # scenarios on the compliant plant (feet can slip there) and the capability map.
 keep() { cp "$runs/$1/$2.png" "docs/figures/$1-$2.png"; }
-rm -f docs/figures/*.png
+# Only this script's own figures (the replay's and the robustness map's have their own scripts).
+rm -f docs/figures/{standing,oblique,walking}-push-*.png docs/figures/capability-*.png
 for f in body_pose accelerations joint_torques contact_forces cop; do keep standing-push-rigid-qp "$f"; done
 for f in body_pose contact_forces cop; do keep oblique-push-compliant-qp "$f"; done
 for f in body_pose swing_tip swing_accelerations contact_forces cop; do keep walking-push-compliant-qp "$f"; done
