@@ -8,9 +8,6 @@
 //! `[perturbation]` and `[sensors]` (seed 1), judged by the scenario's own criteria, so the map
 //! answers "how wrong may the model be" with the same yardstick as `quadbal simulate`.
 
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
-
 use serde::Serialize;
 
 use crate::report::Summary;
@@ -257,29 +254,11 @@ pub fn robustness(
         .into_iter()
         .flat_map(|k| Variant::ALL.into_iter().map(move |v| (k, v)))
         .collect();
-    let next = AtomicUsize::new(0);
-    let done = AtomicUsize::new(0);
-    let results: Mutex<Vec<Option<Result<RobustnessPoint, RunError>>>> =
-        Mutex::new((0..jobs.len()).map(|_| None).collect());
-    std::thread::scope(|scope| {
-        for _ in 0..threads.clamp(1, jobs.len()) {
-            scope.spawn(|| loop {
-                let i = next.fetch_add(1, Ordering::Relaxed);
-                let Some(&(kind, variant)) = jobs.get(i) else {
-                    break;
-                };
-                let r = point(kind, variant, plant);
-                results.lock().expect("no worker panics holding the lock")[i] = Some(r);
-                progress(done.fetch_add(1, Ordering::Relaxed) + 1, jobs.len());
-            });
-        }
-    });
-    results
-        .into_inner()
-        .expect("no worker panicked")
-        .into_iter()
-        .map(|r| r.expect("every job ran"))
-        .collect()
+    crate::sweep::parallel::map_jobs(&jobs, threads, progress, |&(kind, variant)| {
+        point(kind, variant, plant)
+    })
+    .into_iter()
+    .collect()
 }
 
 /// The CSV of the map: `kind,unit,variant,largest,failed_at,failed_push,runs`, one row per

@@ -52,7 +52,7 @@ impl LastForces {
             }
         };
         clear_swing_forces(contacts, &mut forces);
-        project_on_friction_set(contacts, settings, &mut forces);
+        project_on_friction_set(contacts, settings, &[1.0; crate::N_LEGS], &mut forces);
         let qdd = VectorQ::zeros();
         let tau = terms.torques(&qdd, &forces);
         let weight = all.nonlinear_effects[2].abs();
@@ -83,17 +83,20 @@ impl LastForces {
 }
 
 /// Each stance force onto {F_z >= f_min} and then its friction pyramid or cone of
-/// mu (1 - margin): the hold never asks a foot for more than the QP would.
+/// mu (1 - margin), times `scale[i]` for the i-th stance foot (the slip reaction's per-foot
+/// factor; 1 for none): the QP's polish, and the hold, which never asks a foot for more than the
+/// QP would.
 pub(crate) fn project_on_friction_set(
     contacts: ContactSet,
     settings: &Settings,
+    scale: &[f64; crate::N_LEGS],
     forces: &mut FootPositions,
 ) {
     let mu = settings.friction_bound();
-    for leg in contacts.stance_legs() {
+    for (i, leg) in contacts.stance_legs().enumerate() {
         let mut f = forces.column_mut(leg.index());
         f[2] = f[2].max(settings.min_normal_force);
-        let bound = mu * f[2];
+        let bound = mu * scale[i] * f[2];
         match settings.friction_model {
             FrictionModel::Pyramid => {
                 f[0] = f[0].clamp(-bound, bound);

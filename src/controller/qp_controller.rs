@@ -18,7 +18,7 @@ use nalgebra::{SMatrix, SVector};
 
 use crate::controller::baseline::min_norm_forces;
 use crate::controller::error::ControlError;
-use crate::controller::hold::LastForces;
+use crate::controller::hold::{project_on_friction_set, LastForces};
 use crate::controller::pd::desired_accelerations;
 use crate::controller::polygon::{centre_of_pressure, cop_coefficient, SupportPolygon};
 use crate::controller::qp::{qp_status, usable, DenseProblem, QpData, QpInstance, Scaling, NX};
@@ -360,26 +360,8 @@ impl<D: Dynamics> QpController<D> {
     /// removes the interior-point solver's feasibility residual (~tol_feas) so the friction
     /// rows hold to rounding.
     fn polish(&self, contacts: ContactSet, forces: &mut FootPositions) {
-        let mu = self.settings.friction_bound();
-        for (i, leg) in contacts.stance_legs().enumerate() {
-            let mut f = forces.column_mut(leg.index());
-            f[2] = f[2].max(self.settings.min_normal_force);
-            let bound = mu * self.ws.data.friction_scale[i] * f[2];
-            match self.settings.friction_model {
-                FrictionModel::Pyramid => {
-                    f[0] = f[0].clamp(-bound, bound);
-                    f[1] = f[1].clamp(-bound, bound);
-                }
-                FrictionModel::Cone => {
-                    let t = (f[0] * f[0] + f[1] * f[1]).sqrt();
-                    if t > bound {
-                        let r = if t > 0.0 { bound / t } else { 0.0 };
-                        f[0] *= r;
-                        f[1] *= r;
-                    }
-                }
-            }
-        }
+        let scale = &self.ws.data.friction_scale;
+        project_on_friction_set(contacts, &self.settings, scale, forces);
     }
 
     /// How far `forces`, the COP and `tau` violate each constraint group.

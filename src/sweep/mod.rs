@@ -16,12 +16,10 @@
 
 pub mod config;
 pub mod csv;
+pub mod parallel;
 pub mod points;
 pub mod record;
 pub mod shard;
-
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
 
 use nalgebra::Vector3;
 
@@ -93,10 +91,6 @@ pub fn sweep(
         .filter(|(k, _)| shard.map_or(true, |s| s.takes(*k)))
         .map(|(_, p)| p)
         .collect();
-    let next = AtomicUsize::new(0);
-    let done = AtomicUsize::new(0);
-    let results: Mutex<Vec<Option<Result<SweepPoint, RunError>>>> =
-        Mutex::new((0..jobs.len()).map(|_| None).collect());
     let run = |point: &Point| -> Result<SweepPoint, RunError> {
         let robot = config.robots.iter().position(|r| *r == point.robot);
         let case = config.cases.iter().position(|c| c.name == point.case);
@@ -118,23 +112,7 @@ pub fn sweep(
             runs,
         })
     };
-    std::thread::scope(|scope| {
-        for _ in 0..config.threads.min(jobs.len()) {
-            scope.spawn(|| loop {
-                let i = next.fetch_add(1, Ordering::Relaxed);
-                let Some(point) = jobs.get(i) else {
-                    break;
-                };
-                let result = run(point);
-                results.lock().expect("no worker panics holding the lock")[i] = Some(result);
-                progress(done.fetch_add(1, Ordering::Relaxed) + 1, jobs.len());
-            });
-        }
-    });
-    results
-        .into_inner()
-        .expect("no worker panicked")
+    parallel::map_jobs(&jobs, config.threads, progress, run)
         .into_iter()
-        .map(|r| r.expect("every job ran"))
         .collect()
 }
