@@ -121,9 +121,9 @@ impl<D: Dynamics> BalanceController for PseudoInverseController<D> {
             Ok(()) => {}
             Err(ControlError::SingularLeg { leg, det, ratio }) if !self.settings.strict => {
                 let hold = SingularHold { leg, det, ratio };
-                return Ok(self
+                return self
                     .last
-                    .hold(&self.terms, contacts, &self.settings, hold, start));
+                    .hold(&self.terms, contacts, &self.settings, hold, start);
             }
             Err(e) => return Err(e),
         }

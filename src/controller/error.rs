@@ -83,7 +83,7 @@ pub enum ControlError {
     #[error("non-finite dynamics term: {0}")]
     NonFiniteDynamics(
         /// The term: `M`, `h`, `foot positions`, `foot Jacobians`, `chi`, `chidot v`,
-        /// `Jdot v`, or `torques` (pseudo-inverse controller).
+        /// `Jdot v`, or `torques` (pseudo-inverse controller, singular-leg hold).
         &'static str,
     ),
 }

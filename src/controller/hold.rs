@@ -12,6 +12,7 @@
 use nalgebra::SVector;
 
 use crate::controller::baseline::min_norm_forces;
+use crate::controller::error::ControlError;
 use crate::controller::polygon::{centre_of_pressure, SupportPolygon};
 use crate::controller::reference::{Command, QpStatus, SingularHold};
 use crate::controller::settings::{FrictionModel, Settings};
@@ -32,7 +33,9 @@ impl LastForces {
     }
 
     /// The hold command for a tick whose stance leg `leg` is singular. `terms.all` must hold
-    /// the dynamics at the measured state (the singular-leg test runs after them).
+    /// the dynamics at the measured state (the singular-leg test runs after them). A state so
+    /// far out that its dynamics are not finite (its det J_L is NaN, which the singular-leg test
+    /// counts as singular) has no hold: that is [`ControlError::NonFiniteDynamics`].
     pub(crate) fn hold(
         &self,
         terms: &Terms,
@@ -40,7 +43,7 @@ impl LastForces {
         settings: &Settings,
         hold: SingularHold,
         start: std::time::Instant,
-    ) -> Command {
+    ) -> Result<Command, ControlError> {
         let all = &terms.all;
         let mut forces = match self.last {
             Some((set, f)) if set == contacts => f,
@@ -55,6 +58,9 @@ impl LastForces {
         project_on_friction_set(contacts, settings, &[1.0; crate::N_LEGS], &mut forces);
         let qdd = VectorQ::zeros();
         let tau = terms.torques(&qdd, &forces);
+        if !(tau.iter().all(|t| t.is_finite()) && forces.iter().all(|f| f.is_finite())) {
+            return Err(ControlError::NonFiniteDynamics("torques"));
+        }
         let weight = all.nonlinear_effects[2].abs();
         let support = SupportPolygon::new(
             contacts,
@@ -62,7 +68,7 @@ impl LastForces {
             settings.margin(contacts.n_stance()),
         );
         let cop = centre_of_pressure(contacts, &all.foot_positions, &forces, 1e-6 * weight);
-        Command {
+        Ok(Command {
             tau,
             contacts,
             n_ind: contacts.n_ind(),
@@ -78,7 +84,7 @@ impl LastForces {
             iterations: 0,
             solve_time: std::time::Duration::ZERO,
             tick_time: start.elapsed(),
-        }
+        })
     }
 }
 

@@ -416,7 +416,7 @@ impl<D: Dynamics> BalanceController for QpController<D> {
             Err(ControlError::SingularLeg { leg, det, ratio }) if !self.settings.strict => {
                 let hold = SingularHold { leg, det, ratio };
                 let t = &self.ws.terms;
-                return Ok(self.last.hold(t, contacts, &self.settings, hold, start));
+                return self.last.hold(t, contacts, &self.settings, hold, start);
             }
             Err(e) => return Err(e),
         };
