@@ -374,3 +374,18 @@ fn invalid_settings_name_the_field() {
         model().friction_coefficient
     );
 }
+
+#[test]
+fn a_hold_on_dynamics_that_overflow_is_an_error_not_nan_torques() {
+    // RF's knee straight (a hold) at a velocity whose h overflows (v^2 ~ 1e400): no torques to
+    // hold with, so the tick is the error, for both controllers.
+    let mut s = rest();
+    s.q[Leg::RF.first_coordinate() + 2] = 0.0;
+    s.v.fill(1e200);
+    for r in both(&s, &at_rest()) {
+        assert!(
+            matches!(r, Err(ControlError::NonFiniteDynamics("torques"))),
+            "{r:?}"
+        );
+    }
+}
