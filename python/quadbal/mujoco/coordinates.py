@@ -15,6 +15,8 @@ angular velocity, and the dynamics map as M_q = T^T M_mj T and h_q = T^T (h_mj +
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 NQ = 18
@@ -101,19 +103,35 @@ def to_mujoco(q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 def from_mujoco(qpos: np.ndarray, qvel: np.ndarray, yaw_near: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
     """The project's (q, v) of MuJoCo's (qpos, qvel). The yaw is taken within pi of
-    `yaw_near` (the previous step's), so that it stays continuous across +-pi."""
-    r = rotation_from_quaternion(*qpos[3:7])
-    yaw, pitch, roll = euler_from_rotation(r)
-    yaw += 2 * np.pi * np.round((yaw_near - yaw) / (2 * np.pi))
-    q = np.concatenate([qpos[0:3], [yaw, pitch, roll], qpos[7:]])
+    `yaw_near` (the previous step's), so that it stays continuous across +-pi.
+
+    Runs once per control tick: scalar arithmetic (the entries of R that the angles need,
+    E^-1 in closed form) rather than small numpy arrays, which cost more to make than to use.
+    """
+    w, x, y, z = (float(a) for a in qpos[3:7])
+    n = math.sqrt(w * w + x * x + y * y + z * z)
+    w, x, y, z = w / n, x / n, y / n, z / n
+    r00 = 1 - 2 * (y * y + z * z)
+    r10 = 2 * (x * y + w * z)
+    r20 = 2 * (x * z - w * y)
+    r21 = 2 * (y * z + w * x)
+    r22 = 1 - 2 * (x * x + y * y)
+    pitch = math.asin(min(1.0, max(-1.0, -r20)))
+    yaw = math.atan2(r10, r00)
+    roll = math.atan2(r21, r22)
+    yaw += 2 * math.pi * round((yaw_near - yaw) / (2 * math.pi))
+    q = np.empty(NQ)
+    q[0:3] = qpos[0:3]
+    q[3], q[4], q[5] = yaw, pitch, roll
+    q[6:] = qpos[7:]
     v = np.empty(NQ)
     v[0:3] = qvel[0:3]
     # E^-1 omega in closed form (E is singular only at pitch = +-pi/2).
-    wx, wy, wz = qvel[3:6]
-    sr, cr = np.sin(roll), np.cos(roll)
-    yaw_rate = (sr * wy + cr * wz) / np.cos(pitch)
+    wx, wy, wz = float(qvel[3]), float(qvel[4]), float(qvel[5])
+    sr, cr = math.sin(roll), math.cos(roll)
+    yaw_rate = (sr * wy + cr * wz) / math.cos(pitch)
     v[3] = yaw_rate
     v[4] = cr * wy - sr * wz
-    v[5] = wx + np.sin(pitch) * yaw_rate
+    v[5] = wx + math.sin(pitch) * yaw_rate
     v[6:] = qvel[6:]
     return q, v

@@ -51,11 +51,7 @@ class MujocoPlant:
         self._ground = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_GEOM, "ground")
         self._feet = [mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_GEOM, f"{leg}_foot") for leg in LEGS]
         self._sites = [mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_SITE, f"{leg}_foot") for leg in LEGS]
-        # The leg of each geom (-1: not a foot), for looking contacts up in bulk.
-        self._leg_of_geom = np.full(self.model.ngeom, -1)
-        self._leg_of_geom[self._feet] = np.arange(4)
-        self._elliptic = self.model.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC
-        self._f6 = np.zeros(6)
+        self._foot_bodies = [int(self.model.geom_bodyid[g]) for g in self._feet]
         qpos, qvel = to_mujoco(q0, v0)
         self.data.qpos[:] = qpos
         self.data.qvel[:] = qvel
@@ -63,8 +59,9 @@ class MujocoPlant:
         self._q = np.array(q0, dtype=float)
         self._v = np.array(v0, dtype=float)
         self._contact = self._feet_in_contact()
-        # Per foot on the ground: its slide since touch-down (2,), None off the ground.
-        self._touchdown = [np.zeros(2) if c else None for c in self._contact]
+        # Per foot on the ground: its slide (x, y) since touch-down, None off the ground.
+        self._slide = [(0.0, 0.0) if c else None for c in self._contact]
+        self._velocity = np.zeros(6)
 
     # -- the quadbal.Plant protocol -------------------------------------------------------
 
@@ -82,72 +79,67 @@ class MujocoPlant:
         n = int(round(dt / h))
         if n < 1 or abs(n * h - dt) > 1e-9 * dt:
             raise ValueError(f"the control period {dt} s is not a whole number of MuJoCo steps of {h} s")
-        self.data.ctrl[:] = tau
-        start_contact = list(self._contact)
-        impulse = np.zeros((4, 3))
-        lifted = [False] * 4
-        force = np.asarray(push.force, dtype=float)
-        point = np.asarray(push.point, dtype=float)
-        t0 = self.data.time
+        d = self.data
+        d.ctrl[:] = tau
+        t0 = d.time
         # The push is on over the whole step, off over it, or switches inside it (a window not
         # aligned with the ticks): MuJoCo's substeps run in one call unless it switches.
         on = [self._push_on(push, t0 + k * h) for k in range(n)]
         runs = [(on[0], n)] if all(o == on[0] for o in on) else [(o, 1) for o in on]
         for push_on, steps in runs:
             if push_on:
-                r = self.data.xmat[self._body].reshape(3, 3)
-                arm = self.data.xpos[self._body] + r @ point - self.data.xipos[self._body]
-                self.data.xfrc_applied[self._body, 0:3] = force
-                self.data.xfrc_applied[self._body, 3:6] = np.cross(arm, force)
+                force = np.asarray(push.force, dtype=float)
+                r = d.xmat[self._body].reshape(3, 3)
+                arm = d.xpos[self._body] + r @ np.asarray(push.point, dtype=float) - d.xipos[self._body]
+                d.xfrc_applied[self._body, 0:3] = force
+                d.xfrc_applied[self._body, 3:6] = np.cross(arm, force)
             else:
-                self.data.xfrc_applied[self._body, :] = 0.0
-            mujoco.mj_step(self.model, self.data, nstep=steps)
+                d.xfrc_applied[self._body, :] = 0.0
+            mujoco.mj_step(self.model, d, nstep=steps)
+        d.xfrc_applied[self._body, :] = 0.0
         # The forces and contacts at the end of the step (MuJoCo's last substep), where the
         # compliant plant reports the mean over its substeps; at 2 substeps per tick the two
         # differ by the change of one substep.
         forces, contact = self._contacts()
-        impulse += forces * n
-        for i in range(4):
-            if contact[i] and not self._contact[i]:
-                self._touchdown[i] = np.zeros(2)
-            elif not contact[i]:
-                self._touchdown[i] = None
-                lifted[i] |= start_contact[i]
-        self._contact = contact
-        self.data.xfrc_applied[self._body, :] = 0.0
-        if not (np.all(np.isfinite(self.data.qpos)) and np.all(np.isfinite(self.data.qvel))):
+        if not (np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all()):
             # Returned as is: the simulation names the first non-finite coordinate.
             q = np.full(18, math.nan)
             v = np.full(18, math.nan)
         else:
-            q, v = from_mujoco(self.data.qpos, self.data.qvel, yaw_near=self._q[3])
+            q, v = from_mujoco(d.qpos, d.qvel, yaw_near=self._q[3])
         self._q, self._v = q, v
         feet = []
-        mean = impulse / n
+        vel = self._velocity
         for i in range(4):
-            c = self._contact[i]
-            slip = 0.0
-            slipping = False
-            anchor = None
+            was, c = self._contact[i], contact[i]
+            slip, slipping, anchor = 0.0, False, None
             if c:
                 # How far the foot's material point at the contact has slid since touch-down:
-                # its tangential velocity integrated over the steps. Not the sphere centre's
-                # displacement, which a rolling foot moves without any slip.
-                vt = self._contact_point_velocity(i)
-                self._touchdown[i] = self._touchdown[i] + vt * dt
-                slip = float(np.hypot(*self._touchdown[i]))
-                slipping = bool(np.hypot(*vt) > SLIP_SPEED)
-                xy = self._site_xy(i)
-                anchor = [*(xy - self._touchdown[i]), self.ground_height + self.radii[i]]
+                # its tangential velocity, the sphere centre's plus omega x (-r z), integrated
+                # over the steps. Not the centre's displacement, which a rolling foot moves
+                # without any slip.
+                mujoco.mj_objectVelocity(self.model, d, mujoco.mjtObj.mjOBJ_SITE, self._sites[i], vel, 0)
+                r = self.radii[i]
+                vx, vy = vel[3] - r * vel[1], vel[4] + r * vel[0]
+                sx, sy = self._slide[i] if was else (0.0, 0.0)
+                sx, sy = sx + vx * dt, sy + vy * dt
+                self._slide[i] = (sx, sy)
+                slip = math.hypot(sx, sy)
+                slipping = math.hypot(vx, vy) > SLIP_SPEED
+                x, y = d.site_xpos[self._sites[i], 0:2]
+                anchor = [x - sx, y - sy, self.ground_height + r]
+            else:
+                self._slide[i] = None
             feet.append({
-                "contact": bool(c),
-                "force": mean[i].tolist(),
+                "contact": c,
+                "force": forces[i].tolist(),
                 "slipping": slipping,
-                "lift_off": bool(lifted[i] and not c),
+                "lift_off": was and not c,
                 "slip": slip,
                 "anchor": anchor,
             })
-        return {"q": q, "v": v, "time": float(self.data.time), "substeps": n, "feet": feet}
+        self._contact = contact
+        return {"q": q, "v": v, "time": float(d.time), "substeps": n, "feet": feet}
 
     @staticmethod
     def _push_on(push, t: float) -> bool:
@@ -162,51 +154,21 @@ class MujocoPlant:
 
     def _contacts(self) -> tuple[np.ndarray, list[bool]]:
         """World-frame force of the ground on each foot (4, 3) and which feet touch it, at the
-        current substep (vectorised over MuJoCo's contacts: this runs every substep)."""
-        out = np.zeros((4, 3))
+        current substep.
+
+        The force is MuJoCo's external force on the foot's body (`cfrc_ext` after
+        `mj_rnePostConstraint`): only the foot sphere of that body collides, and only with the
+        ground, and no applied force acts on it (the push is on the trunk), so it is exactly
+        the sum of the foot's contact forces (the same, to the last bit, as summing
+        `mj_contactForce` over its contacts in the world frame; checked when this was
+        written), at one call instead of a loop over contacts. A foot touches the ground when
+        a contact names its geom (with the default zero margin MuJoCo makes none at a
+        distance)."""
+        mujoco.mj_rnePostConstraint(self.model, self.data)
+        out = self.data.cfrc_ext[self._foot_bodies, 3:6].copy()
         ncon = self.data.ncon
         if ncon == 0:
             return out, [False] * 4
         con = self.data.contact
-        g1, g2 = con.geom1[:ncon], con.geom2[:ncon]
-        f1, f2 = self._leg_of_geom[g1], self._leg_of_geom[g2]
-        touching = con.dist[:ncon] <= 0.0
-        # The foot is geom2 (the force on it is the contact's) or geom1 (its opposite).
-        on2 = (g1 == self._ground) & (f2 >= 0) & touching
-        on1 = (g2 == self._ground) & (f1 >= 0) & touching
-        sel = on1 | on2
-        if not sel.any():
-            return out, [False] * 4
-        leg = np.where(on2, f2, f1)[sel]
-        sign = np.where(on2, 1.0, -1.0)[sel]
-        # The force in the contact frame (rows of `frame`: the normal from geom1 to geom2,
-        # then the tangents), on geom2. An elliptic cone's constraint rows are those
-        # components; a pyramid's need MuJoCo's conversion.
-        if self._elliptic:
-            adr = con.efc_address[:ncon][sel]
-            f = self.data.efc_force[adr[:, None] + np.arange(3)]
-        else:
-            f = np.empty((len(leg), 3))
-            for row, k in enumerate(np.flatnonzero(sel)):
-                mujoco.mj_contactForce(self.model, self.data, int(k), self._f6)
-                f[row] = self._f6[:3]
-        frames = con.frame[:ncon][sel].reshape(-1, 3, 3)
-        world = np.einsum("kji,kj->ki", frames, f) * sign[:, None]
-        np.add.at(out, leg, world)
-        down = [False] * 4
-        for i in leg:
-            down[int(i)] = True
-        return out, down
-
-    def _site_xy(self, i: int) -> np.ndarray:
-        return np.array(self.data.site_xpos[self._sites[i], 0:2])
-
-    def _contact_point_velocity(self, i: int) -> np.ndarray:
-        """Horizontal velocity (2,) of the foot sphere's material point touching the ground:
-        the centre's velocity plus omega x (-r z)."""
-        vel = np.zeros(6)
-        mujoco.mj_objectVelocity(self.model, self.data, mujoco.mjtObj.mjOBJ_SITE, self._sites[i], vel, 0)
-        w, vc = vel[0:3], vel[3:6]
-        r = self.radii[i]
-        # omega x (0, 0, -r) = (-r w_y, r w_x, 0)
-        return np.array([vc[0] - r * w[1], vc[1] + r * w[0]])
+        touching = set(con.geom1[:ncon].tolist()) | set(con.geom2[:ncon].tolist())
+        return out, [g in touching for g in self._feet]
