@@ -84,3 +84,44 @@ def test_a_perturbed_robot_recovers_in_mujoco(tmp_path, name):
     assert m.body_subtreemass[1] == pytest.approx(plant.total_mass, rel=1e-12)
     assert s["recovered"], s["not_recovered_because"]
     assert s["perturbation"] is not None
+
+
+def test_each_feet_force_is_the_sum_of_its_contact_forces():
+    # The plant reads a foot's force as MuJoCo's external force on the foot's body; that is
+    # right only while the foot sphere is the body's one contact and nothing else pushes it.
+    # Along the oblique push (before, during and after it) it equals summing mj_contactForce
+    # over the foot's contacts, in the world frame.
+    import mujoco
+    import numpy as np
+
+    from quadbal.mujoco import MujocoPlant
+
+    scenario = quadbal.Scenario.load("oblique-push")
+    scenario.plant = "compliant"
+    sim = quadbal.Simulation(scenario)
+    q0, v0 = sim.initial_state()
+    worst = []
+
+    class Checked(MujocoPlant):
+        def step(self, tau, push, dt):
+            out = super().step(tau, push, dt)
+            f6 = np.zeros(6)
+            summed = np.zeros((4, 3))
+            for k in range(self.data.ncon):
+                c = self.data.contact[k]
+                mujoco.mj_contactForce(self.model, self.data, k, f6)
+                world = np.asarray(c.frame).reshape(3, 3).T @ f6[:3]
+                for i, g in enumerate(self._feet):
+                    if c.geom2 == g:
+                        summed[i] += world
+                    elif c.geom1 == g:
+                        summed[i] -= world
+            reported = np.array([foot["force"] for foot in out["feet"]])
+            worst.append(np.abs(reported - summed).max())
+            return out
+
+    plant = Checked(scenario.model, q0, v0, friction=scenario.ground_friction,
+                    ground_height=sim.ground_height)
+    s = sim.run(plant=plant, plots=False, replay=False)
+    assert s["recovered"]
+    assert len(worst) == 3000 and max(worst) <= 1e-9, max(worst)
