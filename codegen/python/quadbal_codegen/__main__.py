@@ -76,6 +76,9 @@ def import_urdf_command(args) -> int:
     print(f"imported {options.urdf.label} as {model.name}: body \"{model.body.frame}\", "
           f"total mass {sum(masses):.4f} kg, base height {model.base_height:.4f} m; "
           f"wrote {args.out}")
+    if not args.quiet:
+        for line in urdf.decisions(model):
+            print(f"  {line}")
     return 0
 
 
@@ -95,6 +98,7 @@ def _import_options(args, opts):
         torque_limits=opts.per_joint(args.torque_limit, "--torque-limit", opts.number),
         nominal=opts.nominal_values(args.nominal),
         foot_frames=opts.per_leg(args.foot_frame, "--foot-frame"),
+        foot_radii=opts.foot_radii(args.foot_radius),
     )
 
 
@@ -119,10 +123,16 @@ def add_import_parser(sub) -> None:
     i.add_argument("--torque-limit", action="append", default=[], metavar="[KEY=]T,...",
                    help="override torque limits (N m)")
     i.add_argument("--nominal", action="append", default=[], metavar="LEG=HAA,HFE,KFE",
-                   help="standing angles of one leg (rad), instead of the SRDF's")
+                   help="standing angles of one leg (rad), instead of the SRDF's; LEG is "
+                   "quadbal's (LF, RF, LH, RH) or the URDF's (FL, FR, RL, RR, HL, HR)")
     i.add_argument("--foot-frame", action="append", default=[], metavar="LEG=LINK",
                    help="point foot at the origin of LINK, instead of the shank's sphere")
+    i.add_argument("--foot-radius", action="append", default=[], metavar="[LEG=]R,...",
+                   help="contact sphere radius (m) of every leg or of one, instead of the "
+                   "URDF's collision sphere (a point foot's origin becomes the centre)")
     i.add_argument("--out", required=True, help="model file to write, e.g. models/go1.toml")
+    i.add_argument("--quiet", action="store_true",
+                   help="print only the summary line, not what the importer decided")
     i.set_defaults(run=import_urdf_command)
 
 

@@ -230,7 +230,8 @@ class Inertia:
     def from_com(mass: float, com: Vec3, inertia_com: Mat3) -> "Inertia":
         """From mass, centre of mass and rotational inertia about the centre of mass (floats)."""
         c = [float(x) for x in com]
-        cc = sum(x * x for x in c)
+        # written out, not sum(): Python 3.12 adds floats with compensation, 3.11 does not
+        cc = c[0] * c[0] + c[1] * c[1] + c[2] * c[2]
         inertia = tuple(
             tuple(
                 float(inertia_com[i][j]) + mass * ((cc if i == j else 0.0) - c[i] * c[j])

@@ -15,7 +15,15 @@ from conftest import pinocchio_on_urdf
 from quadbal_codegen.__main__ import main
 from quadbal_codegen.urdf import import_model, load_recipe
 from quadbal_codegen.urdf.options import Options, Source, erd_share
-from quadbal_codegen.urdf.transform import axis_angle_matrix, rpy_matrix
+from quadbal_codegen.urdf import transform
+
+
+def rpy_matrix(roll, pitch, yaw) -> np.ndarray:
+    return np.array(transform.rpy_matrix(roll, pitch, yaw))
+
+
+def axis_angle_matrix(axis, angle) -> np.ndarray:
+    return np.array(transform.axis_angle_matrix(tuple(axis), angle))
 
 ROOT = Path(__file__).resolve().parents[3]
 ROBOTS = ("solo12", "go1", "anymal_c", "hyq")
@@ -245,7 +253,8 @@ def test_dummy_root(tmp_path):
     for _ in range(10):
         q = np.concatenate([rng.uniform(-1, 1, 6), rng.uniform(-1.5, 1.5, 12)])
         body = pin.SE3(rpy_matrix(q[5], q[4], q[3]), q[:3])
-        world_root = body * pin.SE3(model.root_in_body.rotation, model.root_in_body.translation)
+        world_root = body * pin.SE3(np.array(model.root_in_body.rotation),
+                                   np.array(model.root_in_body.translation))
         yaw, pitch, roll = zyx_angles(world_root.rotation)
         qp = np.concatenate([world_root.translation, [yaw, pitch, roll], np.zeros(12)])
         qp[index] = q[6:]
@@ -292,6 +301,65 @@ def test_foot_frame_option(tmp_path):
     m = imported(tmp_path, quadruped(), *[a for leg in LEGS for a in
                                           ("--foot-frame", f"{leg}={leg}_foot")])
     assert m["legs"]["LF"]["foot"] == [0.0, 0.0, -0.2] and m["legs"]["LF"]["foot_radius"] == 0.0
+
+
+def test_foot_radius_option(tmp_path, capsys):
+    """A point foot is said out loud; --foot-radius makes it a ball about the same centre, and
+    the robot stands that much higher."""
+    frames = [a for leg in LEGS for a in ("--foot-frame", f"{leg}={leg}_foot")]
+    point = imported(tmp_path, quadruped(), *frames)
+    assert "warning: point feet (radius 0) on LF, RF, LH, RH" in capsys.readouterr().out
+    ball = imported(tmp_path, quadruped(), *frames, "--foot-radius", "0.022",
+                    "--foot-radius", "FR=0.03")
+    assert "warning" not in capsys.readouterr().out
+    assert ball["legs"]["LF"]["foot"] == point["legs"]["LF"]["foot"]
+    assert [ball["legs"][leg]["foot_radius"] for leg in LEGS] == [0.022, 0.03, 0.022, 0.022]
+    mean = (0.022 * 3 + 0.03) / 4
+    assert abs(ball["nominal"]["base_height"] - point["nominal"]["base_height"] - mean) < 1e-15
+    assert "--foot-radius LF=0.022 --foot-radius RF=0.03" in ball["source"]["importer"]
+
+
+def test_urdf_names_in_options(tmp_path):
+    """Legs and joints may be named as the URDF names them: FL/RR legs, hip/calf kinds, joint
+    names; the model is the one quadbal's own names give."""
+    unitree = quadruped(style="unitree")
+    ours = imported(tmp_path, unitree, "--torque-limit", "LF.KFE=7", "--position-limit",
+                    "LH.HAA=-0.5:0.5", "--velocity-limit", "HFE=3")
+    theirs = imported(tmp_path, unitree, "--torque-limit", "FL_calf_joint=7", "--position-limit",
+                      "RL.hip=-0.5:0.5", "--velocity-limit", "thigh=3")
+    for key in ("legs", "body", "nominal"):
+        assert ours[key] == theirs[key]
+    assert ours["legs"]["LF"]["torque_limits"][2] == 7.0
+    assert ours["legs"]["LH"]["position_limits"][0] == [-0.5, 0.5]
+    by_urdf_leg = tmp_path / "fl.toml"
+    args = ["import-urdf", "--urdf", str(tmp_path / "robot.urdf"), "--name", "test",
+            "--nominal", "FL=0,0.7,-1.4", "--nominal", "FR=0,0.7,-1.4", "--nominal",
+            "RL=0,0.7,-1.4", "--nominal", "RR=0,0.7,-1.4", "--out", str(by_urdf_leg)]
+    assert main(args) == 0
+    assert tomllib.loads(by_urdf_leg.read_text())["legs"] == imported(tmp_path, unitree)["legs"]
+
+
+def test_every_missing_item_in_one_error(tmp_path, capsys):
+    """ANYmal B's placeholder limits on all 12 joints and Laikago's missing standing pose on all
+    4 legs each come as one error that lists every one, not one run per item."""
+    placeholder = {f"{k}.limit": (-9.42, 9.42) for k in KINDS}
+    text = robot_xml("\n".join(leg_xml(leg, overrides=placeholder) for leg in LEGS))
+    status, _ = run(tmp_path, text)
+    err = capsys.readouterr().err
+    assert status == 1 and "12 problems, all of them" in err, err
+    for leg in LEGS:
+        for k in KINDS:
+            assert f'joint "{leg}_{k}" ({leg} {k}): position limits [-9.42, 9.42]' in err
+    (tmp_path / "robot.urdf").write_text(quadruped(style="unitree"))
+    status = main(["import-urdf", "--urdf", str(tmp_path / "robot.urdf"), "--name", "test",
+                   "--nominal", "FL=0,0.7,-1.4", "--position-limit", "no_such_joint=-1:1",
+                   "--out", str(tmp_path / "out.toml")])
+    err = capsys.readouterr().err
+    assert status == 1 and "4 problems, all of them" in err, err
+    assert 'option key "no_such_joint": is not a kind' in err
+    for leg, urdf_leg in (("RF", "FR"), ("LH", "RL"), ("RH", "RR")):
+        assert f"leg {leg} ({urdf_leg}_hip_joint," in err and f"or {urdf_leg}=..." in err
+    assert "leg LF" not in err
 
 
 # ---------------------------------------------------------------------------- bad URDFs
@@ -460,7 +528,7 @@ def test_against_pinocchio(robot, worst):
     feet = []
     for leg in LEGS:
         foot = model.legs[leg].foot
-        feet.append((pm.getFrameId(foot.link, pin.BODY), foot.local))
+        feet.append((pm.getFrameId(foot.link, pin.BODY), np.array(foot.local)))
         if foot.radius > 0.0:
             assert_sphere_in_urdf(model.options.urdf.path, foot.link, foot.local, foot.radius)
     rng = np.random.default_rng(7)

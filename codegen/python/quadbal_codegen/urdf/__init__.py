@@ -3,10 +3,13 @@
 ``python -m quadbal_codegen import-urdf --recipe models/import/go1.toml --out models/go1.toml``
 or ``... import-urdf --urdf robot.urdf --name robot [options] --out models/robot.toml``.
 
-Standard library and numpy only: Pinocchio is the independent oracle the tests compare with.
+Standard library only, every number from a fixed order of plain float operations (``vec3``,
+``trig``), so that an import comes out bit for bit on any CPU; Pinocchio is the independent
+oracle the tests compare with.
 The steps, one module each: ``parse`` (XML -> dataclasses, :class:`UrdfError`), ``tree``
 (fixed-link merging), ``mapping`` (joint names -> legs), ``srdf`` (standing pose), ``build``
-(folding, foot, limits, base height), ``write`` (TOML text); ``options`` holds the overrides.
+(folding, foot, limits, base height), ``write`` (TOML text), ``report`` (what was decided);
+``options`` holds the overrides.
 """
 
 from __future__ import annotations
@@ -18,10 +21,11 @@ from pathlib import Path
 from .build import Model, build
 from .options import OptionError, Options, load_recipe
 from .parse import UrdfError, parse_urdf
+from .report import decisions
 from .write import model_text
 
-__all__ = ["Model", "OptionError", "Options", "UrdfError", "import_model", "load_recipe",
-           "write_atomically"]
+__all__ = ["Model", "OptionError", "Options", "UrdfError", "decisions", "import_model",
+           "load_recipe", "write_atomically"]
 
 
 def import_model(options: Options) -> tuple[Model, str]:

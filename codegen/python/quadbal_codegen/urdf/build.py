@@ -15,14 +15,14 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import numpy as np
-
+from . import vec3 as v3
 from .mapping import KINDS, LEGS, QUADRANT_DOCS, QUADRANTS, Legs, map_joints
-from .options import Options
-from .parse import Joint, Urdf, UrdfError
+from .options import Options, leg_key
+from .parse import Joint, Problems, Urdf, UrdfError
 from .srdf import group_state
 from .transform import Transform, axis_angle_matrix
 from .tree import MassProps, RigidBody, merged_mass, rigid_body
+from .vec3 import Mat3, Vec3
 
 #: An axis component this close to 0 after folding is round-off of the fixed rotations
 #: (HyQ's pi/2 written as 1.57079632679 leaves about 5e-12).
@@ -40,9 +40,9 @@ class Foot:
 
     link: str
     #: the centre in ``link``'s own URDF frame
-    local: np.ndarray
+    local: Vec3
     radius: float
-    centre: np.ndarray
+    centre: Vec3
     how: str
 
 
@@ -52,9 +52,9 @@ class Leg:
     joints: tuple[Joint, Joint, Joint]
     bodies: tuple[RigidBody, RigidBody, RigidBody]
     #: orientation of each moved link relative to the body frame at zero angles
-    rotations: tuple[np.ndarray, np.ndarray, np.ndarray]
-    origins: np.ndarray
-    axes: np.ndarray
+    rotations: tuple[Mat3, Mat3, Mat3]
+    origins: tuple[Vec3, Vec3, Vec3]
+    axes: tuple[Vec3, Vec3, Vec3]
     links: tuple[MassProps, MassProps, MassProps]
     foot: Foot
     position_limits: tuple[tuple[float, float], ...]
@@ -87,27 +87,34 @@ def snap_length(x: float) -> float:
     return 0.0 if abs(x) < LENGTH_SNAP else float(x)
 
 
-def snap_vector(v) -> np.ndarray:
-    return np.array([snap_length(x) for x in v])
+def snap_vector(v) -> Vec3:
+    x, y, z = v
+    return (snap_length(x), snap_length(y), snap_length(z))
 
 
-def snap_axis(urdf: Urdf, joint: Joint, axis: np.ndarray) -> np.ndarray:
+def snap_axis(urdf: Urdf, joint: Joint, axis: Vec3) -> Vec3:
     """``axis`` as exactly +-x or +-y; anything else is not a quadbal leg joint."""
     big = [i for i, c in enumerate(axis) if abs(c) >= AXIS_SNAP]
     if len(big) != 1 or big[0] == 2 or abs(abs(axis[big[0]]) - 1.0) >= AXIS_SNAP:
         raise UrdfError(urdf.path, f'joint "{joint.name}"',
                         f"axis {[float(c) for c in axis]} in the body frame (the fixed rotations "
                         "folded in) is not along x or y")
-    snapped = np.zeros(3)
+    snapped = [0.0, 0.0, 0.0]
     snapped[big[0]] = math.copysign(1.0, axis[big[0]])
-    return snapped
+    return v3.vec(snapped)
 
 
 def build(urdf: Urdf, options: Options) -> Model:
     legs = map_joints(urdf, options.joints)
     body = rigid_body(urdf, legs.base)
-    standing, nominal_how = _standing(urdf, options, legs)
-    built = {leg: _leg(urdf, options, legs, body, leg, standing[leg]) for leg in LEGS}
+    # What a user gives with options (limits, standing angles, feet) is checked for every joint
+    # and leg before anything fails, so that one run lists all that is missing.
+    problems = Problems(urdf.path)
+    _check_joint_name_keys(urdf, options, legs, problems)
+    standing, nominal_how = _standing(urdf, options, legs, problems)
+    built = {leg: _leg(urdf, options, legs, body, leg, standing.get(leg), problems)
+             for leg in LEGS}
+    problems.check()
     size, size_how = _size(urdf, body, built)
     return Model(
         name=options.name,
@@ -128,34 +135,48 @@ def _snapped(props: MassProps) -> MassProps:
     return MassProps(props.mass, snap_vector(props.com), props.inertia)
 
 
-def _leg(urdf: Urdf, options: Options, legs: Legs, body: RigidBody, name: str,
-         nominal) -> Leg:
+def _leg(urdf: Urdf, options: Options, legs: Legs, body: RigidBody, name: str, nominal,
+         problems: Problems) -> Leg | None:
+    """One leg, folded; None (with its problems recorded) if an option it needs is missing."""
     joints = legs.joints[name]
-    parent, parent_rotation = body, np.eye(3)
+    parent, parent_rotation = body, v3.IDENTITY
     origins, axes, rotations, bodies, links = [], [], [], [], []
     for joint in joints:
         at = parent.placements[joint.parent] @ joint.origin
-        rotation = parent_rotation @ at.rotation
-        origins.append(snap_vector(parent_rotation @ at.translation))
-        axes.append(snap_axis(urdf, joint, rotation @ joint.axis))
+        rotation = v3.matmul(parent_rotation, at.rotation)
+        origins.append(snap_vector(v3.matvec(parent_rotation, at.translation)))
+        axes.append(snap_axis(urdf, joint, v3.matvec(rotation, joint.axis)))
         child = rigid_body(urdf, joint.child)
         links.append(_snapped(merged_mass(urdf, child).rotated(rotation)))
         rotations.append(rotation)
         bodies.append(child)
         parent, parent_rotation = child, rotation
     _check_quadrant(urdf, name, joints[0], origins[0])
-    limits, overrides = _limits(urdf, options, name, joints)
-    for joint, angle, (lo, hi) in zip(joints, nominal, limits[0]):
-        if not lo <= angle <= hi:
-            raise UrdfError(urdf.path, f'joint "{joint.name}"',
-                            f"standing angle {angle!r} is outside its position limits "
-                            f"[{lo!r}, {hi!r}]")
-    return Leg(name, joints, tuple(bodies), tuple(rotations), np.array(origins), np.array(axes),
-               tuple(links), _foot(urdf, options, name, joints[2], bodies[2], rotations[2]),
-               *limits, tuple(nominal), tuple(overrides))
+    limits, overrides = _limits(options, name, joints, problems)
+    if nominal is not None:
+        for joint, angle, lohi in zip(joints, nominal, limits[0]):
+            if lohi is not None and not lohi[0] <= angle <= lohi[1]:
+                problems.add(f'joint "{joint.name}"',
+                             f"standing angle {angle!r} is outside its position limits "
+                             f"[{lohi[0]!r}, {lohi[1]!r}]")
+    foot = _foot(urdf, options, name, joints[2], bodies[2], rotations[2], problems)
+    if nominal is None or foot is None or None in limits[0] + limits[1] + limits[2]:
+        return None
+    return Leg(name, joints, tuple(bodies), tuple(rotations), tuple(origins), tuple(axes),
+               tuple(links), foot, *limits, tuple(nominal), tuple(overrides))
 
 
-def _check_quadrant(urdf: Urdf, leg: str, haa: Joint, origin: np.ndarray) -> None:
+def _check_joint_name_keys(urdf: Urdf, options: Options, legs: Legs, problems: Problems) -> None:
+    """An override keyed by a URDF joint name must name one of the 12 leg joints."""
+    names = {j.name for chain in legs.joints.values() for j in chain}
+    for key in sorted(options.joint_name_keys() - names):
+        problems.add(f'option key "{key}"',
+                     "is not a kind (HAA, HFE, KFE, or hip, thigh, calf), LEG.KIND (e.g. LF.KFE, "
+                     "FL.calf) or the name of a leg joint of this URDF ("
+                     + ", ".join(sorted(names)) + ")")
+
+
+def _check_quadrant(urdf: Urdf, leg: str, haa: Joint, origin: Vec3) -> None:
     """A mapping that swaps legs is a mistake: each hip must be where its name says."""
     sx, sy = QUADRANTS[leg]
     if not (sx * origin[0] > 0.0 and sy * origin[1] > 0.0):
@@ -164,46 +185,55 @@ def _check_quadrant(urdf: Urdf, leg: str, haa: Joint, origin: np.ndarray) -> Non
                         f"the body frame is not {QUADRANT_DOCS[leg]}: check the joint mapping")
 
 
-def _limits(urdf: Urdf, options: Options, leg: str, joints):
-    """Position, velocity and torque limits: the URDF's, unless an option overrides them."""
+def _limits(options: Options, leg: str, joints, problems: Problems):
+    """Position, velocity and torque limits: the URDF's, unless an option overrides them; a
+    missing or placeholder one is a problem, and None in its place."""
     position, velocity, torque, overrides = [], [], [], []
     for kind, joint in zip(KINDS, joints):
-        where = f'joint "{joint.name}"'
+        where = f'joint "{joint.name}" ({leg} {kind})'
+        def how(flag: str, value: str) -> str:
+            return (f"{flag} {kind}={value} (every {kind}), or {leg}.{kind}=... or "
+                    f"{joint.name}=... (this joint)")
+
         limit = joint.limit
-        key = f"{leg}.{kind}"
-        lohi = options.override(options.position_limits, leg, kind)
+        lohi = options.override(options.position_limits, leg, kind, joint.name)
         if lohi is not None:
             overrides.append(f"position {kind}")
         elif limit is None or limit.lower is None or limit.upper is None:
-            raise UrdfError(urdf.path, where, f"has no position limits; give them with "
-                                              f"--position-limit {kind}=LOWER:UPPER")
+            problems.add(where, "has no position limits; give them with "
+                                + how("--position-limit", "LOWER:UPPER"))
         else:
             lohi = (limit.lower, limit.upper)
-        lo, hi = lohi
-        if max(abs(lo), abs(hi)) > MAX_ANGLE:
-            raise UrdfError(urdf.path, where,
-                            f"position limits [{lo!r}, {hi!r}] rad go beyond one turn (a "
-                            "placeholder?); give real ones with "
-                            f"--position-limit {kind}=LOWER:UPPER (or {key}=...)")
-        if not lo < hi:
-            raise UrdfError(urdf.path, where, f"lower position limit {lo!r} is not below the "
-                                              f"upper {hi!r}")
-        position.append((float(lo), float(hi)))
+        if lohi is not None:
+            lo, hi = lohi
+            if max(abs(lo), abs(hi)) > MAX_ANGLE:
+                problems.add(where, f"position limits [{lo!r}, {hi!r}] rad go beyond one turn (a "
+                                    "placeholder?); give real ones with "
+                                    + how("--position-limit", "LOWER:UPPER"))
+                lohi = None
+            elif not lo < hi:
+                problems.add(where, f"lower position limit {lo!r} is not below the upper {hi!r}")
+                lohi = None
+        position.append(None if lohi is None else (float(lohi[0]), float(lohi[1])))
         for table, attr, flag, label, out in (
             (options.velocity_limits, "velocity", "--velocity-limit", "velocity", velocity),
             (options.torque_limits, "effort", "--torque-limit", "torque", torque),
         ):
-            value = options.override(table, leg, kind)
+            value = options.override(table, leg, kind, joint.name)
             if value is not None:
                 overrides.append(f"{label} {kind}")
             else:
                 value = getattr(limit, attr) if limit is not None else None
                 if value is None or value <= 0.0:
-                    raise UrdfError(urdf.path, where, f"has no positive {attr} limit; give "
-                                                      f"one with {flag} {kind}=VALUE")
+                    problems.add(where, f"has no positive {attr} limit; give one with "
+                                        + how(flag, "VALUE"))
+                    out.append(None)
+                    continue
             if value <= 0.0 or (label == "torque" and value > MAX_TORQUE):
-                raise UrdfError(urdf.path, where, f"{label} limit {value!r} is not in "
-                                                  f"(0, {MAX_TORQUE:g}]; use {flag} {kind}=VALUE")
+                problems.add(where, f"{label} limit {value!r} is not in (0, {MAX_TORQUE:g}]; use "
+                                    + how(flag, "VALUE"))
+                out.append(None)
+                continue
             out.append(float(value))
     grouped = [f"{label} ({', '.join(k for k in KINDS if f'{label} {k}' in overrides)})"
                for label in ("position", "velocity", "torque")
@@ -212,26 +242,32 @@ def _limits(urdf: Urdf, options: Options, leg: str, joints):
 
 
 def _foot(urdf: Urdf, options: Options, leg: str, kfe: Joint, shank: RigidBody,
-          rotation: np.ndarray) -> Foot:
+          rotation: Mat3, problems: Problems) -> Foot | None:
     """The foot: the ``--foot-frame`` link's origin (radius 0) if given, else the collision
-    sphere of the shank farthest from the knee, else the origin of a fixed link named *foot*."""
+    sphere of the shank farthest from the knee, else the origin of a fixed link named *foot*.
+    ``--foot-radius`` replaces the radius (a point foot's origin becomes the sphere's centre)."""
+    radius_option = options.foot_radii.get(leg)
+
     def foot(link: str, local, radius: float, how: str) -> Foot:
         centre = shank.placements[link].apply(local)
-        return Foot(link, np.asarray(local, dtype=float), radius,
-                    snap_vector(rotation @ centre), how)
+        if radius_option is not None:
+            how += f"; radius {radius_option!r} (--foot-radius, instead of {radius!r})"
+            radius = radius_option
+        return Foot(link, v3.vec(local), radius, snap_vector(v3.matvec(rotation, centre)), how)
 
     if leg in options.foot_frames:
         link = options.foot_frames[leg]
         if link not in shank.placements:
-            raise UrdfError(urdf.path, f'link "{link}"', f"named by --foot-frame {leg}, but it "
-                            f'is not fixed to the shank "{shank.frame}"')
-        return foot(link, np.zeros(3), 0.0, f'point foot at the origin of link "{link}" '
-                                            "(--foot-frame)")
+            problems.add(f'link "{link}"', f"named by --foot-frame {leg}, but it is not fixed to "
+                                           f'the shank "{shank.frame}"')
+            return None
+        return foot(link, v3.ZERO, 0.0, f'point foot at the origin of link "{link}" '
+                                         "(--foot-frame)")
     best = None
     for link, placement in shank.placements.items():
         for g in urdf.links[link].collisions:
             if g.shape == "sphere":
-                distance = np.linalg.norm(placement.apply(g.origin.translation))
+                distance = v3.norm(placement.apply(g.origin.translation))
                 if best is None or distance > best[0]:
                     best = (distance, link, g)
     if best is not None:
@@ -240,15 +276,17 @@ def _foot(urdf: Urdf, options: Options, leg: str, kfe: Joint, shank: RigidBody,
                     f'collision sphere of link "{link}", radius {g.radius!r}')
     named = [link for link in shank.placements if "foot" in link.lower()]
     if named:
-        return foot(named[0], np.zeros(3), 0.0, f'point foot at the origin of link "{named[0]}" '
-                                                "(no collision sphere on the shank)")
-    raise UrdfError(urdf.path, f'joint "{kfe.name}"',
-                    f'no foot: the shank "{shank.frame}" has no collision sphere and no fixed '
-                    f"link named *foot*; name one with --foot-frame {leg}=LINK")
+        return foot(named[0], v3.ZERO, 0.0, f'point foot at the origin of link "{named[0]}" '
+                                             "(no collision sphere on the shank)")
+    problems.add(f'joint "{kfe.name}"',
+                 f'no foot: the shank "{shank.frame}" has no collision sphere and no fixed link '
+                 f"named *foot*; name one with --foot-frame {leg}=LINK")
+    return None
 
 
-def _standing(urdf: Urdf, options: Options, legs: Legs):
-    """The standing pose per leg: ``--nominal`` where given, else the SRDF group state."""
+def _standing(urdf: Urdf, options: Options, legs: Legs, problems: Problems):
+    """The standing pose per leg: ``--nominal`` where given, else the SRDF group state; the
+    legs without one are problems (and left out)."""
     values = group_state(options.srdf.path, options.pose) if options.srdf else {}
     pose = {}
     for leg in LEGS:
@@ -257,11 +295,15 @@ def _standing(urdf: Urdf, options: Options, legs: Legs):
             continue
         missing = [j.name for j in legs.joints[leg] if j.name not in values]
         if missing:
-            where = (f'SRDF {options.srdf.label} group_state "{options.pose}"' if options.srdf
-                     else "no SRDF")
-            raise UrdfError(urdf.path, f'joint "{missing[0]}"',
-                            f"no standing angle ({where}); give the pose with --srdf/--pose or "
-                            f"--nominal {leg}=HAA,HFE,KFE")
+            where = (f'SRDF {options.srdf.label} group_state "{options.pose}" has no '
+                     + ", ".join(missing) if options.srdf else "no SRDF")
+            names = ",".join(j.name for j in legs.joints[leg])
+            token = legs.joints[leg][0].name.split("_")[0]
+            alias = f" or {token}=..." if token != leg and leg_key(token) == leg else ""
+            problems.add(f"leg {leg} ({names})",
+                         f"no standing angles ({where}); give the pose with --srdf/--pose or "
+                         f"--nominal {leg}=HAA,HFE,KFE{alias} (radians, in the order {names})")
+            continue
         pose[leg] = tuple(values[j.name] for j in legs.joints[leg])
     sources = []
     if any(leg not in options.nominal for leg in LEGS):
@@ -271,11 +313,11 @@ def _standing(urdf: Urdf, options: Options, legs: Legs):
     return pose, " and ".join(sources)
 
 
-def foot_in_body(leg: Leg, angles) -> np.ndarray:
+def foot_in_body(leg: Leg, angles) -> Vec3:
     """The foot sphere's centre in the body frame at joint ``angles``."""
     point = leg.foot.centre
     for origin, axis, q in reversed(list(zip(leg.origins, leg.axes, angles))):
-        point = origin + axis_angle_matrix(axis, q) @ point
+        point = v3.add(origin, v3.matvec(axis_angle_matrix(axis, q), point))
     return point
 
 
@@ -283,7 +325,7 @@ def _base_height(urdf: Urdf, legs: dict[str, Leg]) -> float:
     """Height of the body frame origin when standing level on the four feet: the mean over the
     legs of the contact point's depth (sphere centre minus radius) below it."""
     depths = [-(foot_in_body(leg, leg.nominal)[2] - leg.foot.radius) for leg in legs.values()]
-    height = sum(depths) / len(depths)
+    height = v3.total(depths) / len(depths)
     if not height > 0.0:
         raise UrdfError(urdf.path, "", f"the feet in the standing pose are not below the body "
                                        f"(base height {height!r} m)")
@@ -296,10 +338,11 @@ def _size(urdf: Urdf, body: RigidBody, legs: dict[str, Leg]):
     for kind, shapes in (("collision", link.collisions), ("visual", link.visuals)):
         box = next((g for g in shapes if g.shape == "box"), None)
         if box is not None:
-            size = np.abs(box.origin.rotation) @ box.size
-            return _clamped(size), f'the {kind} box of link "{body.frame}"'
-    hips = np.array([leg.origins[0] for leg in legs.values()])
-    length, width = np.ptp(hips[:, 0]), np.ptp(hips[:, 1])
+            extent = tuple(tuple(abs(x) for x in row) for row in box.origin.rotation)
+            return _clamped(v3.matvec(extent, box.size)), f'the {kind} box of link "{body.frame}"'
+    hips = [leg.origins[0] for leg in legs.values()]
+    length = max(h[0] for h in hips) - min(h[0] for h in hips)
+    width = max(h[1] for h in hips) - min(h[1] for h in hips)
     return (_clamped([length, width, width / 2.0]),
             f'link "{body.frame}" has no box: the hips\' footprint, half as high as wide')
 

@@ -11,7 +11,7 @@ import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .mapping import KINDS, LEGS
+from .mapping import KIND_TOKENS, KINDS, LEG_TOKENS, LEGS
 from .parse import UrdfError
 
 NAME = re.compile(r"[a-z0-9_]+")
@@ -32,8 +32,10 @@ class Source:
 
 @dataclass(frozen=True)
 class Options:
-    """One import. Limit overrides are keyed by joint kind (``"HAA"``) or by leg and kind
-    (``"LF.HAA"``, which wins)."""
+    """One import. Limit overrides are keyed by joint kind (``"HAA"``), by leg and kind
+    (``"LF.HAA"``) or by the URDF's joint name (``"FL_hip_joint"``); the more specific key wins.
+    Legs and kinds may be given in the URDF's words too (``FL``, ``RR``, ``hip``, ``calf``):
+    they are stored as quadbal's (:func:`leg_key`, :func:`joint_key`)."""
 
     name: str
     urdf: Source
@@ -46,12 +48,20 @@ class Options:
     torque_limits: dict[str, float] = field(default_factory=dict)
     nominal: dict[str, tuple[float, float, float]] = field(default_factory=dict)
     foot_frames: dict[str, str] = field(default_factory=dict)
+    #: contact sphere radius per leg (m), replacing the URDF's (or a point foot's 0)
+    foot_radii: dict[str, float] = field(default_factory=dict)
     #: the recipe file as given, if the import came from one
     recipe: str | None = None
 
-    def override(self, table: dict, leg: str, kind: str):
-        """The override of ``table`` for joint ``kind`` of ``leg``, or None."""
-        return table.get(f"{leg}.{kind}", table.get(kind))
+    def override(self, table: dict, leg: str, kind: str, joint: str):
+        """The override of ``table`` for joint ``kind`` of ``leg``, named ``joint`` in the
+        URDF, or None."""
+        return table.get(joint, table.get(f"{leg}.{kind}", table.get(kind)))
+
+    def joint_name_keys(self) -> set[str]:
+        """The override keys that are URDF joint names (resolved against the file)."""
+        return {k for table in (self.position_limits, self.velocity_limits, self.torque_limits)
+                for k in table if k not in KINDS and "." not in k}
 
     def regenerate(self) -> str:
         """The command that regenerates the output."""
@@ -77,13 +87,17 @@ class Options:
                   for leg in LEGS if leg in self.nominal]
         parts += [f"--foot-frame {leg}={self.foot_frames[leg]}"
                   for leg in LEGS if leg in self.foot_frames]
+        parts += [f"--foot-radius {leg}={self.foot_radii[leg]!r}"
+                  for leg in LEGS if leg in self.foot_radii]
         return " ".join(parts)
 
 
 def _ordered(table: dict):
-    """Items keyed by kind or leg.kind, kinds first, in quadbal's leg and joint order."""
+    """Items keyed by kind or leg.kind, kinds first, in quadbal's leg and joint order, then
+    those keyed by a URDF joint name, alphabetically."""
     order = list(KINDS) + [f"{leg}.{k}" for leg in LEGS for k in KINDS]
-    return sorted(table.items(), key=lambda kv: order.index(kv[0]))
+    return sorted(table.items(),
+                  key=lambda kv: (order.index(kv[0]), "") if kv[0] in order else (len(order), kv[0]))
 
 
 # ------------------------------------------------------------------------ example-robot-data
@@ -123,12 +137,31 @@ def number(text: str, what: str) -> float:
     return x
 
 
+def leg_key(text: str) -> str | None:
+    """quadbal's leg for ``text``: its own (LF, RF, LH, RH) or a URDF's word for it (FL, FR,
+    RL, RR, HL, HR, any case), else None."""
+    t = text.strip()
+    return t if t in LEGS else LEG_TOKENS.get(t.lower())
+
+
+def joint_key(text: str) -> str | None:
+    """quadbal's joint kind for ``text``: HAA, HFE, KFE (any case) or hip, thigh, calf, knee."""
+    t = text.strip()
+    return t.upper() if t.upper() in KINDS else KIND_TOKENS.get(t.lower())
+
+
 def _key(key: str, what: str) -> str:
-    if key in KINDS or (key.count(".") == 1 and key.split(".")[0] in LEGS
-                        and key.split(".")[1] in KINDS):
-        return key
-    raise OptionError(f"{what}: \"{key}\" is neither a joint (HAA, HFE, KFE) nor LEG.JOINT "
-                      "(e.g. LF.KFE)")
+    """A limit override's key: a kind, LEG.KIND (either in quadbal's or the URDF's words), or
+    else a URDF joint name, checked against the file when the import maps its joints."""
+    key = key.strip()
+    if not key:
+        raise OptionError(f"{what}: an empty joint key")
+    if joint_key(key):
+        return joint_key(key)
+    leg, dot, kind = key.partition(".")
+    if dot and leg_key(leg) and joint_key(kind):
+        return f"{leg_key(leg)}.{joint_key(kind)}"
+    return key
 
 
 def per_joint(texts: list[str], what: str, value) -> dict:
@@ -153,14 +186,27 @@ def range_value(text: str, what: str) -> tuple[float, float]:
 
 
 def per_leg(texts: list[str], what: str) -> dict[str, str]:
-    """``LEG=VALUE`` items, one leg each."""
+    """``LEG=VALUE`` items, one leg each; LEG in quadbal's words or the URDF's."""
     table = {}
     for text in texts:
         leg, sep, value = text.partition("=")
-        if not sep or leg not in LEGS:
+        if not sep or leg_key(leg) is None:
             raise OptionError(f"{what}: \"{text}\" is not LEG=VALUE with LEG one of "
-                              f"{', '.join(LEGS)}")
-        table[leg] = value
+                              f"{', '.join(LEGS)} (or the URDF's FL, FR, RL/HL, RR/HR)")
+        table[leg_key(leg)] = value
+    return table
+
+
+def foot_radii(texts: list[str]) -> dict[str, float]:
+    """``--foot-radius 0.022`` (every leg) or ``--foot-radius LF=0.02,FR=0.021``."""
+    table = {}
+    for text in texts:
+        items = [f"{leg}={text}" for leg in LEGS] if "=" not in text else text.split(",")
+        for leg, value in per_leg(items, "--foot-radius").items():
+            r = number(value, f"--foot-radius {leg}")
+            if not 0.0 <= r <= 0.5:
+                raise OptionError(f"--foot-radius {leg}: {r!r} m is not in [0, 0.5]")
+            table[leg] = r
     return table
 
 
@@ -180,7 +226,8 @@ def joint_mapping(texts: list[str]) -> dict[str, str]:
     table = {}
     for text in texts:
         key, sep, name = text.partition("=")
-        if not sep or "." not in key or _key(key, "--joint") in KINDS:
+        key = _key(key, "--joint") if sep else ""
+        if not sep or "." not in key:
             raise OptionError(f"--joint: \"{text}\" is not LEG.JOINT=NAME (e.g. LF.HAA=my_joint)")
         table[key] = name
     if table and len(table) != len(LEGS) * len(KINDS):
@@ -198,7 +245,7 @@ def check_name(name: str) -> str:
 # -------------------------------------------------------------------------------- recipes
 
 RECIPE_KEYS = {"urdf", "srdf", "pose", "friction", "joints", "position_limit", "velocity_limit",
-               "torque_limit", "nominal", "foot_frame"}
+               "torque_limit", "nominal", "foot_frame", "foot_radius"}
 
 
 def load_recipe(path: str) -> Options:
@@ -244,6 +291,8 @@ def load_recipe(path: str) -> Options:
                                     for k, v in raw.get("nominal", {}).items()]),
             foot_frames=per_leg([f"{k}={v}" for k, v in raw.get("foot_frame", {}).items()],
                                 "foot_frame"),
+            foot_radii=foot_radii([f"{k}={float(v)!r}"
+                                   for k, v in raw.get("foot_radius", {}).items()]),
             recipe=path,
         )
     except OptionError as e:

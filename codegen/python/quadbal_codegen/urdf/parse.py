@@ -10,9 +10,11 @@ from __future__ import annotations
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 
-import numpy as np
+import math
 
+from . import vec3 as v3
 from .transform import Transform
+from .vec3 import Mat3, Vec3
 
 
 class UrdfError(Exception):
@@ -20,14 +22,41 @@ class UrdfError(Exception):
 
     ``path`` is the file as the user named it, ``element`` the offending element (e.g.
     ``joint "LF_KFE"``, empty for the whole file), ``message`` what is wrong with it.
+
+    An import that finds several problems of the same stage (missing or placeholder limits,
+    standing angles, feet) reports them all in one error: ``problems`` lists every
+    ``(element, message)``, the first of which is also ``element`` and ``message``.
     """
 
-    def __init__(self, path, element: str, message: str):
+    def __init__(self, path, element: str, message: str, more: tuple = ()):
         self.path = str(path)
         self.element = element
         self.message = message
-        where = f"{self.path}: {element}" if element else self.path
-        super().__init__(f"{where}: {message}")
+        self.problems = [(element, message), *more]
+        if len(self.problems) == 1:
+            where = f"{self.path}: {element}" if element else self.path
+            super().__init__(f"{where}: {message}")
+        else:
+            lines = [f"  {e}: {m}" if e else f"  {m}" for e, m in self.problems]
+            super().__init__(f"{self.path}: {len(self.problems)} problems, all of them:\n"
+                             + "\n".join(lines))
+
+
+class Problems:
+    """The problems of one import stage, collected so that one :class:`UrdfError` names all."""
+
+    def __init__(self, path):
+        self.path = str(path)
+        self.items: list[tuple[str, str]] = []
+
+    def add(self, element: str, message: str) -> None:
+        self.items.append((element, message))
+
+    def check(self) -> None:
+        """Raises the collected problems, if any."""
+        if self.items:
+            (element, message), *more = self.items
+            raise UrdfError(self.path, element, message, tuple(more))
 
 
 @dataclass(frozen=True)
@@ -36,7 +65,7 @@ class Inertial:
 
     mass: float
     origin: Transform
-    inertia: np.ndarray
+    inertia: Mat3
 
 
 @dataclass(frozen=True)
@@ -46,7 +75,7 @@ class Geometry:
     shape: str
     origin: Transform
     radius: float | None = None
-    size: np.ndarray | None = None
+    size: Vec3 | None = None
 
 
 @dataclass(frozen=True)
@@ -75,7 +104,7 @@ class Joint:
     child: str
     origin: Transform
     #: unit axis in the joint (= child link) frame
-    axis: np.ndarray
+    axis: Vec3
     limit: Limit | None
 
 
@@ -108,19 +137,19 @@ class _Reader:
     def fail(self, element: str, message: str) -> UrdfError:
         return UrdfError(self.path, element, message)
 
-    def floats(self, el, attr: str, n: int, where: str, default=None) -> np.ndarray:
+    def floats(self, el, attr: str, n: int, where: str, default=None) -> tuple[float, ...]:
         text = el.get(attr) if el is not None else None
         if text is None:
             if default is None:
                 raise self.fail(where, f"<{el.tag if el is not None else '?'}> has no {attr}")
-            return np.array(default, dtype=float)
+            return tuple(float(x) for x in default)
         try:
             values = [float(t) for t in text.split()]
         except ValueError:
             raise self.fail(where, f"{attr}=\"{text}\" is not {n} numbers") from None
-        if len(values) != n or not np.all(np.isfinite(values)):
+        if len(values) != n or not all(math.isfinite(x) for x in values):
             raise self.fail(where, f"{attr}=\"{text}\" is not {n} finite numbers")
-        return np.array(values)
+        return tuple(values)
 
     def scalar(self, el, attr: str, where: str, required: bool = True) -> float | None:
         if el.get(attr) is None and not required:
@@ -145,11 +174,11 @@ class _Reader:
             raise self.fail(where, f"negative mass {mass!r} kg")
         i = el.find("inertia")
         if i is None:
-            inertia = np.zeros((3, 3))
+            inertia = v3.ZERO3
         else:
             xx, xy, xz, yy, yz, zz = (self.scalar(i, a, where) for a in
                                       ("ixx", "ixy", "ixz", "iyy", "iyz", "izz"))
-            inertia = np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
+            inertia = ((xx, xy, xz), (xy, yy, yz), (xz, yz, zz))
         return Inertial(mass, self.origin(el, where), inertia)
 
     def geometry(self, el, where: str) -> Geometry | None:
@@ -190,7 +219,7 @@ class _Reader:
                 raise self.fail(where, f"{tag} link \"{link}\" is not a link of this file")
             ends[tag] = link
         axis = self.floats(el.find("axis"), "xyz", 3, where, default=(1.0, 0.0, 0.0))
-        norm = np.linalg.norm(axis)
+        norm = v3.norm(axis)
         if kind != "fixed" and norm == 0.0:
             raise self.fail(where, "axis is the zero vector")
         limit_el = el.find("limit")
@@ -198,7 +227,7 @@ class _Reader:
             *(self.scalar(limit_el, a, where, required=False)
               for a in ("lower", "upper", "effort", "velocity")))
         return Joint(name, kind, ends["parent"], ends["child"], self.origin(el, where),
-                     axis / norm if norm else axis, limit)
+                     (axis[0] / norm, axis[1] / norm, axis[2] / norm) if norm else axis, limit)
 
 
 def parse_urdf(path) -> Urdf:

@@ -6,10 +6,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numpy as np
-
+from . import vec3 as v3
 from .parse import Urdf, UrdfError
 from .transform import Transform
+from .vec3 import Mat3, Vec3
 
 
 @dataclass(frozen=True)
@@ -17,13 +17,13 @@ class MassProps:
     """Mass, centre of mass, and rotational inertia about the centre of mass, in one frame."""
 
     mass: float
-    com: np.ndarray
-    inertia: np.ndarray
+    com: Vec3
+    inertia: Mat3
 
-    def rotated(self, rotation: np.ndarray) -> "MassProps":
+    def rotated(self, rotation: Mat3) -> "MassProps":
         """The same body, in a frame rotated by ``rotation.T`` (coordinates ``rotation @ x``)."""
-        inertia = rotation @ self.inertia @ rotation.T
-        return MassProps(self.mass, rotation @ self.com, 0.5 * (inertia + inertia.T))
+        return MassProps(self.mass, v3.matvec(rotation, self.com),
+                         v3.symmetrised(v3.congruence(rotation, self.inertia)))
 
 
 @dataclass(frozen=True)
@@ -88,14 +88,18 @@ def merged_mass(urdf: Urdf, body: RigidBody) -> MassProps:
             continue
         local = placement @ inertial.origin
         parts.append((inertial.mass, local.translation,
-                      local.rotation @ inertial.inertia @ local.rotation.T))
-    mass = sum(m for m, _, _ in parts)
-    com = sum((m * c for m, c, _ in parts), np.zeros(3)) / mass if mass > 0.0 else np.zeros(3)
-    inertia = np.zeros((3, 3))
+                      v3.congruence(local.rotation, inertial.inertia)))
+    mass = v3.total(m for m, _, _ in parts)
+    com = v3.ZERO
+    for m, c, _ in parts:
+        com = v3.add(com, v3.scale(m, c))
+    com = (com[0] / mass, com[1] / mass, com[2] / mass) if mass > 0.0 else v3.ZERO
+    inertia = v3.ZERO3
     for m, c, i in parts:
-        d = c - com
-        inertia += i + m * (d @ d * np.eye(3) - np.outer(d, d))
-    props = MassProps(mass, com, 0.5 * (inertia + inertia.T))
+        d = v3.sub(c, com)
+        steiner = v3.madd(v3.mscale(v3.dot(d, d), v3.IDENTITY), v3.mscale(-1.0, v3.outer(d, d)))
+        inertia = v3.madd(inertia, v3.madd(i, v3.mscale(m, steiner)))
+    props = MassProps(mass, com, v3.symmetrised(inertia))
     _check_physical(urdf, body, props)
     return props
 
@@ -106,10 +110,10 @@ def _check_physical(urdf: Urdf, body: RigidBody, props: MassProps) -> None:
     merged = body.merged_names()
     element = f'link "{body.frame}"' + (f" (merged with {', '.join(merged)})" if merged else "")
     if props.mass == 0.0:
-        if props.inertia.any():
+        if not v3.is_zero(props.inertia):
             raise UrdfError(urdf.path, element, "massless but with a non-zero inertia")
         return
-    a, b, c = np.linalg.eigvalsh(props.inertia)
+    a, b, c = v3.symmetric_eigenvalues(props.inertia)
     if a <= 0.0:
         raise UrdfError(urdf.path, element,
                         f"merged inertia is not positive definite (smallest eigenvalue {a:e})")
