@@ -23,7 +23,7 @@ PYPATH := PYTHONPATH=codegen/python
 # model-json: the model file's one validator (quadbal-model); render: the IR into Rust.
 CODEGEN := cargo run --quiet --release -p quadbal-codegen --
 
-.PHONY: venv codegen codegen-check test test-rust test-dependant test-outside test-python lint bench bench-build clean-venv
+.PHONY: venv codegen codegen-check test test-setup test-rust test-dependant test-outside test-python lint bench bench-build clean-venv
 
 $(VENV)/.stamp: codegen/python/requirements.txt
 	$(PYTHON) -m venv $(VENV)
@@ -54,7 +54,8 @@ codegen-check: venv
 	$(CODEGEN) index --out $(CHECK) $(MODELS)
 	@diff -r -q generated $(CHECK) >/dev/null || { \
 	  diff -r generated $(CHECK) | head -40; \
-	  echo "generated/ is stale: run 'make codegen' and commit the result"; exit 1; }
+	  echo "generated/ differs (above) from what the model files in models/ derive on this machine;"; \
+	  echo "'make codegen' regenerates it (the derivation is the same on any CPU: codegen/python/tests/test_cpu_independence.py)"; exit 1; }
 	rustfmt --edition 2021 --check $$(find generated/src -name '*.rs')
 	@echo "generated/ is up to date with $(MODELS)"
 
@@ -89,7 +90,18 @@ lint:
 	cargo check --quiet -p quadbal-generated --no-default-features --features go1
 	cargo check --quiet -p quadbal --no-default-features
 
-test: codegen-check import-check lint test-rust test-dependant test-outside test-python test-python-package test-replay
+# Every check CI runs. The setup comes first and stops at once if something needs a root; then
+# every check runs even when one fails (make -k), so one failure does not hide the others.
+TESTS := codegen-check import-check lint test-rust test-dependant test-outside test-python \
+         test-python-package test-replay
+
+test-setup:
+	@PYTHON=$(PYTHON) scripts/test_setup.sh
+
+test: test-setup
+	@$(MAKE) --no-print-directory -k $(TESTS) || { \
+	  echo "make test: a check above failed (make -k ran the others; search for 'Error')"; exit 1; }
+	@echo "make test: all checks passed ($(TESTS))"
 
 bench:
 	cargo bench -p quadbal --bench dynamics --bench controller --bench simulation
@@ -123,9 +135,12 @@ import-urdf: venv
 	@test -n "$(URDF)" -a -n "$(NAME)" || { echo "usage: make import-urdf URDF=robot.urdf NAME=robot [IMPORT_ARGS=...]"; exit 1; }
 	$(IMPORT) --urdf $(URDF) --name $(NAME) $(IMPORT_ARGS) --out models/$(NAME).toml
 
+# ROBOT defaults to every model file (for codegen); here, unless given, to every recipe.
+IMPORT_ROBOTS = $(if $(filter file,$(origin ROBOT)),$(RECIPES:models/import/%.toml=%),$(ROBOT))
+
 import: venv
-	@for r in $(if $(ROBOT),models/import/$(ROBOT).toml,$(RECIPES)); do \
-	  $(IMPORT) --recipe $$r --out models/$$(basename $$r) || exit 1; done
+	@for r in $(IMPORT_ROBOTS); do \
+	  $(IMPORT) --recipe models/import/$$r.toml --out models/$$r.toml || exit 1; done
 
 import-check: venv
 	@mkdir -p $(IMPORT_CHECK)
@@ -133,7 +148,8 @@ import-check: venv
 	  $(IMPORT) --recipe $$r --out $(IMPORT_CHECK)/$$(basename $$r) >/dev/null || exit 1; \
 	  diff -u models/$$(basename $$r) $(IMPORT_CHECK)/$$(basename $$r) | head -40; \
 	  cmp -s models/$$(basename $$r) $(IMPORT_CHECK)/$$(basename $$r) || { \
-	    echo "models/$$(basename $$r) is stale: run 'make import ROBOT=$$(basename $$r .toml)' and commit it"; exit 1; }; \
+	    echo "models/$$(basename $$r) differs (above) from what its recipe $$r imports on this machine;"; \
+	    echo "'make import ROBOT=$$(basename $$r .toml)' regenerates it (an import is the same on any CPU: codegen/python/tests/test_cpu_independence.py)"; exit 1; }; \
 	done
 	@echo "models/ is up to date with the recipes in models/import/"
 
