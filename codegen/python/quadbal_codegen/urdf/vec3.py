@@ -114,26 +114,29 @@ def is_zero(m: Mat3) -> bool:
 
 
 def symmetric_eigenvalues(m: Mat3) -> Vec3:
-    """The eigenvalues of the symmetric ``m``, ascending (the closed form of Smith, 1961).
-
-    Only for the importer's physical-inertia check (positive definite, triangle inequality):
-    its ``acos``/``cos`` come from the C library, so the values may differ in the last bit from
-    one CPU to another, but they never reach the written file.
-    """
-    p1 = m[0][1] * m[0][1] + m[0][2] * m[0][2] + m[1][2] * m[1][2]
-    tr = m[0][0] + m[1][1] + m[2][2]
-    q = tr / 3.0
-    if p1 == 0.0:
-        a, b, c = sorted((m[0][0], m[1][1], m[2][2]))
-        return (a, b, c)
-    d = ((m[0][0] - q) ** 2 + (m[1][1] - q) ** 2 + (m[2][2] - q) ** 2) + 2.0 * p1
-    p = math.sqrt(d / 6.0)
-    bm = mscale(1.0 / p, madd(m, mscale(-q, IDENTITY)))
-    det_b = (bm[0][0] * (bm[1][1] * bm[2][2] - bm[1][2] * bm[2][1])
-             - bm[0][1] * (bm[1][0] * bm[2][2] - bm[1][2] * bm[2][0])
-             + bm[0][2] * (bm[1][0] * bm[2][1] - bm[1][1] * bm[2][0]))
-    r = min(1.0, max(-1.0, det_b / 2.0))
-    phi = math.acos(r) / 3.0
-    largest = q + 2.0 * p * math.cos(phi)
-    smallest = q + 2.0 * p * math.cos(phi + 2.0 * math.pi / 3.0)
-    return (smallest, tr - largest - smallest, largest)
+    """The eigenvalues of the symmetric ``m``, ascending: cyclic Jacobi rotations (Golub and Van
+    Loan, Matrix Computations, 8.5), accurate to round-off of the largest, with no function but
+    ``sqrt``, so the same on any CPU. For the importer's physical-inertia check (positive
+    definite, triangle inequality of the principal moments), which a thin disc meets with
+    equality: a closed form through ``acos`` loses 1e-8 of the largest moment there."""
+    a = [list(row) for row in m]
+    for _ in range(50):
+        off = a[0][1] * a[0][1] + a[0][2] * a[0][2] + a[1][2] * a[1][2]
+        if off == 0.0:
+            break
+        for p, q in ((0, 1), (0, 2), (1, 2)):
+            if a[p][q] == 0.0:
+                continue
+            theta = (a[q][q] - a[p][p]) / (2.0 * a[p][q])
+            t = math.copysign(1.0, theta) / (abs(theta) + math.sqrt(theta * theta + 1.0))
+            c = 1.0 / math.sqrt(t * t + 1.0)
+            s = t * c
+            for k in range(3):  # a <- a J (columns p, q)
+                akp, akq = a[k][p], a[k][q]
+                a[k][p], a[k][q] = c * akp - s * akq, s * akp + c * akq
+            for k in range(3):  # a <- J^T a (rows p, q)
+                apk, aqk = a[p][k], a[q][k]
+                a[p][k], a[q][k] = c * apk - s * aqk, s * apk + c * aqk
+            a[p][q] = a[q][p] = 0.0
+    lo, mid, hi = sorted((a[0][0], a[1][1], a[2][2]))
+    return (lo, mid, hi)
