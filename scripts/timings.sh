@@ -10,7 +10,8 @@ out=docs/figures/timings.md
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 cargo build --release --quiet -p quadbal-cli -p quadbal-codegen
-make --no-print-directory venv >/dev/null
+# The whole environment make test builds (the size below is of all of it).
+make --no-print-directory python .venv/.stamp-browser >/dev/null
 bin=target/release/quadbal
 
 wall() { # label, command...: runs the command, prints "label|seconds"
@@ -20,6 +21,7 @@ wall() { # label, command...: runs the command, prints "label|seconds"
   printf '%s|%.1f\n' "$label" "$(echo "$t1 - $t0" | bc)"
 }
 
+load=$(cut -d' ' -f1-3 /proc/loadavg)
 rows=()
 rows+=("$(wall "the main job: \`quadbal simulate standing-push\` (simulation, CSV, plots, replay)" \
   "$bin" simulate standing-push --out "$tmp/standing-push")")
@@ -46,7 +48,8 @@ venv_mb=$(du -sm .venv | cut -f1)
   echo "# Wall times and sizes"
   echo
   echo "Written by \`scripts/timings.sh\` on $(date -u +%Y-%m-%d); one run each, on"
-  echo "$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(nproc) cores, $(free -g | awk '/Mem:/ {print $2}') GiB."
+  echo "$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(nproc) cores, $(free -g | awk '/Mem:/ {print $2}') GiB"
+  echo "(load average $load at the start: above 0 when other work shared the machine)."
   echo
   echo "| what | wall time (s) |"
   echo "|---|---:|"
