@@ -12,12 +12,12 @@
 
 use std::sync::OnceLock;
 
-use crate::report::record::Sample;
 use crate::NQ;
 
 // ---------------------------------------------------------------- scenario: time
 
-/// Most control ticks of one scenario (`duration * control_rate`): every tick's [`Sample`] is
+/// Most control ticks of one scenario (`duration * control_rate`): every tick's
+/// [`Sample`](crate::report::record::Sample) is
 /// held in memory (about 2 KB each) and written to `timeseries.csv` (about
 /// [`CSV_BYTES_PER_TICK`]), so 100 000 ticks (100 s at 1 kHz) are about 0.2 GB of samples and
 /// 0.3 GB of CSV.
@@ -37,15 +37,6 @@ pub const MAX_SUBSTEPS_PER_TICK: usize = 1_000;
 /// Shortest body shift or swing of a crawl (s): 10 ms, ten ticks at 1 kHz (a quintic over a
 /// shorter time asks for accelerations no leg has).
 pub const MIN_PHASE_DURATION: f64 = 0.01;
-
-/// Samples' and CSV's sizes of `ticks` ticks, in GB, for messages.
-pub fn run_size_gb(ticks: f64) -> (f64, f64) {
-    let sample = std::mem::size_of::<Sample>() as f64;
-    (
-        ticks * sample / 1e9,
-        ticks * CSV_BYTES_PER_TICK as f64 / 1e9,
-    )
-}
 
 // ---------------------------------------------------------------- scenario: push
 
@@ -197,12 +188,6 @@ fn check_state(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn sizes_of_the_longest_run_are_reasonable() {
-        let (samples, csv) = run_size_gb(MAX_TICKS as f64);
-        assert!(samples < 0.5 && csv < 0.5, "{samples} {csv}");
-    }
 
     #[test]
     fn states_are_checked_per_item() {

@@ -3,9 +3,10 @@
 
 use std::time::{Duration, Instant};
 
-use nalgebra::{SMatrix, SVector};
+use nalgebra::SVector;
 
 use crate::controller::error::ControlError;
+use crate::controller::forces::min_norm_forces;
 use crate::controller::hold::LastForces;
 use crate::controller::pd::desired_accelerations;
 use crate::controller::polygon::{centre_of_pressure, SupportPolygon};
@@ -13,12 +14,8 @@ use crate::controller::reference::{Command, QpStatus, Reference, SingularHold, S
 use crate::controller::settings::Settings;
 use crate::controller::terms::{check_inputs, Terms};
 use crate::controller::BalanceController;
-use crate::dynamics::{Dynamics, FootJacobians, FootPositions, FootVector, VectorQ};
+use crate::dynamics::{Dynamics, VectorQ};
 use crate::{ContactSet, Leg, N_BASE, N_LEGS};
-
-/// Relative threshold on the eigenvalues of J_ua^T J_ua below which a direction is treated as
-/// outside the range of the contact forces (the pseudo-inverse's cut-off).
-pub const PINV_RELATIVE_TOLERANCE: f64 = 1e-12;
 
 /// The pseudo-inverse controller: F_leg = (J_ua^T)^# (M_1 (chi qdd_ind^d + chidot qd_ind) + h_1),
 /// computed as J_ua (J_ua^T J_ua)^+ b, and tau from the actuated rows as in the QP controller.
@@ -62,43 +59,6 @@ impl<D: Dynamics> PseudoInverseController<D> {
     pub fn settings(&self) -> &Settings {
         &self.settings
     }
-}
-
-/// F = (J_ua^T)^# b = J_ua (J_ua^T J_ua)^+ b for the stance feet of `contacts` (column per
-/// leg, zero for swing legs): the smallest forces whose wrench on the 6 unactuated rows is `b`
-/// (or, if `b` is outside their range, the least-squares one). Cholesky when J_ua^T J_ua is
-/// positive definite (two or more feet), else an eigen-decomposition with the relative
-/// cut-off [`PINV_RELATIVE_TOLERANCE`].
-pub fn min_norm_forces(
-    contacts: ContactSet,
-    jac: &FootJacobians,
-    b: &SVector<f64, N_BASE>,
-) -> FootPositions {
-    // J_ua of the stance feet (rows of swing feet zero): 12 x 6.
-    let mut jua = SMatrix::<f64, { 3 * N_LEGS }, N_BASE>::zeros();
-    for leg in contacts.stance_legs() {
-        let r = 3 * leg.index();
-        jua.fixed_view_mut::<3, N_BASE>(r, 0)
-            .copy_from(&jac.fixed_view::<3, N_BASE>(r, 0));
-    }
-    let gram = jua.tr_mul(&jua);
-    let y = match gram.cholesky().filter(|_| contacts.n_stance() >= 2) {
-        Some(c) => c.solve(b),
-        None => {
-            let eig = gram.symmetric_eigen();
-            let top = eig.eigenvalues.abs().max();
-            let mut inv_vals = SVector::<f64, N_BASE>::zeros();
-            for i in 0..N_BASE {
-                let l = eig.eigenvalues[i];
-                if top > 0.0 && l > PINV_RELATIVE_TOLERANCE * top {
-                    inv_vals[i] = 1.0 / l;
-                }
-            }
-            eig.eigenvectors * inv_vals.component_mul(&eig.eigenvectors.tr_mul(b))
-        }
-    };
-    let f: FootVector = jua * y;
-    FootPositions::from_column_slice(f.as_slice())
 }
 
 impl<D: Dynamics> BalanceController for PseudoInverseController<D> {

@@ -11,14 +11,14 @@
 
 use nalgebra::SVector;
 
-use crate::controller::baseline::min_norm_forces;
 use crate::controller::error::ControlError;
+use crate::controller::forces::{clear_swing_forces, min_norm_forces, project_on_friction_set};
 use crate::controller::polygon::{centre_of_pressure, SupportPolygon};
 use crate::controller::reference::{Command, QpStatus, SingularHold};
-use crate::controller::settings::{FrictionModel, Settings};
-use crate::controller::terms::{clear_swing_forces, Terms};
+use crate::controller::settings::Settings;
+use crate::controller::terms::Terms;
 use crate::dynamics::{FootPositions, VectorQ};
-use crate::{ContactSet, Leg, N_BASE};
+use crate::{ContactSet, N_BASE};
 
 /// The forces of the last tick that produced torques, kept for the hold.
 #[derive(Debug, Clone, Copy, Default)]
@@ -86,41 +86,4 @@ impl LastForces {
             tick_time: start.elapsed(),
         })
     }
-}
-
-/// Each stance force onto {F_z >= f_min} and then its friction pyramid or cone of
-/// mu (1 - margin), times `scale[i]` for the i-th stance foot (the slip reaction's per-foot
-/// factor; 1 for none): the QP's polish, and the hold, which never asks a foot for more than the
-/// QP would.
-pub(crate) fn project_on_friction_set(
-    contacts: ContactSet,
-    settings: &Settings,
-    scale: &[f64; crate::N_LEGS],
-    forces: &mut FootPositions,
-) {
-    let mu = settings.friction_bound();
-    for (i, leg) in contacts.stance_legs().enumerate() {
-        let mut f = forces.column_mut(leg.index());
-        f[2] = f[2].max(settings.min_normal_force);
-        let bound = mu * scale[i] * f[2];
-        match settings.friction_model {
-            FrictionModel::Pyramid => {
-                f[0] = f[0].clamp(-bound, bound);
-                f[1] = f[1].clamp(-bound, bound);
-            }
-            FrictionModel::Cone => {
-                let t = (f[0] * f[0] + f[1] * f[1]).sqrt();
-                if t > bound {
-                    let r = if t > 0.0 { bound / t } else { 0.0 };
-                    f[0] *= r;
-                    f[1] *= r;
-                }
-            }
-        }
-    }
-}
-
-/// Serialises a leg by its name (`"RF"`), for the hold's status in JSON.
-pub(crate) fn leg_name<S: serde::Serializer>(leg: &Leg, s: S) -> Result<S::Ok, S::Error> {
-    s.serialize_str(leg.name())
 }

@@ -7,6 +7,7 @@
 
 pub mod baseline;
 pub mod error;
+mod forces;
 pub mod hold;
 pub mod integral;
 pub mod pd;

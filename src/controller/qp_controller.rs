@@ -16,9 +16,9 @@ use std::time::Instant;
 use clarabel::solver::SolverStatus;
 use nalgebra::{SMatrix, SVector};
 
-use crate::controller::baseline::min_norm_forces;
 use crate::controller::error::ControlError;
-use crate::controller::hold::{project_on_friction_set, LastForces};
+use crate::controller::forces::{clear_swing_forces, min_norm_forces, project_on_friction_set};
+use crate::controller::hold::LastForces;
 use crate::controller::pd::desired_accelerations;
 use crate::controller::polygon::{centre_of_pressure, cop_coefficient, SupportPolygon};
 use crate::controller::qp::{qp_status, usable, DenseProblem, QpData, QpInstance, Scaling, NX};
@@ -26,7 +26,7 @@ use crate::controller::reference::{
     Command, QpStatus, Reference, Relaxation, SingularHold, State, N_JOINTS,
 };
 use crate::controller::settings::{FrictionModel, Settings};
-use crate::controller::terms::{check_inputs, clear_swing_forces, Terms};
+use crate::controller::terms::{check_inputs, Terms};
 use crate::controller::BalanceController;
 use crate::dynamics::{Dynamics, FootPositions, VectorQ};
 use crate::{ContactSet, Leg, JOINTS_PER_LEG, N_BASE, N_LEGS};

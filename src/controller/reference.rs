@@ -109,7 +109,7 @@ pub enum QpStatus {
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct SingularHold {
     /// The first stance leg below the threshold.
-    #[serde(serialize_with = "crate::controller::hold::leg_name")]
+    #[serde(serialize_with = "leg_name")]
     pub leg: Leg,
     /// Its det J_L at the measured state (m^3).
     pub det: f64,
@@ -179,4 +179,9 @@ impl Command {
     pub fn qdd_ind_desired_slice(&self) -> &[f64] {
         &self.qdd_ind_desired.as_slice()[..self.n_ind]
     }
+}
+
+/// Serialises a leg by its name (`"RF"`), for the hold's status in JSON.
+fn leg_name<S: serde::Serializer>(leg: &Leg, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_str(leg.name())
 }

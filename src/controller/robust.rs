@@ -9,7 +9,7 @@ use crate::controller::reference::{Command, Reference, State};
 use crate::controller::settings::Settings;
 use crate::controller::velocity_filter::VelocityFilter;
 use crate::controller::{BalanceController, ControlError};
-use crate::{ContactSet, N_BASE};
+use crate::ContactSet;
 
 /// A balance controller `C` with the integral and the velocity filter of its [`Settings`].
 pub struct Robust<C> {
@@ -68,66 +68,6 @@ impl<C: BalanceController> BalanceController for Robust<C> {
         }
         self.inner.step(&seen, &r, contacts)
     }
-}
-
-/// Checks the fields of the integral and the filter; the error names the first bad one.
-pub(crate) fn validate(s: &Settings) -> Result<(), ControlError> {
-    const GAIN: [&str; 6] = [
-        "integral_gain[0]",
-        "integral_gain[1]",
-        "integral_gain[2]",
-        "integral_gain[3]",
-        "integral_gain[4]",
-        "integral_gain[5]",
-    ];
-    const BAND: [&str; 6] = [
-        "integral_band[0]",
-        "integral_band[1]",
-        "integral_band[2]",
-        "integral_band[3]",
-        "integral_band[4]",
-        "integral_band[5]",
-    ];
-    const LIMIT: [&str; 6] = [
-        "integral_limit[0]",
-        "integral_limit[1]",
-        "integral_limit[2]",
-        "integral_limit[3]",
-        "integral_limit[4]",
-        "integral_limit[5]",
-    ];
-    let bad = |field, reason| Err(ControlError::InvalidSettings { field, reason });
-    for i in 0..N_BASE {
-        for (name, x) in [
-            (GAIN[i], s.integral_gain[i]),
-            (BAND[i], s.integral_band[i]),
-            (LIMIT[i], s.integral_limit[i]),
-        ] {
-            if !(x.is_finite() && x >= 0.0) {
-                return bad(name, "must be finite and >= 0");
-            }
-        }
-        // s^3 + k_v s^2 + k_p s + k_i is stable only for k_i < k_v k_p (Routh-Hurwitz).
-        if s.integral_gain[i] > 0.0 && s.integral_gain[i] >= s.kv_body[i] * s.kp_body[i] {
-            return bad(
-                GAIN[i],
-                "must be below kv_body * kp_body (else the loop is unstable)",
-            );
-        }
-    }
-    if !(s.integral_speed_gate.is_finite() && s.integral_speed_gate >= 0.0) {
-        return bad("integral_speed_gate", "must be finite and >= 0");
-    }
-    if !(s.slip_speed.is_finite() && s.slip_speed >= 0.0) {
-        return bad("slip_speed", "must be finite and >= 0");
-    }
-    if !(s.slip_friction_scale > 0.0 && s.slip_friction_scale <= 1.0) {
-        return bad("slip_friction_scale", "must be in (0, 1]");
-    }
-    if !(s.velocity_filter.is_finite() && s.velocity_filter >= 0.0) {
-        return bad("velocity_filter", "must be finite and >= 0");
-    }
-    Ok(())
 }
 
 /// A boxed controller is a controller (the simulation wraps its boxed one).

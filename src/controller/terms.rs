@@ -8,7 +8,7 @@ use crate::controller::reference::{Reference, State, Torques, N_JOINTS};
 use crate::dynamics::{
     mass_rows_times_chi, AllTerms, Dynamics, FootPositions, FootVector, MatrixV, VectorQ,
 };
-use crate::{ContactSet, Leg, JOINTS_PER_LEG, NV, N_BASE, N_LEGS};
+use crate::{ContactSet, JOINTS_PER_LEG, NV, N_BASE, N_LEGS};
 
 /// The dynamics terms of one tick, preallocated.
 #[derive(Debug, Clone)]
@@ -187,15 +187,6 @@ impl Terms {
             tau[i] = gen[N_BASE + i];
         }
         tau
-    }
-}
-
-/// Zeroes the columns of swing legs.
-pub fn clear_swing_forces(contacts: ContactSet, forces: &mut FootPositions) {
-    for leg in Leg::ALL {
-        if !contacts.contains(leg) {
-            forces.column_mut(leg.index()).fill(0.0);
-        }
     }
 }
 

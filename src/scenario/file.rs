@@ -611,7 +611,7 @@ pub fn check_ticks(duration: f64, control_rate: f64) -> Result<usize, String> {
     if ticks.is_finite() && ticks <= bounds::MAX_TICKS as f64 {
         return Ok(ticks as usize);
     }
-    let (samples, csv) = bounds::run_size_gb(ticks);
+    let (samples, csv) = run_size_gb(ticks);
     Err(format!(
         "{duration} s at {control_rate} Hz is {ticks:e} control ticks, more than the {} a run may \
          have (its samples, held in memory, would take {samples:.3e} GB and its CSV \
@@ -1207,5 +1207,25 @@ impl Validator<'_> {
             out.max_slip = self.nonnegative("recovery.max_slip", x)?;
         }
         Ok(out)
+    }
+}
+
+/// Samples' and CSV's sizes of `ticks` ticks, in GB, for messages.
+fn run_size_gb(ticks: f64) -> (f64, f64) {
+    let sample = std::mem::size_of::<crate::report::record::Sample>() as f64;
+    (
+        ticks * sample / 1e9,
+        ticks * bounds::CSV_BYTES_PER_TICK as f64 / 1e9,
+    )
+}
+
+#[cfg(test)]
+mod run_size_tests {
+    use super::*;
+
+    #[test]
+    fn sizes_of_the_longest_run_are_reasonable() {
+        let (samples, csv) = run_size_gb(bounds::MAX_TICKS as f64);
+        assert!(samples < 0.5 && csv < 0.5, "{samples} {csv}");
     }
 }

@@ -29,8 +29,8 @@ use crate::scenario::{self, PushForce, RunError, Scenario};
 pub use config::{Case, SweepConfig, SweepError, DEFAULT_SWING_PUSHES};
 pub use csv::{from_csv, to_csv, CsvError, HEADER};
 pub use points::{Point, SweepPoint};
-pub use record::{CaseRecord, ConfigRecord, SweepRecord, VERSION};
-pub use shard::{merge, MergeError, Part, Shard};
+pub use record::{CaseRecord, ConfigRecord, Shard, SweepRecord, VERSION};
+pub use shard::{merge, MergeError, Part};
 
 /// Whether the scenario with its push set to `push` weights along `direction` (rad) recovers.
 fn recovers(base: &Scenario, direction: f64, push: f64) -> Result<bool, RunError> {

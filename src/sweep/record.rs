@@ -6,8 +6,6 @@ use serde::{Deserialize, Serialize};
 
 use crate::scenario::ControllerKind;
 
-use super::shard::Shard;
-
 /// What a map's numbers depend on: [`SweepConfig::record`](super::SweepConfig::record).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -60,3 +58,44 @@ pub struct SweepRecord {
 
 /// The version recorded by this build.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");
+
+/// Shard `index` of `count` (1-based, as batch systems count array tasks from 1 or 0; write
+/// `--shard $((SLURM_ARRAY_TASK_ID + 1))/N` for a 0-based one).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Shard {
+    /// Which share, from 1 to `count`.
+    pub index: usize,
+    /// How many shares.
+    pub count: usize,
+}
+
+impl Shard {
+    /// Whether point `k` of the enumeration is this shard's.
+    pub fn takes(&self, k: usize) -> bool {
+        k % self.count == self.index - 1
+    }
+}
+
+impl std::fmt::Display for Shard {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}/{}", self.index, self.count)
+    }
+}
+
+impl std::str::FromStr for Shard {
+    type Err = String;
+    /// `I/N` with 1 <= I <= N.
+    fn from_str(s: &str) -> Result<Self, String> {
+        let bad = || format!("`{s}` is not I/N with 1 <= I <= N (e.g. 1/4)");
+        let (i, n) = s.split_once('/').ok_or_else(bad)?;
+        let (index, count) = (
+            i.trim().parse().map_err(|_| bad())?,
+            n.trim().parse().map_err(|_| bad())?,
+        );
+        if count == 0 || index == 0 || index > count {
+            return Err(bad());
+        }
+        Ok(Shard { index, count })
+    }
+}

@@ -5,52 +5,9 @@
 //! with `k mod n = i - 1`: deterministic, the same on every machine, and round-robin so that
 //! every shard gets a similar mix of cheap points (early failures) and dear ones.
 
-use serde::{Deserialize, Serialize};
-
 use super::csv::{from_csv, CsvError};
 use super::points::{Point, SweepPoint};
-use super::record::SweepRecord;
-
-/// Shard `index` of `count` (1-based, as batch systems count array tasks from 1 or 0; write
-/// `--shard $((SLURM_ARRAY_TASK_ID + 1))/N` for a 0-based one).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Shard {
-    /// Which share, from 1 to `count`.
-    pub index: usize,
-    /// How many shares.
-    pub count: usize,
-}
-
-impl Shard {
-    /// Whether point `k` of the enumeration is this shard's.
-    pub fn takes(&self, k: usize) -> bool {
-        k % self.count == self.index - 1
-    }
-}
-
-impl std::fmt::Display for Shard {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{}/{}", self.index, self.count)
-    }
-}
-
-impl std::str::FromStr for Shard {
-    type Err = String;
-    /// `I/N` with 1 <= I <= N.
-    fn from_str(s: &str) -> Result<Self, String> {
-        let bad = || format!("`{s}` is not I/N with 1 <= I <= N (e.g. 1/4)");
-        let (i, n) = s.split_once('/').ok_or_else(bad)?;
-        let (index, count) = (
-            i.trim().parse().map_err(|_| bad())?,
-            n.trim().parse().map_err(|_| bad())?,
-        );
-        if count == 0 || index == 0 || index > count {
-            return Err(bad());
-        }
-        Ok(Shard { index, count })
-    }
-}
+use super::record::{Shard, SweepRecord};
 
 impl std::fmt::Display for Point {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {

@@ -2,4 +2,5 @@
 //! lists exactly the keys and values the parser accepts.
 
 mod links;
+mod module_graph;
 mod scenarios;
