@@ -199,7 +199,7 @@ pub fn write_run<P: Plant>(
     outputs: Outputs,
 ) -> Result<(Summary, scenario::Run), SimulateError> {
     let io = |path: PathBuf| move |source| SimulateError::Io { path, source };
-    let mut samples = Vec::with_capacity(sim.ticks());
+    let mut samples = Vec::with_capacity(sim.ticks() + 1);
     // Each tick's sample is kept for the summary and the plots; a failure stops the loop and
     // is in the run's facts.
     match sim.run_to_end(&mut samples) {

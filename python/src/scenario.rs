@@ -10,7 +10,7 @@ use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use quadbal::dynamics::FootPositions;
 use quadbal::report::Summary;
-use quadbal::scenario::{self, ControllerKind, Gait, PlantKind, Scenario, Simulation, Stop};
+use quadbal::scenario::{self, ControllerKind, Gait, PlantKind, Scenario, Simulation};
 use quadbal::Dynamics;
 
 use quadbal_cli::simulate::Outputs;
@@ -353,13 +353,11 @@ fn finish<P: quadbal::sim::Plant>(
             .map(|(summary, _)| summary)
             .map_err(errors::simulation),
         None => {
-            let mut samples = Vec::with_capacity(sim.ticks());
-            loop {
-                match sim.step() {
-                    Ok(s) => samples.push(s),
-                    Err(Stop::Finished) => break,
-                    Err(_) => break,
-                }
+            // Every tick, and the state a run that stopped early stopped at.
+            let mut samples = Vec::with_capacity(sim.ticks() + 1);
+            match sim.run_to_end(&mut samples) {
+                Ok(_) => {}
+                Err(never) => match never {},
             }
             let info = sim.into_info();
             Ok(Summary::new(&info, &samples))

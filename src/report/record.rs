@@ -1,6 +1,11 @@
 //! What a simulation records: one [`Sample`] per control tick, made from the raw [`Tick`] by
 //! [`Sample::from_tick`], handed to a [`Recorder`] (a `Vec<Sample>` keeps them all), and the
 //! facts about the run ([`RunInfo`]) that the time series, the summary and the plots need.
+//!
+//! A run that stops early ends its record with one more sample, [`Sample::at_stop`]: the state
+//! it stopped at (the one the robot fell in, the controller failed on, or the plant could not
+//! step from), with no command and no plant step (its [`status`](Sample::status) is `None`).
+//! So the fall that stops a run is in its record, and the summary's pose errors include it.
 
 use std::convert::Infallible;
 
@@ -14,6 +19,11 @@ use crate::{ContactSet, Leg, N_BASE, N_LEGS};
 /// One control tick: the state at its start, the command computed from it, and what the plant
 /// did over the tick. `f64::NAN` marks a value that does not exist at this tick (an
 /// acceleration of a stance leg's joint, a swing target of a stance foot, an undefined COP).
+///
+/// Or, as the last sample of a run that stopped early ([`Sample::at_stop`],
+/// [`is_stop`](Self::is_stop)), the state it stopped at, from which no tick was done: what a
+/// command or a plant step would have given (torques, forces, ratios, slips, COPs,
+/// accelerations, timings) is NaN, the flags are false and the status is `None`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sample {
     /// Time at the start of the tick (s).
@@ -66,8 +76,9 @@ pub struct Sample {
     pub tip_acc_des: [Vector3<f64>; N_LEGS],
     /// Admissible foot accelerations of the swing feet (NaN for a stance foot).
     pub tip_acc_adm: [Vector3<f64>; N_LEGS],
-    /// How the controller's tick went.
-    pub status: QpStatus,
+    /// How the controller's tick went; `None` for the state a run stopped at
+    /// ([`is_stop`](Self::is_stop)), from which no tick was done.
+    pub status: Option<QpStatus>,
     /// The QP solver's iterations (0 for the pseudo-inverse controller and warm starts).
     pub iterations: u32,
     /// QP solve time (us; the whole tick for the pseudo-inverse controller, which solves no
@@ -121,8 +132,9 @@ pub struct RunInfo {
     pub wall_time: f64,
     /// Why the run stopped early, if it did (the first failure; the run stops there).
     pub failure: Option<String>,
-    /// When it stopped early: the start of the failing tick (s), which was not done (the
-    /// samples end one control period before); `None` when it ran to the end.
+    /// When it stopped early: the start of the failing tick (s), which was not done; the
+    /// samples end with the state at this time ([`Sample::at_stop`]). `None` when it ran to
+    /// the end.
     pub stopped_at: Option<f64>,
     /// How the plant differs from the controller's model (`[perturbation]`; `None`: it does
     /// not).
@@ -259,11 +271,75 @@ impl Sample {
             swing_target,
             tip_acc_des,
             tip_acc_adm,
-            status: cmd.status,
+            status: Some(cmd.status),
             iterations: cmd.iterations,
             solve_us: solve_time.as_secs_f64() * 1e6,
             tick_us: cmd.tick_time.as_secs_f64() * 1e6,
         }
+    }
+}
+
+impl Sample {
+    /// The record of the state a run stopped at (its last sample): `state` at `t`, the start of
+    /// the tick that failed, with the gait's contact set `contacts` and `reference` for that
+    /// tick, the feet `plant_contacts` the plant has on the ground, the foot positions worked
+    /// out with `dynamics`, and the support polygon of `contacts` shrunk by `margin` (the
+    /// controller's for that stance). No command was computed or applied from it: everything
+    /// of a command or a plant step is NaN, the flags false, the status `None`.
+    pub fn at_stop(
+        t: f64,
+        state: &State,
+        contacts: ContactSet,
+        reference: &Reference,
+        plant_contacts: ContactSet,
+        margin: f64,
+        dynamics: &impl Dynamics,
+    ) -> Sample {
+        let mut feet = FootPositions::zeros();
+        dynamics.foot_positions(&state.q, &mut feet);
+        let nan2 = Vector2::repeat(f64::NAN);
+        let nan3 = Vector3::repeat(f64::NAN);
+        let mut swing_target = [nan3; N_LEGS];
+        for leg in contacts.swing_legs() {
+            if let Some(target) = &reference.swing_feet[leg.index()] {
+                swing_target[leg.index()] = target.position;
+            }
+        }
+        Sample {
+            t,
+            q: state.q,
+            v: state.v,
+            q_des: reference.q,
+            v_des: reference.v,
+            tau: Torques::repeat(f64::NAN),
+            contacts,
+            plant_contacts,
+            feet,
+            force: FootPositions::repeat(f64::NAN),
+            force_cmd: FootPositions::repeat(f64::NAN),
+            friction_ratio: [f64::NAN; N_LEGS],
+            slip: [f64::NAN; N_LEGS],
+            slipping: [false; N_LEGS],
+            lift_off: [false; N_LEGS],
+            cop: nan2,
+            cop_cmd: nan2,
+            cop_margin: f64::NAN,
+            support: SupportPolygon::new(contacts, &feet, margin),
+            qdd_des: VectorQ::repeat(f64::NAN),
+            qdd_adm: VectorQ::repeat(f64::NAN),
+            swing_target,
+            tip_acc_des: [nan3; N_LEGS],
+            tip_acc_adm: [nan3; N_LEGS],
+            status: None,
+            iterations: 0,
+            solve_us: f64::NAN,
+            tick_us: f64::NAN,
+        }
+    }
+
+    /// Whether this is the state a run stopped at ([`at_stop`](Self::at_stop)), not a tick.
+    pub fn is_stop(&self) -> bool {
+        self.status.is_none()
     }
 }
 

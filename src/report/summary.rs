@@ -2,7 +2,11 @@
 //!
 //! - the body pose error is measured against the gait's desired pose at each tick (walking: the
 //!   planned path): position error |p - p_d| (m), angle error |(yaw, pitch, roll) - desired|
-//!   (rad, Euclidean norm of the wrapped Euler-angle errors);
+//!   (rad, Euclidean norm of the wrapped Euler-angle errors); a run that stopped early is
+//!   measured up to the state it stopped at (its last sample, [`Sample::at_stop`]), the one
+//!   its failure describes;
+//! - every other figure is over the ticks done (the state a run stopped at had no command and
+//!   no plant step);
 //! - `settle_time_s`: time from the end of the push (from 0 without one) after which both
 //!   errors stay within the tolerances to the end of the run; `null` if they are outside at the
 //!   end;
@@ -88,7 +92,8 @@ pub struct Summary {
     /// Simulated time (s): the ticks done times the control period, shorter than the
     /// scenario's duration when the run stopped early.
     pub duration_s: f64,
-    /// Control ticks done (one sample each).
+    /// Control ticks done (one sample each; a run that stopped early has one sample more, the
+    /// state it stopped at).
     pub ticks: usize,
     /// Start of the push window (s); `null` without a push.
     pub push_start_s: Option<f64>,
@@ -103,14 +108,16 @@ pub struct Summary {
     /// ended) after which both pose errors stay within the tolerances to the end (s). `null`
     /// if they are outside at the end or the run stopped early.
     pub settle_time_s: Option<f64>,
-    /// Largest body position error |p - p_d| over the run (m, world frame).
+    /// Largest body position error |p - p_d| over the run (m, world frame), the state it
+    /// stopped at included.
     pub max_position_error_m: f64,
     /// Largest body angle error over the run: the Euclidean norm of the wrapped yaw, pitch and
-    /// roll errors (rad).
+    /// roll errors (rad), the state it stopped at included.
     pub max_angle_error_rad: f64,
-    /// Body position error at the start of the last tick done (m).
+    /// Body position error at the last sample (m): the start of the last tick done, or the
+    /// state the run stopped at.
     pub final_position_error_m: f64,
-    /// Body angle error at the start of the last tick done (rad).
+    /// Body angle error at the last sample (rad), as `final_position_error_m`.
     pub final_angle_error_rad: f64,
     /// Largest |F_t| / F_z of the plant's force on a stance foot over the run; `null` (infinite)
     /// when a stance foot had a tangential force with F_z <= 0.
@@ -201,13 +208,17 @@ impl Summary {
         let dt = info.control_period;
         for s in samples {
             let (dp, da) = pose_errors(s);
-            for (tau, limit) in s.tau.iter().zip(&info.torque_limits) {
-                max_torque_ratio = max_torque_ratio.max(tau.abs() / limit);
-            }
             max_p = max_p.max(dp);
             max_a = max_a.max(da);
             if dp > info.position_tolerance || da > info.angle_tolerance {
                 last_bad = Some(s.t);
+            }
+            // The state a run stopped at has its pose, nothing of a tick.
+            let Some(tick_status) = s.status else {
+                continue;
+            };
+            for (tau, limit) in s.tau.iter().zip(&info.torque_limits) {
+                max_torque_ratio = max_torque_ratio.max(tau.abs() / limit);
             }
             let mut slipped = false;
             let mut lifted = false;
@@ -227,7 +238,7 @@ impl Summary {
             if s.cop_margin.is_finite() {
                 min_margin = min_margin.min(s.cop_margin);
             }
-            match s.status {
+            match tick_status {
                 QpStatus::Solved => status.solved += 1,
                 QpStatus::AlmostSolved => status.almost_solved += 1,
                 QpStatus::SolvedRelaxed(_) => status.solved_relaxed += 1,
@@ -287,16 +298,17 @@ impl Summary {
                 info.max_slip * 1e3
             ));
         }
-        let mut solve: Vec<f64> = samples.iter().map(|s| s.solve_us).collect();
-        let mut tick: Vec<f64> = samples.iter().map(|s| s.tick_us).collect();
-        let simulated = samples.len() as f64 * dt;
+        let ticks: Vec<&Sample> = samples.iter().filter(|s| !s.is_stop()).collect();
+        let mut solve: Vec<f64> = ticks.iter().map(|s| s.solve_us).collect();
+        let mut tick: Vec<f64> = ticks.iter().map(|s| s.tick_us).collect();
+        let simulated = ticks.len() as f64 * dt;
         Summary {
             scenario: info.scenario.clone(),
             robot: info.robot.clone(),
             plant: info.plant.to_owned(),
             controller: info.controller.to_owned(),
             duration_s: simulated,
-            ticks: samples.len(),
+            ticks: ticks.len(),
             push_start_s: info.push.map(|p| p.0),
             push_end_s: info.push.map(|p| p.1),
             recovered: why.is_empty(),

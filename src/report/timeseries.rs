@@ -1,4 +1,7 @@
-//! `timeseries.csv`: one row per control tick.
+//! `timeseries.csv`: one row per control tick; a run that stopped early has one row more, the
+//! state it stopped at (at `stopped_at_s` of `summary.json`, [`Sample::at_stop`]), with only
+//! what a state has: `q_*`, `v_*`, `qd_*`, `stance_*`, `down_*`, `foot_*` and `target_*`
+//! (everything of a command or a plant step empty, `qp_status` too).
 //!
 //! Columns (units SI; forces world frame, ground on robot; an empty field is a value that does
 //! not exist at that tick, e.g. the acceleration of a stance leg's joint):
@@ -175,13 +178,18 @@ pub fn to_csv(samples: &[Sample]) -> String {
         {
             v.iter().for_each(|&x| num(&mut out, x));
         }
-        let _ = writeln!(
-            out,
-            ",{},{},{}",
-            status_name(&s.status),
-            s.iterations,
-            s.solve_us
-        );
+        match &s.status {
+            Some(status) => {
+                let _ = writeln!(
+                    out,
+                    ",{},{},{}",
+                    status_name(status),
+                    s.iterations,
+                    s.solve_us
+                );
+            }
+            None => out.push_str(",,,\n"),
+        }
     }
     out
 }

@@ -1,5 +1,5 @@
 //! A whole run: a [`Simulation`] stepped from its first tick to its end (or its first
-//! failure), every sample kept in memory.
+//! failure), every sample kept in memory (after a failure, last, the state it stopped at).
 
 use super::file::Scenario;
 use super::simulation::Simulation;
@@ -14,7 +14,8 @@ pub use super::simulation::{
 pub struct Run {
     /// The facts of the run, with why it stopped early if it did.
     pub info: RunInfo,
-    /// One sample per tick done, in order.
+    /// One sample per tick done, in order; when the run stopped early, then the state it
+    /// stopped at ([`Sample::at_stop`]).
     pub samples: Vec<Sample>,
 }
 
@@ -22,7 +23,7 @@ pub struct Run {
 /// in [`RunInfo::failure`]).
 pub fn run(scenario: &Scenario) -> Result<Run, RunError> {
     let mut sim = Simulation::new(scenario)?;
-    let mut samples = Vec::with_capacity(sim.ticks());
+    let mut samples = Vec::with_capacity(sim.ticks() + 1);
     match sim.run_to_end(&mut samples) {
         Ok(_) => {}
         Err(never) => match never {},

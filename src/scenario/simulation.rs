@@ -100,8 +100,15 @@ pub enum Stop {
     /// The robot had fallen at the start of the tick at `t`: its body below
     /// [`FALL_HEIGHT_FRACTION`] of its standing height, or tilted more than [`FALL_TILT`]. No
     /// balance controller recovers from there without stepping, and integrating on would only
-    /// fill the record with a falling robot (and, on a compliant ground, a diverging one).
-    #[error("the robot fell at t = {t:.3} s (body {height:.3} m above the ground, tilted {tilt:.2} rad)")]
+    /// fill the record with a falling robot (and, on a compliant ground, a diverging one). The
+    /// fallen state is the record's last sample ([`Simulation::stop_sample`]). The message says
+    /// how fast the body was moving, and, when the tick that ended there had torques beyond the
+    /// model's limits, how far beyond: a robot thrown over inside one tick by torques thousands
+    /// of times its motors' is the controller's failure, not a fall a real robot would have.
+    #[error(
+        "the robot fell at t = {t:.3} s (body {height:.3} m above the ground, tilted {tilt:.2} rad, moving at {speed:.2} m/s){}",
+        fell_cause(*torque_ratio)
+    )]
     Fell {
         /// Time at the start of the tick (s).
         t: f64,
@@ -109,7 +116,25 @@ pub enum Stop {
         height: f64,
         /// The angle between the body's z axis and the world's (rad).
         tilt: f64,
+        /// The body frame's speed |(v_x, v_y, v_z)| (m/s).
+        speed: f64,
+        /// The largest |tau| / limit (the model's torque limits) of the torques the plant was
+        /// given over the tick that ended in the fallen state; `None` if it fell before any
+        /// tick.
+        torque_ratio: Option<f64>,
     },
+}
+
+/// The end of a [`Stop::Fell`] message: the torques of the tick before when they were beyond
+/// the model's limits.
+fn fell_cause(torque_ratio: Option<f64>) -> String {
+    match torque_ratio {
+        Some(r) if r > 1.0 + crate::report::summary::TORQUE_LIMIT_TOLERANCE => format!(
+            ", in one tick under torques up to {} times the model's limits",
+            crate::report::summary::fixed(r, if r < 10.0 { 2 } else { 0 })
+        ),
+        _ => String::new(),
+    }
 }
 
 /// A body lower than this fraction of its standing height above the ground has fallen
@@ -194,6 +219,10 @@ pub struct Simulation<P: Plant = Box<dyn Plant>> {
     noise: Option<SensorNoise>,
     /// The actuation delay (`[sensors] actuation_delay`; zero ticks: none).
     delay: ActuationDelay,
+    /// The largest |tau| / limit of the torques given to the plant in the last tick done.
+    last_torque_ratio: Option<f64>,
+    /// Once stopped early: the record of the state it stopped at.
+    stop_sample: Option<Sample>,
 }
 
 impl Simulation {
@@ -319,6 +348,8 @@ impl Simulation {
             stopped: None,
             noise,
             delay,
+            last_torque_ratio: None,
+            stop_sample: None,
         })
     }
 }
@@ -378,6 +409,8 @@ impl<P: Plant> Simulation<P> {
             stopped: self.stopped,
             noise: self.noise,
             delay: self.delay,
+            last_torque_ratio: self.last_torque_ratio,
+            stop_sample: self.stop_sample,
         }
     }
 
@@ -407,14 +440,22 @@ impl<P: Plant> Simulation<P> {
         tick
     }
 
-    /// Steps to the end (or the first failure), handing each sample to `recorder`; returns
-    /// how it stopped, or the recorder's first error (the simulation can carry on from the
-    /// tick after the one that could not be recorded).
+    /// Steps to the end (or the first failure), handing each sample to `recorder`, and on a
+    /// failure of this call's ticks the state it stopped at last
+    /// ([`stop_sample`](Self::stop_sample)); returns how it stopped, or the recorder's first
+    /// error (the simulation can carry on from the tick after the one that could not be
+    /// recorded).
     pub fn run_to_end<R: Recorder + ?Sized>(&mut self, recorder: &mut R) -> Result<Stop, R::Error> {
         loop {
+            let running = self.stopped.is_none();
             match self.step() {
                 Ok(sample) => recorder.record(&sample)?,
-                Err(stop) => return Ok(stop),
+                Err(stop) => {
+                    if let (true, Some(sample)) = (running, &self.stop_sample) {
+                        recorder.record(sample)?;
+                    }
+                    return Ok(stop);
+                }
             }
         }
     }
@@ -508,6 +549,15 @@ impl<P: Plant> Simulation<P> {
         self.stopped.as_ref()
     }
 
+    /// Once stopped early (not at the scenario's end): the record of the state it stopped at,
+    /// [`Sample::at_stop`] at [`RunInfo::stopped_at`], the state the [`Stop`] describes (the
+    /// fallen robot; the state the controller failed on; the plant's, as before its failed
+    /// call). [`run_to_end`](Self::run_to_end) records it after the last tick; a loop of
+    /// [`step`](Self::step) calls finds it here.
+    pub fn stop_sample(&self) -> Option<&Sample> {
+        self.stop_sample.as_ref()
+    }
+
     /// The robot's model.
     pub fn model(&self) -> &Model {
         self.dynamics.model()
@@ -555,10 +605,20 @@ impl<P: Plant> Simulation<P> {
         }
     }
 
-    /// Stops on `stop`, recording it in the run's facts.
-    fn fail(&mut self, stop: Stop) -> Stop {
+    /// Stops on `stop` at the start of the tick whose gait inputs are `g`, recording it in the
+    /// run's facts and the state it stopped at as the stop sample.
+    fn fail(&mut self, stop: Stop, g: &GaitSample) -> Stop {
         self.info.failure = Some(stop.to_string());
         self.info.stopped_at = stop.time();
+        self.stop_sample = Some(Sample::at_stop(
+            self.time(),
+            &self.state(),
+            g.contacts,
+            &g.reference,
+            self.plant.contacts(),
+            self.settings.margin(g.contacts.n_stance()),
+            &self.dynamics,
+        ));
         self.stopped = Some(stop.clone());
         stop
     }
@@ -569,7 +629,7 @@ impl<P: Plant> Simulation<P> {
         let g = self.tick_inputs(self.feet_down());
         if g.contacts != self.stance {
             if let Err(source) = self.plant.set_stance(g.contacts) {
-                return Err(self.fail(Stop::Plant { t, source }));
+                return Err(self.fail(Stop::Plant { t, source }, &g));
             }
             self.stance = g.contacts;
         }
@@ -581,7 +641,14 @@ impl<P: Plant> Simulation<P> {
             .acos();
         if height < FALL_HEIGHT_FRACTION * self.standing_height || tilt > FALL_TILT || tilt.is_nan()
         {
-            return Err(self.fail(Stop::Fell { t, height, tilt }));
+            let stop = Stop::Fell {
+                t,
+                height,
+                tilt,
+                speed: state.v.fixed_rows::<3>(0).norm(),
+                torque_ratio: self.last_torque_ratio,
+            };
+            return Err(self.fail(stop, &g));
         }
         let measured = match &mut self.noise {
             Some(noise) => noise.measure(&state),
@@ -589,13 +656,19 @@ impl<P: Plant> Simulation<P> {
         };
         let command = match self.controller.step(&measured, &g.reference, g.contacts) {
             Ok(c) => c,
-            Err(source) => return Err(self.fail(Stop::Controller { t, source })),
+            Err(source) => return Err(self.fail(Stop::Controller { t, source }, &g)),
         };
         let tau = self.delay.push(&command.tau);
         let report = match self.plant.step(&tau, &self.push, self.dt) {
             Ok(r) => r,
-            Err(source) => return Err(self.fail(Stop::Plant { t, source })),
+            Err(source) => return Err(self.fail(Stop::Plant { t, source }, &g)),
         };
+        let limits = &self.info.torque_limits;
+        self.last_torque_ratio = Some(
+            tau.iter()
+                .zip(limits)
+                .fold(0.0, |r: f64, (x, limit)| r.max(x.abs() / limit)),
+        );
         self.tick += 1;
         Ok(Tick {
             t,

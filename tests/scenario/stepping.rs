@@ -1,6 +1,7 @@
 //! The stepped simulation is the run: stepping a `Simulation` tick by tick gives exactly the
 //! samples and facts of `scenario::run` (timing aside), on both plants, walking (the compliant
-//! plant's late touch-downs) and stopping on a failure; and a plant of the test's own, driven
+//! plant's late touch-downs) and stopping on a failure (then with the state it stopped at,
+//! `Simulation::stop_sample`, as the run's last sample); and a plant of the test's own, driven
 //! through `with_plant`, reproduces the built-in run.
 
 use quadbal::dynamics::VectorQ;
@@ -82,6 +83,13 @@ fn stepping_tick_by_tick_gives_the_samples_of_run() {
                 Err(stop) => break stop,
             }
         };
+        let ticks = samples.len();
+        if let Some(last) = sim.stop_sample() {
+            assert!(last.is_stop(), "{tag}");
+            assert_eq!(last.t, sim.time(), "{tag}: the state at the failing tick");
+            assert_eq!(last.q, sim.state().q, "{tag}");
+            samples.push(*last);
+        }
         assert_same(&tag, &whole.samples, &samples);
         assert_eq!(untimed(sim.info()), untimed(&whole.info), "{tag}");
         assert!(sim.info().wall_time > 0.0, "{tag}");
@@ -98,7 +106,12 @@ fn stepping_tick_by_tick_gives_the_samples_of_run() {
                     panic!("{tag}: expected the controller to stop the run, got {stop:?}");
                 };
                 assert_eq!(t, sim.time(), "{tag}: stopped at the failing tick");
-                assert!(samples.len() < s.ticks(), "{tag}");
+                assert!(ticks < s.ticks(), "{tag}");
+                assert_eq!(
+                    samples.len(),
+                    ticks + 1,
+                    "{tag}: the ticks and the stop's state"
+                );
             }
         }
         // Stopped stays stopped, with the same reason, the plant untouched.
@@ -219,6 +232,8 @@ fn a_plant_of_ones_own_reproduces_the_built_in_run() {
                 }
             }
         }
+        let ticks = samples.len();
+        samples.extend(sim.stop_sample().copied());
         assert_same(&tag, &whole.samples, &samples);
         // The same facts, but for the plant's name: the record names the plant that ran.
         assert_eq!(sim.info().plant, "watched", "{tag}");
@@ -226,7 +241,7 @@ fn a_plant_of_ones_own_reproduces_the_built_in_run() {
         info.plant = whole.info.plant;
         assert_eq!(info, untimed(&whole.info), "{tag}");
         let plant = sim.into_plant();
-        assert_eq!(plant.steps, samples.len(), "{tag}");
+        assert_eq!(plant.steps, ticks, "{tag}");
         assert_eq!(plant.stance_changes, changes, "{tag}");
         if s.name == "walking-push" && whole.info.failure.is_none() {
             // LF lifts off and touches down (on the compliant plant perhaps late).
