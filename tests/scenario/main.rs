@@ -12,6 +12,7 @@ mod recovery;
 mod robots;
 mod robust;
 mod robustness_map;
+mod stance_room;
 mod stepping;
 mod sweep;
 mod timeseries;
