@@ -400,7 +400,7 @@ impl Summary {
             fixed(self.min_normal_force_n, 1),
             fixed(self.min_cop_margin_m * 1e3, 1),
             fixed(self.max_foot_slip_m * 1e3, 2),
-            self.lift_off,
+            if self.lift_off { "yes" } else { "no" },
             timing,
             fixed(self.realtime_factor, 0),
         )

@@ -168,6 +168,7 @@ fn the_fall_that_stops_a_run_is_the_last_sample() {
     assert_eq!(s.max_torque_ratio, ratio);
     let v = s.verdict();
     assert!(v.contains(&message), "{v}");
+    assert!(s.lift_off && v.contains("lift-off yes,"), "{v}");
     let max_error = format!(
         "max error {:.1} mm / {:.4} rad",
         s.max_position_error_m * 1e3,
@@ -206,4 +207,6 @@ fn a_finished_qp_run_has_qp_timing_and_no_stop() {
     assert!(v.contains("QP median"), "{v}");
     assert!(!v.contains("stopped"), "{v}");
     assert!(!v.contains("-0.0"), "{v}");
+    // Lift-off as the tables say it.
+    assert!(!s.lift_off && v.contains("lift-off no,"), "{v}");
 }
