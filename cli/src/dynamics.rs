@@ -18,11 +18,11 @@ pub struct DynamicsArgs {
     #[arg(long, value_parser = crate::args::robot_parser())]
     pub robot: Option<String>,
     /// Configuration q: 18 comma-separated numbers (x, y, z, yaw, pitch, roll, legs LF RF LH RH
-    /// x HAA HFE KFE).
-    #[arg(long, allow_hyphen_values = true, required_unless_present = "states")]
+    /// x HAA HFE KFE); default: the nominal stance.
+    #[arg(long, allow_hyphen_values = true)]
     pub q: Option<String>,
-    /// Velocity v = dq/dt: 18 comma-separated numbers.
-    #[arg(long, allow_hyphen_values = true, required_unless_present = "states")]
+    /// Velocity v = dq/dt: 18 comma-separated numbers; default: at rest.
+    #[arg(long, allow_hyphen_values = true)]
     pub v: Option<String>,
     /// Many states instead of --q and --v: a file with one state per line, q then v (36
     /// comma-separated numbers); prints a JSON array with one report per line.
@@ -155,6 +155,7 @@ fn read_states(path: &std::path::Path) -> Result<Vec<(VectorQ, VectorQ)>, Dynami
 
 pub fn run(args: &DynamicsArgs) -> Result<String, DynamicsCliError> {
     let model = crate::args::model(args.model.as_deref(), args.robot.as_deref())?;
+    let nominal = model.nominal_configuration();
     let set: ContactSet = args.stance.parse()?;
     let dynamics: Box<dyn Dynamics> = if args.numeric {
         Box::new(NumericDynamics::new(model))
@@ -169,12 +170,15 @@ pub fn run(args: &DynamicsArgs) -> Result<String, DynamicsCliError> {
             .collect::<Result<Vec<_>, _>>()?;
         return Ok(serde_json::to_string(&reports).expect("plain numbers and strings serialize"));
     }
-    // clap requires both when --states is absent.
-    let (Some(q), Some(v)) = (&args.q, &args.v) else {
-        unreachable!("clap requires --q and --v without --states")
+    // As `quadbal solve`: the nominal stance at rest unless given.
+    let q = match &args.q {
+        Some(q) => configuration("q", q)?,
+        None => nominal,
     };
-    let q = configuration("q", q)?;
-    let v = velocity("v", v)?;
+    let v = match &args.v {
+        Some(v) => velocity("v", v)?,
+        None => VectorQ::zeros(),
+    };
     let report = report(dynamics.as_ref(), implementation, &q, &v, set)?;
     Ok(serde_json::to_string_pretty(&report).expect("plain numbers and strings serialize"))
 }

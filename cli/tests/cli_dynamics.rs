@@ -76,6 +76,37 @@ fn generated_and_numeric_agree() {
     }
 }
 
+/// Without --q and --v, as `quadbal solve`: the model's nominal stance at rest.
+#[test]
+fn the_state_defaults_to_the_nominal_stance_at_rest() {
+    let join = |x: &[f64]| x.iter().map(f64::to_string).collect::<Vec<_>>().join(",");
+    let zeros = join(&[0.0; 18]);
+    for (args, model) in [
+        (vec![], quadbal::builtin::model()),
+        (
+            vec!["--model", GO1],
+            quadbal::Model::from_file(GO1).unwrap(),
+        ),
+    ] {
+        let nominal = join(model.nominal_configuration().as_slice());
+        let (ok, default, err) = run(&args);
+        assert!(ok, "{args:?}: {err}");
+        let mut explicit = args.clone();
+        explicit.extend(["--q", &nominal, "--v", &zeros]);
+        let (ok, given, err) = run(&explicit);
+        assert!(ok, "{err}");
+        assert_eq!(default, given, "{args:?}");
+        // Only the velocity given: the configuration is still the nominal one.
+        let mut v_only = args.clone();
+        v_only.extend(["--v", V]);
+        let (ok, out, err) = run(&v_only);
+        assert!(ok, "{err}");
+        let mut both = args.clone();
+        both.extend(["--q", &nominal, "--v", V]);
+        assert_eq!(out, run(&both).1, "{args:?}");
+    }
+}
+
 #[test]
 fn bad_input_gets_a_clear_error() {
     let short = &Q[..Q.rfind(',').unwrap()];
