@@ -7,6 +7,26 @@
 //!
 //! # One control tick
 //!
+//! The README's example (`tests/docs/readme.rs` keeps the two the same):
+//!
+//! ```
+//! use quadbal::controller::{BalanceController, QpController, Reference, Settings, State};
+//! use quadbal::{ContactSet, Dynamics, VectorQ};
+//!
+//! let dynamics = quadbal::builtin::dynamics();            // the paper's robot, generated dynamics
+//! let model = dynamics.model().clone();
+//! let q0 = model.nominal_configuration();                  // solved when the model was validated
+//! let mut controller = QpController::new(dynamics, Settings::for_model(&model))?; // allocates once
+//! let state = State { q: q0, v: VectorQ::zeros() };
+//! let command = controller.step(&state, &Reference::at_rest(q0), ContactSet::ALL)?; // no allocation
+//! println!("tau = {:.2?}, status {:?}", command.tau.as_slice(), command.status);
+//! # Ok::<(), quadbal::controller::ControlError>(())
+//! ```
+//!
+//! It prints the twelve joint torques (N m; LF, RF, LH, RH, each HAA, HFE, KFE) as one row:
+//! `tau = [0.00, 0.59, 13.73, -0.00, 0.59, 13.73, 0.00, 0.59, 14.28, 0.00, 0.59, 14.28], status
+//! Solved`. What a tick returns, on a body moving sideways:
+//!
 //! ```
 //! use quadbal::controller::{BalanceController, QpController, Reference, Settings, State};
 //! use quadbal::{ContactSet, Dynamics, VectorQ};
