@@ -54,7 +54,10 @@ class Plant(Protocol):
       held constant and the `Push`; return `{"q", "v", "time", "substeps", "feet"}` with
       `feet` four dicts (LF, RF, LH, RH) of `contact` (bool), `force` (3, world frame, ground
       on robot, the mean over the step), `slipping`, `lift_off` (bools), `slip` (m, from the
-      touch-down point) and `anchor` (the touch-down point's sphere centre, or None).
+      touch-down point) and `anchor` (the touch-down point's sphere centre, or None); or
+      `{"error": message}` when the plant cannot step (its state as before the call): the run
+      then ends with the message as the plant's failure, as a built-in plant's failed step
+      ends it, and nothing is raised.
     """
 
     name: str

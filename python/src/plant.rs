@@ -4,7 +4,10 @@
 //! and outputs as `quadbal simulate`.
 //!
 //! A Python exception in the plant ends the run (the simulation records it as the plant's
-//! failure) and is raised again to the caller once the run's outputs are written.
+//! failure) and is raised again to the caller once the run's outputs are written. A step that
+//! returns `{"error": message}` instead fails as a built-in plant's step does: the run ends,
+//! the message is its recorded failure, nothing is raised (MuJoCo's plant does this when MuJoCo
+//! finds its state unstable and resets it).
 
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -140,6 +143,16 @@ impl PyPlant {
         }
     }
 
+    /// The `error` of a step's answer, if it has one that is not None: the plant could not
+    /// step (its state is as before the call).
+    fn step_error(&self, out: &Bound<'_, PyAny>) -> PyResult<Option<String>> {
+        let d = out.cast::<PyDict>()?;
+        match d.get_item("error")? {
+            Some(e) if !e.is_none() => Ok(Some(e.str()?.to_string())),
+            _ => Ok(None),
+        }
+    }
+
     fn read_step(&self, out: &Bound<'_, PyAny>) -> PyResult<StepAnswer> {
         let d = out.cast::<PyDict>()?;
         let get = |k: &str| {
@@ -244,6 +257,13 @@ impl Plant for PyPlant {
                 .bind(py)
                 .call_method1("step", (tau, push, dt))
                 .map_err(|e| self.fail(py, e))?;
+            if let Some(message) = self.step_error(&out).map_err(|e| self.fail(py, e))? {
+                return Err(SimError::External {
+                    plant: self.name,
+                    time: self.time,
+                    message,
+                });
+            }
             let (q, v, time, report, anchors) =
                 self.read_step(&out).map_err(|e| self.fail(py, e))?;
             // A plant that returns a non-finite state has diverged: the same check, and the

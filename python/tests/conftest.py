@@ -29,6 +29,19 @@ def cli():
     return run
 
 
+@pytest.fixture(scope="session", autouse=True)
+def no_mujoco_log_file():
+    """MuJoCo writes its warnings into `MUJOCO_LOG.TXT` in the working directory (the
+    repository's root under `make test`): no test leaves one there."""
+    try:
+        from quadbal.mujoco.runner import without_log_file
+    except ImportError:  # the package without MuJoCo: nothing logs
+        yield
+        return
+    with without_log_file():
+        yield
+
+
 def numbers(x) -> str:
     """A vector as the command line's comma-separated list, every digit kept."""
     return ",".join(repr(float(a)) for a in np.asarray(x, dtype=float))

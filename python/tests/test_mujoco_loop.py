@@ -43,6 +43,28 @@ def test_the_baseline_does_not_recover_in_mujoco(tmp_path):
     assert any("slipped" in why or "lifted off" in why for why in s["not_recovered_because"]), s
 
 
+def test_mujocos_reset_of_an_unstable_state_stops_the_run(tmp_path, monkeypatch):
+    """The baseline's oblique push drives MuJoCo's accelerations to NaN at 0.771 s, where MuJoCo
+    resets its state to the model's reference pose. That used to come back as the next state, a
+    body 7 mm above the ground and level, which the simulation took for a fall; now the step
+    fails, the run stops with MuJoCo's warning, and the record ends on the state before."""
+    monkeypatch.chdir(tmp_path)
+    s, out = run(tmp_path, "oblique-push", controller="pseudo-inverse")
+    failure = s["failure"]
+    assert failure.startswith("plant at t = 0.771 s: mujoco plant at t = "), failure
+    assert "MuJoCo reset its state in the step from t = 0.7710 s: Nan, Inf or huge value in QACC" in failure, failure
+    assert s["stopped_at_s"] == pytest.approx(0.771)
+    with open(out / "timeseries.csv") as f:
+        rows = list(csv.DictReader(f))
+    last = rows[-1]
+    # The state the failed step started from, still standing (not MuJoCo's reset pose).
+    assert float(last["t"]) == pytest.approx(0.771) and last["qp_status"] == ""
+    assert float(last["q_z"]) > 0.2, last["q_z"]
+    assert float(rows[-2]["q_z"]) == pytest.approx(float(last["q_z"]), abs=0.05)
+    # MuJoCo printed the warning; it wrote no MUJOCO_LOG.TXT into the working directory.
+    assert not (tmp_path / "MUJOCO_LOG.TXT").exists()
+
+
 def test_the_outputs_are_those_of_quadbal_simulate(tmp_path):
     s, out = run(tmp_path, "standing-push", plots=True)
     ref = tmp_path / "cli"

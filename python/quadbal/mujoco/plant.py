@@ -24,6 +24,16 @@ from .mjcf import LEGS, ContactOptions, foot_radii, write_mjcf
 #: (about 1e-6 m/s) and far below a foot that slides.
 SLIP_SPEED = 1e-3
 
+#: MuJoCo's warnings after which it has reset the state to the model's reference pose
+#: (`mj_checkPos`, `mj_checkVel`, `mj_checkAcc`: a NaN, infinite or huge qpos, qvel or qacc).
+#: Stepping on from there would simulate a robot put back where the model file starts it, so a
+#: step that meets one fails instead.
+RESET_WARNINGS = (
+    mujoco.mjtWarning.mjWARN_BADQPOS,
+    mujoco.mjtWarning.mjWARN_BADQVEL,
+    mujoco.mjtWarning.mjWARN_BADQACC,
+)
+
 
 class MujocoPlant:
     """The robot of `model` (a `quadbal.Model`) in MuJoCo, starting at (q0, v0).
@@ -74,7 +84,13 @@ class MujocoPlant:
 
     def step(self, tau, push, dt: float) -> dict:
         """Advances one control period `dt` under the joint torques `tau` (12,) held constant
-        and `push` (a `quadbal.Push`)."""
+        and `push` (a `quadbal.Push`).
+
+        If MuJoCo finds its state unstable during the step (a NaN, infinite or huge position,
+        velocity or acceleration: `RESET_WARNINGS`), it resets the state to the model's
+        reference pose; the step then puts the state back as it was before the step and
+        returns `{"error": ...}` with MuJoCo's warning, which ends the run as the plant's
+        failure."""
         h = self.model.opt.timestep
         n = int(round(dt / h))
         if n < 1 or abs(n * h - dt) > 1e-9 * dt:
@@ -82,6 +98,7 @@ class MujocoPlant:
         d = self.data
         d.ctrl[:] = tau
         t0 = d.time
+        before = (d.qpos.copy(), d.qvel.copy(), d.act.copy(), [d.warning[w].number for w in RESET_WARNINGS])
         # The push is on over the whole step, off over it, or switches inside it (a window not
         # aligned with the ticks): MuJoCo's substeps run in one call unless it switches.
         on = [self._push_on(push, t0 + k * h) for k in range(n)]
@@ -96,6 +113,13 @@ class MujocoPlant:
             else:
                 d.xfrc_applied[self._body, :] = 0.0
             mujoco.mj_step(self.model, d, nstep=steps)
+            unstable = self._reset_warning(before[3], t0)
+            if unstable is not None:
+                d.xfrc_applied[self._body, :] = 0.0
+                d.qpos[:], d.qvel[:], d.act[:] = before[0], before[1], before[2]
+                d.time = t0
+                mujoco.mj_forward(self.model, d)
+                return {"error": unstable}
         d.xfrc_applied[self._body, :] = 0.0
         # The forces and contacts at the end of the step (MuJoCo's last substep), where the
         # compliant plant reports the mean over its substeps; at 2 substeps per tick the two
@@ -140,6 +164,17 @@ class MujocoPlant:
             })
         self._contact = contact
         return {"q": q, "v": v, "time": float(d.time), "substeps": n, "feet": feet}
+
+    def _reset_warning(self, counts, t0: float) -> str | None:
+        """MuJoCo's text for a reset warning raised since `counts` were read (or since the
+        step from `t0` began: a reset also sets the time back to 0), else None."""
+        d = self.data
+        for w, count in zip(RESET_WARNINGS, counts):
+            stat = d.warning[w]
+            if stat.number != count or (stat.number > 0 and d.time < t0):
+                text = mujoco.mju_warningText(w, stat.lastinfo)
+                return f"MuJoCo reset its state in the step from t = {t0:.4f} s: {text}"
+        return None
 
     @staticmethod
     def _push_on(push, t: float) -> bool:

@@ -3,8 +3,11 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import sys
 import time
+
+import mujoco
 
 import quadbal
 
@@ -25,6 +28,10 @@ def run(scenario, out=None, *, controller: str | None = None, robot: str | None 
     file with the scenario's `[perturbation]` applied (`Scenario.plant_model`,
     `quadbal.mujoco.write_mjcf`) and saved as `model.xml` beside the outputs. The `[sensors]`
     noise and delay act between MuJoCo and the controller, as on the project's plants.
+
+    MuJoCo logs its warnings into `MUJOCO_LOG.TXT` in the working directory by default; during
+    the run it does not (it still prints them): a warning that stops the run (MuJoCo found the
+    state unstable and reset it, `MujocoPlant.step`) is the run's recorded failure.
     """
     if not isinstance(scenario, quadbal.Scenario):
         scenario = quadbal.Scenario.load(str(scenario))
@@ -42,12 +49,29 @@ def run(scenario, out=None, *, controller: str | None = None, robot: str | None 
     opts = options or ContactOptions(friction=mu)
     plant = MujocoPlant(scenario.plant_model, q0, v0, friction=opts.friction,
                         ground_height=sim.ground_height, options=opts)
-    summary = sim.run(out=None if out is None else str(out), plots=plots, plant=plant, replay=replay)
+    with without_log_file():
+        summary = sim.run(out=None if out is None else str(out), plots=plots, plant=plant, replay=replay)
     if out is not None:
         from pathlib import Path
 
         Path(out, "model.xml").write_text(plant.xml)
     return summary
+
+
+@contextlib.contextmanager
+def without_log_file():
+    """MuJoCo's log handler without its file (`MUJOCO_LOG.TXT` in the working directory)
+    inside the block, as it was after."""
+    config = mujoco.MjLogConfig.get()
+    was = config.logto_file
+    config.logto_file = False
+    config.set()
+    try:
+        yield
+    finally:
+        config = mujoco.MjLogConfig.get()
+        config.logto_file = was
+        config.set()
 
 
 def main(argv: list[str] | None = None) -> int:
