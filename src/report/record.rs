@@ -4,8 +4,10 @@
 //!
 //! A run that stops early ends its record with one more sample, [`Sample::at_stop`]: the state
 //! it stopped at (the one the robot fell in, the controller failed on, or the plant could not
-//! step from), with no command and no plant step (its [`status`](Sample::status) is `None`).
-//! So the fall that stops a run is in its record, and the summary's pose errors include it.
+//! step from), with no plant step, and with the command only when the plant's step is what
+//! failed (otherwise its [`status`](Sample::status) is `None`). So the fall that stops a run is
+//! in its record, the summary's pose errors include it, and so does its torque figure the
+//! torques a plant could not integrate.
 
 use std::convert::Infallible;
 
@@ -13,7 +15,7 @@ use nalgebra::{Vector2, Vector3};
 
 use crate::controller::{Command, QpStatus, Reference, State, SupportPolygon, Torques};
 use crate::dynamics::{Dynamics, FootJacobians, FootPositions, FootVector, VectorQ};
-use crate::sim::StepReport;
+use crate::sim::{FootReport, StepReport};
 use crate::{ContactSet, Leg, N_BASE, N_LEGS};
 
 /// One control tick: the state at its start, the command computed from it, and what the plant
@@ -21,9 +23,11 @@ use crate::{ContactSet, Leg, N_BASE, N_LEGS};
 /// acceleration of a stance leg's joint, a swing target of a stance foot, an undefined COP).
 ///
 /// Or, as the last sample of a run that stopped early ([`Sample::at_stop`],
-/// [`is_stop`](Self::is_stop)), the state it stopped at, from which no tick was done: what a
-/// command or a plant step would have given (torques, forces, ratios, slips, COPs,
-/// accelerations, timings) is NaN, the flags are false and the status is `None`.
+/// [`stop`](Self::stop)), the state it stopped at, from which no tick was done: what a plant
+/// step would have given (the plant's forces, ratios, slips, its COP) is NaN and the flags are
+/// false; so is what a command would have given (torques, the controller's forces and COP,
+/// accelerations, timings; status `None`) unless the controller had computed it and the plant's
+/// step failed.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sample {
     /// Time at the start of the tick (s).
@@ -77,7 +81,7 @@ pub struct Sample {
     /// Admissible foot accelerations of the swing feet (NaN for a stance foot).
     pub tip_acc_adm: [Vector3<f64>; N_LEGS],
     /// How the controller's tick went; `None` for the state a run stopped at
-    /// ([`is_stop`](Self::is_stop)), from which no tick was done.
+    /// ([`stop`](Self::stop)) when no command was computed from it.
     pub status: Option<QpStatus>,
     /// The QP solver's iterations (0 for the pseudo-inverse controller and warm starts).
     pub iterations: u32,
@@ -86,6 +90,8 @@ pub struct Sample {
     pub solve_us: f64,
     /// Wall time of the controller's tick (us).
     pub tick_us: f64,
+    /// The state the run stopped at ([`Sample::at_stop`]): no plant step was done from it.
+    pub stop: bool,
 }
 
 /// The facts of a run the outputs need besides the samples.
@@ -275,6 +281,7 @@ impl Sample {
             iterations: cmd.iterations,
             solve_us: solve_time.as_secs_f64() * 1e6,
             tick_us: cmd.tick_time.as_secs_f64() * 1e6,
+            stop: false,
         }
     }
 }
@@ -284,8 +291,11 @@ impl Sample {
     /// the tick that failed, with the gait's contact set `contacts` and `reference` for that
     /// tick, the feet `plant_contacts` the plant has on the ground, the foot positions worked
     /// out with `dynamics`, and the support polygon of `contacts` shrunk by `margin` (the
-    /// controller's for that stance). No command was computed or applied from it: everything
-    /// of a command or a plant step is NaN, the flags false, the status `None`.
+    /// controller's for that stance). No plant step was done from it: everything of one is
+    /// NaN, the flags false. `command`: the controller's, when the plant's step is what failed
+    /// (recorded as [`from_tick`](Self::from_tick) records it); `None`: none was computed,
+    /// everything of a command is NaN too and the status `None`.
+    #[allow(clippy::too_many_arguments)]
     pub fn at_stop(
         t: f64,
         state: &State,
@@ -294,7 +304,33 @@ impl Sample {
         plant_contacts: ContactSet,
         margin: f64,
         dynamics: &impl Dynamics,
+        command: Option<&Command>,
     ) -> Sample {
+        if let Some(command) = command {
+            let mut report = StepReport::default();
+            for leg in Leg::ALL {
+                report.feet[leg.index()] = FootReport {
+                    contact: plant_contacts.contains(leg),
+                    force: Vector3::repeat(f64::NAN),
+                    friction_ratio: f64::NAN,
+                    slipping: false,
+                    lift_off: false,
+                    slip: f64::NAN,
+                };
+            }
+            let tick = Tick {
+                t,
+                contacts,
+                reference: *reference,
+                state: *state,
+                command: *command,
+                report,
+            };
+            return Sample {
+                stop: true,
+                ..Sample::from_tick(&tick, dynamics)
+            };
+        }
         let mut feet = FootPositions::zeros();
         dynamics.foot_positions(&state.q, &mut feet);
         let nan2 = Vector2::repeat(f64::NAN);
@@ -334,12 +370,13 @@ impl Sample {
             iterations: 0,
             solve_us: f64::NAN,
             tick_us: f64::NAN,
+            stop: true,
         }
     }
 
     /// Whether this is the state a run stopped at ([`at_stop`](Self::at_stop)), not a tick.
     pub fn is_stop(&self) -> bool {
-        self.status.is_none()
+        self.stop
     }
 }
 

@@ -5,8 +5,9 @@
 //!   (rad, Euclidean norm of the wrapped Euler-angle errors); a run that stopped early is
 //!   measured up to the state it stopped at (its last sample, [`Sample::at_stop`]), the one
 //!   its failure describes;
-//! - every other figure is over the ticks done (the state a run stopped at had no command and
-//!   no plant step);
+//! - so is the largest torque ratio, if the plant failed to step under the stopping tick's
+//!   command; every other figure is over the ticks done (the state a run stopped at had no
+//!   plant step);
 //! - `settle_time_s`: time from the end of the push (from 0 without one) after which both
 //!   errors stay within the tolerances to the end of the run; `null` if they are outside at the
 //!   end;
@@ -122,8 +123,9 @@ pub struct Summary {
     /// Largest |F_t| / F_z of the plant's force on a stance foot over the run; `null` (infinite)
     /// when a stance foot had a tangential force with F_z <= 0.
     pub max_friction_ratio: f64,
-    /// Largest |tau| / limit of any joint over the run (the model's torque limits): above 1, the
-    /// controller asked for a torque the robot does not have.
+    /// Largest |tau| / limit of any joint over the run (the model's torque limits), the command
+    /// of a tick whose plant step failed included: above 1, the controller asked for a torque
+    /// the robot does not have.
     pub max_torque_ratio: f64,
     /// The slip limit mu: the model's on the rigid plant, the ground's on the compliant one.
     pub friction_coefficient: f64,
@@ -213,13 +215,16 @@ impl Summary {
             if dp > info.position_tolerance || da > info.angle_tolerance {
                 last_bad = Some(s.t);
             }
-            // The state a run stopped at has its pose, nothing of a tick.
-            let Some(tick_status) = s.status else {
+            // The state a run stopped at has its pose, and the command a plant could not step
+            // under if that is what stopped it; nothing else of a tick.
+            if s.status.is_some() {
+                for (tau, limit) in s.tau.iter().zip(&info.torque_limits) {
+                    max_torque_ratio = max_torque_ratio.max(tau.abs() / limit);
+                }
+            }
+            let (Some(tick_status), false) = (s.status, s.stop) else {
                 continue;
             };
-            for (tau, limit) in s.tau.iter().zip(&info.torque_limits) {
-                max_torque_ratio = max_torque_ratio.max(tau.abs() / limit);
-            }
             let mut slipped = false;
             let mut lifted = false;
             for leg in s.contacts.stance_legs() {

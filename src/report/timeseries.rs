@@ -1,7 +1,8 @@
 //! `timeseries.csv`: one row per control tick; a run that stopped early has one row more, the
-//! state it stopped at (at `stopped_at_s` of `summary.json`, [`Sample::at_stop`]), with only
-//! what a state has: `q_*`, `v_*`, `qd_*`, `stance_*`, `down_*`, `foot_*` and `target_*`
-//! (everything of a command or a plant step empty, `qp_status` too).
+//! state it stopped at (at `stopped_at_s` of `summary.json`, [`Sample::at_stop`]), with what a
+//! state has: `q_*`, `v_*`, `qd_*`, `stance_*`, `down_*`, `foot_*` and `target_*`; everything
+//! of a plant step empty (`F_*`, `ratio_*`, `slip_*`, `cop_x`, `cop_y`, `cop_margin`), and of a
+//! command too (`qp_status` included) unless the plant's step under it is what failed.
 //!
 //! Columns (units SI; forces world frame, ground on robot; an empty field is a value that does
 //! not exist at that tick, e.g. the acceleration of a stance leg's joint):

@@ -37,8 +37,8 @@ use nalgebra::Vector3;
 use super::file::{ControllerKind, PlantKind, Scenario, ScenarioError};
 use super::gait::{Gait, GaitError, GaitSample};
 use crate::controller::{
-    BalanceController, ControlError, FootTarget, PseudoInverseController, QpController, Robust,
-    Settings, State,
+    BalanceController, Command, ControlError, FootTarget, PseudoInverseController, QpController,
+    Robust, Settings, State,
 };
 use crate::dynamics::{Dynamics, FootPositions, VectorQ};
 use crate::report::record::{RunInfo, Sample, Tick};
@@ -552,7 +552,8 @@ impl<P: Plant> Simulation<P> {
     /// Once stopped early (not at the scenario's end): the record of the state it stopped at,
     /// [`Sample::at_stop`] at [`RunInfo::stopped_at`], the state the [`Stop`] describes (the
     /// fallen robot; the state the controller failed on; the plant's, as before its failed
-    /// call). [`run_to_end`](Self::run_to_end) records it after the last tick; a loop of
+    /// call, with the command it failed to step under). [`run_to_end`](Self::run_to_end)
+    /// records it after the last tick; a loop of
     /// [`step`](Self::step) calls finds it here.
     pub fn stop_sample(&self) -> Option<&Sample> {
         self.stop_sample.as_ref()
@@ -606,8 +607,9 @@ impl<P: Plant> Simulation<P> {
     }
 
     /// Stops on `stop` at the start of the tick whose gait inputs are `g`, recording it in the
-    /// run's facts and the state it stopped at as the stop sample.
-    fn fail(&mut self, stop: Stop, g: &GaitSample) -> Stop {
+    /// run's facts and the state it stopped at as the stop sample, with the `command` the plant
+    /// failed to step under if that is what failed.
+    fn fail(&mut self, stop: Stop, g: &GaitSample, command: Option<&Command>) -> Stop {
         self.info.failure = Some(stop.to_string());
         self.info.stopped_at = stop.time();
         self.stop_sample = Some(Sample::at_stop(
@@ -618,6 +620,7 @@ impl<P: Plant> Simulation<P> {
             self.plant.contacts(),
             self.settings.margin(g.contacts.n_stance()),
             &self.dynamics,
+            command,
         ));
         self.stopped = Some(stop.clone());
         stop
@@ -629,7 +632,7 @@ impl<P: Plant> Simulation<P> {
         let g = self.tick_inputs(self.feet_down());
         if g.contacts != self.stance {
             if let Err(source) = self.plant.set_stance(g.contacts) {
-                return Err(self.fail(Stop::Plant { t, source }, &g));
+                return Err(self.fail(Stop::Plant { t, source }, &g, None));
             }
             self.stance = g.contacts;
         }
@@ -648,7 +651,7 @@ impl<P: Plant> Simulation<P> {
                 speed: state.v.fixed_rows::<3>(0).norm(),
                 torque_ratio: self.last_torque_ratio,
             };
-            return Err(self.fail(stop, &g));
+            return Err(self.fail(stop, &g, None));
         }
         let measured = match &mut self.noise {
             Some(noise) => noise.measure(&state),
@@ -656,12 +659,12 @@ impl<P: Plant> Simulation<P> {
         };
         let command = match self.controller.step(&measured, &g.reference, g.contacts) {
             Ok(c) => c,
-            Err(source) => return Err(self.fail(Stop::Controller { t, source }, &g)),
+            Err(source) => return Err(self.fail(Stop::Controller { t, source }, &g, None)),
         };
         let tau = self.delay.push(&command.tau);
         let report = match self.plant.step(&tau, &self.push, self.dt) {
             Ok(r) => r,
-            Err(source) => return Err(self.fail(Stop::Plant { t, source }, &g)),
+            Err(source) => return Err(self.fail(Stop::Plant { t, source }, &g, Some(&command))),
         };
         let limits = &self.info.torque_limits;
         self.last_torque_ratio = Some(

@@ -210,3 +210,102 @@ fn a_finished_qp_run_has_qp_timing_and_no_stop() {
     // Lift-off as the tables say it.
     assert!(!s.lift_off && v.contains("lift-off no,"), "{v}");
 }
+
+/// A plant that integrates like the rigid one but fails its step from `fail_at` (s) on, as
+/// MuJoCo's plant does when MuJoCo finds its state unstable.
+struct FailsAt {
+    inner: quadbal::sim::RigidPlant<quadbal::GeneratedDynamics>,
+    fail_at: f64,
+}
+
+impl quadbal::sim::Plant for FailsAt {
+    fn name(&self) -> &'static str {
+        "fails-at"
+    }
+    fn q(&self) -> &quadbal::VectorQ {
+        self.inner.q()
+    }
+    fn v(&self) -> &quadbal::VectorQ {
+        self.inner.v()
+    }
+    fn time(&self) -> f64 {
+        self.inner.time()
+    }
+    fn contacts(&self) -> quadbal::ContactSet {
+        self.inner.contacts()
+    }
+    fn anchors(&self) -> [Option<nalgebra::Vector3<f64>>; 4] {
+        self.inner.anchors()
+    }
+    fn set_stance(&mut self, set: quadbal::ContactSet) -> Result<(), quadbal::sim::SimError> {
+        self.inner.set_stance(set)
+    }
+    fn step(
+        &mut self,
+        tau: &quadbal::sim::JointTorques,
+        push: &quadbal::sim::Push,
+        dt: f64,
+    ) -> Result<quadbal::sim::StepReport, quadbal::sim::SimError> {
+        if self.inner.time() >= self.fail_at - 1e-9 {
+            return Err(quadbal::sim::SimError::External {
+                plant: "fails-at",
+                time: self.inner.time(),
+                message: "unstable".to_owned(),
+            });
+        }
+        self.inner.step(tau, push, dt)
+    }
+}
+
+/// When the plant's step is what fails, the stop's sample has the command it failed under (the
+/// torques, the controller's forces, the status), no plant figures, and the summary's torque
+/// figure counts it; the tick is not one of the ticks done.
+#[test]
+fn a_failed_plant_step_records_the_command_it_failed_under() {
+    let scenario = Scenario::resolve("standing-push").unwrap();
+    let sim = Simulation::new(&scenario).unwrap();
+    let start = sim.state();
+    let rigid =
+        quadbal::sim::RigidPlant::new(quadbal::builtin::dynamics(), start.q, start.v, sim.stance())
+            .unwrap()
+            .with_ground(sim.ground_height())
+            .unwrap();
+    let mut sim = sim.with_plant(FailsAt {
+        inner: rigid,
+        fail_at: 0.55,
+    });
+    let mut samples = Vec::new();
+    let stop = sim.run_to_end(&mut samples).unwrap();
+    assert!(
+        matches!(stop, Stop::Plant { t, .. } if (t - 0.55).abs() < 1e-9),
+        "{stop:?}"
+    );
+    let last = samples.last().unwrap();
+    assert!(last.is_stop() && (last.t - 0.55).abs() < 1e-9);
+    assert!(last.status.is_some(), "the command is recorded");
+    assert!(last.tau.iter().all(|x| x.is_finite()));
+    assert!(last.force_cmd.iter().all(|x| x.is_finite()));
+    assert!(last.force.iter().all(|x| x.is_nan()) && last.cop_margin.is_nan());
+    let info = sim.into_info();
+    let s = Summary::new(&info, &samples);
+    assert_eq!(s.ticks, samples.len() - 1);
+    let status_total =
+        s.qp_status.solved + s.qp_status.almost_solved + s.qp_status.singular_leg_hold;
+    assert_eq!(status_total, s.ticks);
+    let ratio = last
+        .tau
+        .iter()
+        .zip(&info.torque_limits)
+        .fold(0.0_f64, |r, (x, l)| r.max(x.abs() / l));
+    assert!(s.max_torque_ratio >= ratio);
+    // The CSV row has the command and nothing of the plant.
+    let csv = timeseries::to_csv(&samples);
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let row: Vec<&str> = lines.last().unwrap().split(',').collect();
+    let field = |name: &str| row[header.iter().position(|h| *h == name).unwrap()];
+    assert_eq!(field("qp_status"), "solved");
+    assert!(field("tau_LF_KFE").parse::<f64>().unwrap().is_finite());
+    assert_eq!(field("F_LF_z"), "");
+    assert_eq!(field("ratio_LF"), "");
+}
