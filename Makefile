@@ -74,6 +74,7 @@ test-outside:
 	@d=$$(mktemp -d) && bin=$(CURDIR)/target/release/quadbal && cd $$d && \
 	  $$bin simulate standing-push --out out/standing-push >/dev/null && test -s out/standing-push/summary.json && \
 	  $$bin solve --v 0,1,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0 >/dev/null && \
+	  $$bin dynamics >/dev/null && \
 	  $$bin dynamics --q 0,0,0.35,0,0,0,0,0.6,-1.2,0,0.6,-1.2,0,0.6,-1.2,0,0.6,-1.2 --v 0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0 >/dev/null && \
 	  rm -rf $$d && echo "quadbal simulate, solve, dynamics run outside the repository"
 
