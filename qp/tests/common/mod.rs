@@ -14,6 +14,7 @@ use quadbal_qp::{ActiveSet, Bound, Qp, Settings, Solution, Solver, Status};
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
+#[allow(unused_imports)] // Used by the tests that draw random problems.
 pub use rand::SeedableRng;
 
 pub type Rng8 = ChaCha8Rng;
