@@ -828,6 +828,9 @@ mod tests {
                 iterations += a.iterations;
             }
         }
-        assert!(iterations > 10_000, "the problems should exercise the iterations");
+        assert!(
+            iterations > 10_000,
+            "the problems should exercise the iterations"
+        );
     }
 }
