@@ -8,9 +8,10 @@ use crate::Error;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Settings {
     /// Most iterations of one solve: every constraint added (a full step) and every constraint
-    /// dropped (a partial step, or a negative multiplier dropped from a warm start) counts one.
-    /// When it is reached the solve stops with [`Status::MaxIterations`](crate::Status) and the
-    /// last (dual feasible, primal infeasible) iterate. Default 100: a solve adds each row of
+    /// dropped (a partial step) counts one. When it is reached the solve stops with
+    /// [`Status::MaxIterations`](crate::Status) and the last (dual feasible, primal infeasible)
+    /// iterate. A warm start's drops of rows with negative multipliers (at most n) count too,
+    /// but always complete, so that the point returned is dual feasible. Default 100: a solve adds each row of
     /// its final active set (at most n) once, plus a few additions and drops when a row enters
     /// and leaves again; the controller-sized random tests (n = 12, m = 48) need at most a few
     /// tens.

@@ -31,11 +31,12 @@ pub enum Status {
     Solved,
     /// Primal infeasible: the dual method found a violated row that no step can satisfy (its
     /// normal is a nonpositive combination of the active ones), or a row's bounds exclude every
-    /// value (l > u, l = +inf, u = -inf, a zero row whose bounds exclude 0). x is the last
-    /// iterate, not a solution.
+    /// value (l > u, l = +inf, u = -inf, a zero row whose bounds exclude 0; then x, y are zero).
+    /// Otherwise x and y are the last iterate, not a solution (see `MaxIterations`).
     Infeasible,
-    /// `max_iter` iterations without reaching a solution. x is the last iterate: dual feasible,
-    /// the minimiser over its active set, but violating some row.
+    /// `max_iter` iterations without reaching a solution. x and y are the last iterate: they
+    /// satisfy stationarity and dual feasibility (y includes the multiplier of the row that was
+    /// being added, which may be violated), not primal feasibility.
     MaxIterations,
     /// H is not (numerically) positive definite: a Cholesky pivot below 100 ε of H's largest
     /// diagonal entry, or none positive. x is zero.
@@ -70,7 +71,8 @@ pub struct Solution<const N: usize, const M: usize> {
     pub x: SVector<f64, N>,
     /// One multiplier per row (leading m entries; the rest zero), signed as Clarabel's and
     /// OSQP's: H x + g + Aᵀ y = 0, y_i >= 0 when row i is at its upper bound, y_i <= 0 at its
-    /// lower bound, either sign for an equality, exactly 0 for a row not in the active set.
+    /// lower bound, either sign for an equality, exactly 0 for a row not in the active set
+    /// (on `Solved`; see [`Status::MaxIterations`] for the last iterate's).
     pub y: SVector<f64, M>,
     /// The active rows (at most n, linearly independent), in the solver's order.
     pub active: ActiveSet<N>,
@@ -139,6 +141,11 @@ pub struct Solver<const N: usize, const M: usize> {
     ax: [f64; M],
     x0: [f64; N],
     x: [f64; N],
+    /// The row being added when the iterations stopped, its normal's sign and multiplier (0
+    /// when none: the last major iteration completed).
+    pending_row: usize,
+    pending_sign: f64,
+    pending_u: f64,
     /// The paths of x and u (see [`PATH_RATIO`]).
     path_x: f64,
     path_u: f64,
@@ -173,6 +180,9 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             ax: [0.0; M],
             x0: [0.0; N],
             x: [0.0; N],
+            pending_row: 0,
+            pending_sign: 1.0,
+            pending_u: 0.0,
             path_x: 0.0,
             path_u: 0.0,
             np: [0.0; N],
@@ -287,18 +297,13 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         self.path_x = self.x0.iter().fold(0.0f64, |s, v| s.max(v.abs()));
         self.path_u = 0.0;
         let mut iterations = 0;
-        let mut status = None;
+        self.pending_u = 0.0;
         if let Some(set) = warm {
-            match self.warm_start(qp, set, &mut iterations) {
-                Ok(true) => {}
-                Ok(false) => self.solution.warm_start = WarmStart::Rejected,
-                Err(s) => status = Some(s),
+            if !self.warm_start(qp, set, &mut iterations) {
+                self.solution.warm_start = WarmStart::Rejected;
             }
         }
-        let mut status = match status {
-            Some(s) => s,
-            None => self.iterate(qp, &mut iterations),
-        };
+        let mut status = self.iterate(qp, &mut iterations);
         // Refine the solution on its active set when the path to it was long against its size
         // (rounding then matters); if that moved x by more than a fraction of the feasibility
         // tolerance, a row the iterations saw as satisfied may no longer be: check again (and
@@ -442,21 +447,16 @@ impl<const N: usize, const M: usize> Solver<N, M> {
     /// Builds the factor of `set` and the S-pair it defines. Ok(false): the set is not
     /// consistent and the cold start is restored.
     #[inline(always)]
-    fn warm_start(
-        &mut self,
-        qp: &Qp<N, M>,
-        set: &ActiveSet<N>,
-        iterations: &mut u32,
-    ) -> Result<bool, Status> {
+    fn warm_start(&mut self, qp: &Qp<N, M>, set: &ActiveSet<N>, iterations: &mut u32) -> bool {
         let (n, m) = (qp.n(), qp.m());
         if set.len() > n {
-            return Ok(false);
+            return false;
         }
         self.j0 = self.f.j;
         for (row, bound) in set.iter() {
             if row >= m || self.state[row] != INACTIVE {
                 self.undo_warm_start();
-                return Ok(false);
+                return false;
             }
             let eq = qp.l[row] == qp.u[row];
             let sign = match bound {
@@ -465,19 +465,21 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 Bound::Upper if qp.u[row].is_finite() => -1.0,
                 _ => {
                     self.undo_warm_start();
-                    return Ok(false);
+                    return false;
                 }
             };
             let b = self.load_row(qp, row, sign);
             self.project_np(n);
             if self.null_component(n).1 {
                 self.undo_warm_start();
-                return Ok(false);
+                return false;
             }
             self.push_active(n, row, sign, eq, b, 0.0);
         }
         // The minimiser on the set; drop the most negative inequality multiplier until none is
-        // negative, so that the start is dual feasible (each drop an iteration).
+        // negative, so that the start is dual feasible (each drop an iteration; at most n of
+        // them, always completed, so that even a start that uses up `max_iter` returns a dual
+        // feasible point).
         loop {
             self.solve_on_active_set();
             let mut worst = (0.0, usize::MAX);
@@ -487,10 +489,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 }
             }
             if worst.1 == usize::MAX {
-                return Ok(true);
-            }
-            if *iterations >= self.settings.max_iter {
-                return Err(Status::MaxIterations);
+                return true;
             }
             *iterations += 1;
             self.drop_active(worst.1);
@@ -663,8 +662,14 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             // s = n⁺·x - b < 0: p's (oriented) slack; u_p its multiplier.
             let mut s = sign * self.ax[p] - b;
             let mut u_p = 0.0;
+            // If the solve stops before p joins (the limit, or infeasibility), p's multiplier
+            // belongs to the returned point: H x + g = N u + u_p n⁺ holds only with it.
+            self.pending_row = p;
+            self.pending_sign = sign;
+            self.pending_u = 0.0;
             loop {
                 if *iterations >= self.settings.max_iter {
+                    self.pending_u = u_p;
                     return Err(Status::MaxIterations);
                 }
                 *iterations += 1;
@@ -688,6 +693,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 // The primal step length t2: p's slack to zero along z (n⁺·z = |d₂|²).
                 let t2 = if dependent { f64::INFINITY } else { -s / d2 };
                 if k == usize::MAX && dependent {
+                    self.pending_u = u_p;
                     return Err(Status::Infeasible);
                 }
                 let t = t1.min(t2);
@@ -728,6 +734,9 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         sol.iterations = iterations;
         for c in 0..n {
             sol.x[c] = self.x[c];
+        }
+        if status != Status::Solved && self.pending_u != 0.0 {
+            sol.y[self.pending_row] = -self.pending_sign * self.pending_u;
         }
         for k in 0..q {
             let row = self.act_row[k];
