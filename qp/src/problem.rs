@@ -107,26 +107,39 @@ impl<const N: usize, const M: usize> Qp<N, M> {
     /// See [`KktResidual`] for the scaling of each condition.
     pub fn kkt_residual(&self, x: &SVector<f64, N>, y: &SVector<f64, M>) -> KktResidual {
         let (n, m) = (self.n, self.m);
-        let mut ax = [0.0; M];
-        for (i, v) in ax.iter_mut().enumerate().take(m) {
-            *v = (0..n).map(|c| self.a[(i, c)] * x[c]).sum();
+        // Row values and their magnitudes sum_c |a_ic x_c|: the scale at which a_i x is
+        // computed, and so at which it can be right.
+        let (mut ax, mut ax_abs) = ([0.0; M], [0.0; M]);
+        for i in 0..m {
+            for c in 0..n {
+                let t = self.a[(i, c)] * x[c];
+                ax[i] += t;
+                ax_abs[i] += t.abs();
+            }
         }
-        // Stationarity.
-        let (mut r_inf, mut hx_inf, mut g_inf, mut aty_inf) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+        // Stationarity, against the magnitude of its terms, (|H| |x| + |g| + |A|ᵀ |y|)_j.
+        let (mut r_inf, mut scale) = (0.0f64, 0.0f64);
         for j in 0..n {
-            let hx: f64 = (0..n).map(|i| self.h_sym(j, i) * x[i]).sum();
-            let aty: f64 = (0..m).map(|i| self.a[(i, j)] * y[i]).sum();
-            r_inf = nan_max(r_inf, (hx + self.g[j] + aty).abs());
-            hx_inf = nan_max(hx_inf, hx.abs());
-            g_inf = nan_max(g_inf, self.g[j].abs());
-            aty_inf = nan_max(aty_inf, aty.abs());
+            let (mut r, mut mag) = (self.g[j], self.g[j].abs());
+            for i in 0..n {
+                let t = self.h_sym(j, i) * x[i];
+                r += t;
+                mag += t.abs();
+            }
+            for i in 0..m {
+                let t = self.a[(i, j)] * y[i];
+                r += t;
+                mag += t.abs();
+            }
+            r_inf = nan_max(r_inf, r.abs());
+            scale = nan_max(scale, mag);
         }
-        let stationarity = r_inf / nan_max(1.0, nan_max(hx_inf, nan_max(g_inf, aty_inf)));
+        let stationarity = r_inf / nan_max(1.0, scale);
         let y_scale = nan_max(1.0, (0..m).fold(0.0, |s, i| nan_max(s, y[i].abs())));
         let (mut primal, mut dual, mut complementarity) = (0.0f64, 0.0f64, 0.0f64);
-        for (i, &axi) in ax.iter().enumerate().take(m) {
-            let (l, u, yi) = (self.l[i], self.u[i], y[i]);
-            let row_scale = nan_max(1.0, axi.abs());
+        for i in 0..m {
+            let (l, u, yi, axi) = (self.l[i], self.u[i], y[i], ax[i]);
+            let row_scale = nan_max(1.0, ax_abs[i]);
             let violation = nan_max(0.0, nan_max(l - axi, axi - u));
             primal = nan_max(primal, violation / row_scale);
             // A multiplier of a side with no bound is dual infeasible; of a side with one, it
@@ -187,18 +200,23 @@ fn nan_max(a: f64, b: f64) -> f64 {
 }
 
 /// The KKT conditions of a candidate (x, y), each as a relative residual (0 at an exact
-/// solution, rounding-level at a solution computed in floating point). With `Ax` the row values:
+/// solution, rounding-level at a solution computed in floating point). Each residual is
+/// divided by the magnitude of the terms it sums, floored at 1, i.e. the scale at which
+/// floating point can compute it at all (a componentwise backward error):
 ///
-/// - `stationarity`: ‖Hx + g + Aᵀy‖∞ / max(1, ‖Hx‖∞, ‖g‖∞, ‖Aᵀy‖∞);
-/// - `primal`: max_i of row i's bound violation / max(1, |(Ax)_i|);
+/// - `stationarity`: ‖Hx + g + Aᵀy‖∞ / max(1, ‖|H||x| + |g| + |A|ᵀ|y|‖∞);
+/// - `primal`: max_i of row i's bound violation / max(1, (|A||x|)_i);
 /// - `dual`: max_i of the multiplier on a side without a bound (y_i > 0 with u_i = +inf,
 ///   y_i < 0 with l_i = -inf) / max(1, ‖y‖∞);
 /// - `complementarity`: max_i of |y_i| times the slack of the bound its sign refers to,
-///   / (max(1, ‖y‖∞) max(1, |(Ax)_i|)).
+///   / (max(1, ‖y‖∞) max(1, (|A||x|)_i)).
 ///
-/// For the controller's QP, whose data are O(1) in its scaled units, these are absolute
-/// residuals in those units; "KKT to 1e-9" is [`KktResidual::max`] `<= 1e-9`. Every field is
-/// NaN if the candidate or the data hold a NaN, and then `max` is NaN too (no certificate).
+/// For the controller's QP, whose data and solution are O(1) in its scaled units, the floors
+/// apply and these are absolute residuals in those units; "KKT to 1e-9" is
+/// [`KktResidual::max`] `<= 1e-9`. (With a large x, |A||x| can be far above |Ax|: a row value
+/// of order one summed from terms of order 1e4 is known only to about 1e-12 in absolute terms,
+/// and the scaling says so.) Every field is NaN if the candidate or the data hold a NaN, and
+/// then `max` is NaN too (no certificate).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct KktResidual {
     /// ‖Hx + g + Aᵀy‖∞, relative.

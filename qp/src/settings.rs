@@ -11,17 +11,19 @@ pub struct Settings {
     /// dropped (a partial step) counts one. When it is reached the solve stops with
     /// [`Status::MaxIterations`](crate::Status) and the last (dual feasible, primal infeasible)
     /// iterate. A warm start's drops of rows with negative multipliers (at most n) count too,
-    /// but always complete, so that the point returned is dual feasible. Default 100: a solve adds each row of
-    /// its final active set (at most n) once, plus a few additions and drops when a row enters
-    /// and leaves again; the controller-sized random tests (n = 12, m = 48) need at most a few
-    /// tens.
+    /// but always complete, so that the point returned is dual feasible. Default 200: a solve
+    /// adds each row of its final active set (at most n) once, plus the rows it adds and drops
+    /// again on the way; the controller's own QPs take at most 13 from cold, and of 100,000
+    /// random QPs per size in the tests (natural ones with their unconstrained minimiser far
+    /// out) none took more than 68 at n = 12, m = 48, nor more than 103 of 10,000 at the
+    /// capacity n = 24, m = 64.
     pub max_iter: u32,
     /// Primal feasibility tolerance: row i counts as satisfied while it violates its bound by at
-    /// most `tol_feas * max(|a_i|, |bound|)` (|a_i| the row's Euclidean norm), i.e. a relative
-    /// distance of `tol_feas` from its half-space. The solve ends when every row is satisfied in
-    /// this sense. Default 1e-10: well above the rounding of `a_i x` for data and solutions of
-    /// order one (about 1e-15) and well below the 1e-9 at which a caller certifies the KKT
-    /// conditions.
+    /// most `tol_feas * max(|a_i|₂, |bound|, |a_i|₁ |x|∞)`, i.e. a relative distance of
+    /// `tol_feas` from its half-space, or, for a large x, `tol_feas` relative to the scale at
+    /// which a_i x is computed. The solve ends when every row is satisfied in this sense.
+    /// Default 1e-10: well above the rounding of `a_i x` for data and solutions of order one
+    /// (about 1e-15) and well below the 1e-9 at which a caller certifies the KKT conditions.
     pub tol_feas: f64,
     /// Linear-dependence tolerance: a row whose normal, in the metric of H^-1, has a component
     /// orthogonal to the active rows' normals below `tol_dependent` of its length is treated as
@@ -35,7 +37,7 @@ pub struct Settings {
 impl Default for Settings {
     fn default() -> Self {
         Settings {
-            max_iter: 100,
+            max_iter: 200,
             tol_feas: 1e-10,
             tol_dependent: 1e-10,
         }

@@ -135,9 +135,11 @@ pub struct Solver<const N: usize, const M: usize> {
     act_b: [f64; N],
     state: [u8; M],
     inv_norm: [f64; M],
-    /// Violation thresholds of each side: tol_feas max(|a_i|, |bound|).
+    /// Violation thresholds of each side: tol_feas max(|a_i|, |bound|), and |a_i|₁ for the
+    /// part that grows with x (tol_feas |a_i|₁ |x|∞).
     thr_lo: [f64; M],
     thr_up: [f64; M],
+    norm1: [f64; M],
     ax: [f64; M],
     x0: [f64; N],
     x: [f64; N],
@@ -177,6 +179,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             inv_norm: [0.0; M],
             thr_lo: [0.0; M],
             thr_up: [0.0; M],
+            norm1: [0.0; M],
             ax: [0.0; M],
             x0: [0.0; N],
             x: [0.0; N],
@@ -357,9 +360,12 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         // row's norm non-finite, which the row loop checks.
         let a = qp.a.as_slice();
         let mut norm2 = [0.0; M];
+        self.norm1 = [0.0; M];
         for c in 0..n {
-            for (s, v) in norm2[..m].iter_mut().zip(&a[M * c..M * c + m]) {
-                *s += v * v;
+            let col = &a[M * c..M * c + m];
+            for ((s2, s1), v) in norm2[..m].iter_mut().zip(&mut self.norm1[..m]).zip(col) {
+                *s2 += v * v;
+                *s1 += v.abs();
             }
         }
         let tol = self.settings.tol_feas;
@@ -639,18 +645,23 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                     *v += xc * aic;
                 }
             }
-            // The most violated row by distance to its half-space.
+            // The most violated row by distance to its half-space. A violation counts beyond
+            // tol_feas max(|a_i|, |bound|, |a_i|₁ |x|∞): the last term is the scale at which
+            // a_i x is computed, whose rounding is no violation.
+            let x_inf = self.x.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+            let tol_x = self.settings.tol_feas * x_inf;
             let (mut p, mut best, mut sign) = (usize::MAX, 0.0, 1.0);
             for i in 0..m {
                 if self.state[i] != INACTIVE {
                     continue;
                 }
+                let grows = tol_x * self.norm1[i];
                 let below = l[i] - self.ax[i];
-                if below > self.thr_lo[i] && below * self.inv_norm[i] > best {
+                if below > self.thr_lo[i].max(grows) && below * self.inv_norm[i] > best {
                     (p, best, sign) = (i, below * self.inv_norm[i], 1.0);
                 }
                 let above = self.ax[i] - u[i];
-                if above > self.thr_up[i] && above * self.inv_norm[i] > best {
+                if above > self.thr_up[i].max(grows) && above * self.inv_norm[i] > best {
                     (p, best, sign) = (i, above * self.inv_norm[i], -1.0);
                 }
             }

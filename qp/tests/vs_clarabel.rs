@@ -6,9 +6,10 @@
 //! the active set must also match the planted ones. And a warm start from the solution's own
 //! active set must end after 0 iterations at the same point.
 //!
-//! Default: 2000 problems per size (`QUADBAL_QP_CASES` overrides). The long run, 100,000 per
-//! size, is the ignored test:
-//! `cargo test --release -p quadbal-qp --test vs_clarabel -- --ignored`.
+//! Default: 3000 problems per size in a release build (as `make test` runs the tests; a few
+//! seconds), 400 in a debug build, whose Clarabel is some twenty times slower
+//! (`QUADBAL_QP_CASES` overrides both). The long run, 100,000 per size, is the ignored test:
+//! `cargo test --release -p quadbal-qp --test vs_clarabel -- --ignored --nocapture`.
 
 mod common;
 
@@ -148,7 +149,7 @@ fn all_sizes(cases: usize) {
 
 #[test]
 fn matches_clarabel() {
-    all_sizes(cases(2000));
+    all_sizes(cases(if cfg!(debug_assertions) { 400 } else { 3000 }));
 }
 
 #[test]

@@ -282,7 +282,8 @@ pub fn row_values<const N: usize, const M: usize>(qp: &Qp<N, M>, x: &SVector<f64
 }
 
 /// Whether the solution is strictly complementary with margin `delta` (every inequality row
-/// either has |y_i| > delta or a slack > delta) and its active inequality rows, by the
+/// either has |y_i| > delta max(1, |y|∞) or a slack > delta max(1, (|A||x|)_i), the scales at
+/// which an interior-point solution tells them apart) and its active inequality rows, by the
 /// multipliers' signs, as a per-row list.
 pub fn strict_active_set<const N: usize, const M: usize>(
     qp: &Qp<N, M>,
@@ -290,6 +291,7 @@ pub fn strict_active_set<const N: usize, const M: usize>(
     delta: f64,
 ) -> Option<Vec<Option<Bound>>> {
     let ax = row_values(qp, &sol.x);
+    let y_scale = sol.y.amax().max(1.0);
     let mut out = vec![None; qp.m()];
     for i in 0..qp.m() {
         let (l, u) = (qp.l[i], qp.u[i]);
@@ -297,11 +299,15 @@ pub fn strict_active_set<const N: usize, const M: usize>(
             out[i] = Some(Bound::Equality);
             continue;
         }
+        let row_scale: f64 = (0..qp.n())
+            .map(|c| (qp.a[(i, c)] * sol.x[c]).abs())
+            .sum::<f64>()
+            .max(1.0);
         let slack = (ax[i] - l).min(u - ax[i]);
         let y = sol.y[i];
-        if y.abs() > delta {
+        if y.abs() > delta * y_scale {
             out[i] = Some(if y > 0.0 { Bound::Upper } else { Bound::Lower });
-        } else if slack <= delta {
+        } else if slack <= delta * row_scale {
             return None;
         }
     }
