@@ -1,4 +1,4 @@
-//! An exact dense dual active-set solver for small strictly convex QPs,
+//! An exact dense dual active-set solver for small strictly convex QPs:
 //!
 //! ```text
 //! minimise  1/2 xᵀ H x + gᵀ x   subject to   l <= A x <= u,   H symmetric positive definite,
@@ -25,9 +25,19 @@
 //! unbounded.
 //!
 //! The result is exact to rounding: on [`Status::Solved`] every row holds to
-//! [`Settings::tol_feas`] (relative), the multipliers have the right signs exactly, and x and
-//! the multipliers are recomputed from the final active set. [`Qp::kkt_residual`] measures the
-//! KKT conditions of any candidate, so a caller can certify a solution ("KKT to 1e-9").
+//! [`Settings::tol_feas`] (relative, 1e-10 by default), the multipliers have the right signs
+//! exactly, and when the path of the iterations was long against the solution's size (a far
+//! unconstrained minimiser, whose digits the sum of steps loses) x and the multipliers get one
+//! or two steps of iterative refinement on the final active set. [`Qp::kkt_residual`] measures
+//! the KKT conditions of any candidate, so a caller can certify a solution ("KKT to 1e-9").
+//! Failures are statuses, never panics, and no status returns a NaN.
+//!
+//! Tolerances: [`Settings::tol_feas`] for primal feasibility, [`Settings::tol_dependent`] for
+//! treating a row as linearly dependent on the active ones; a Cholesky pivot below 100 ε of
+//! H's largest diagonal entry means H is not positive definite.
+//!
+//! On x86-64 the solve is compiled twice, for the baseline and for AVX2, and picks the second
+//! at run time where the CPU has it; both give the same bits (no FMA, fixed summation orders).
 //!
 //! # Example
 //!

@@ -108,7 +108,8 @@ fn controller_qps_match_clarabel() {
         let xr = SVector::<f64, 12>::from_fn(|i, _| reference.x.get(i).copied().unwrap_or(0.0));
         let diff = rel_diff(sol.objective, qp.objective(&xr));
         assert!(diff <= 1e-9, "{}: objective differs by {diff:e}", f.name);
-        if let Some(ours) = strict_active_set(qp, &sol, 1e-6) {
+        let ours = strict_active_set(qp, &sol, 1e-6);
+        if let (Some(ours), false) = (ours, reference.ambiguous) {
             assert_eq!(ours, reference.active, "{}: active set", f.name);
             compared += 1;
         }

@@ -1,7 +1,8 @@
 //! Against Clarabel on random strictly convex QPs of the controller's sizes (n = 3, 6, 9, 12;
 //! m up to 48; and the capacity limit n = 24, m = 64): every solve is `Solved`, KKT to 1e-9,
 //! the objective equal to Clarabel's to 1e-9 (relative), and, where the optimum is strictly
-//! complementary, the same active set as Clarabel's. Half the problems are planted (solution and
+//! complementary (and Clarabel's solution resolves every row as clearly active or inactive),
+//! the same active set as Clarabel's. Half the problems are planted (solution and
 //! active set known by construction, up to n active rows, so many rows are active): there x and
 //! the active set must also match the planted ones. And a warm start from the solution's own
 //! active set must end after 0 iterations at the same point.
@@ -28,6 +29,7 @@ struct Stats {
     max_iterations: u32,
     total_iterations: u64,
     clarabel_not_solved: usize,
+    clarabel_statuses: std::collections::BTreeMap<String, usize>,
 }
 
 fn check<const N: usize, const M: usize>(n: usize, max_m: usize, cases: usize, seed: u64) -> Stats {
@@ -70,20 +72,35 @@ fn check<const N: usize, const M: usize>(n: usize, max_m: usize, cases: usize, s
         }
 
         let reference = clarabel(&qp);
+        let xr =
+            nalgebra::SVector::<f64, N>::from_fn(|i, _| reference.x.get(i).copied().unwrap_or(0.0));
         if reference.status != clarabel::solver::SolverStatus::Solved {
-            // Clarabel at 1e-13 sometimes stops at AlmostSolved; the comparison then holds
-            // only to its reduced tolerances and is skipped (counted).
+            // Clarabel at 1e-13 sometimes stops short (AlmostSolved, InsufficientProgress).
+            // Its default tolerances (1e-8) then give the reference for the objective, to
+            // 1e-7; the active set is not compared (counted).
             stats.clarabel_not_solved += 1;
-        } else {
-            let xr = nalgebra::SVector::<f64, N>::from_fn(
-                |i, _| {
-                    if i < n {
-                        reference.x[i]
-                    } else {
-                        0.0
-                    }
-                },
+            *stats
+                .clarabel_statuses
+                .entry(format!("{:?}", reference.status))
+                .or_default() += 1;
+            let defaults = clarabel::solver::DefaultSettings {
+                verbose: false,
+                ..Default::default()
+            };
+            let loose = clarabel_with(&qp, defaults);
+            assert_eq!(
+                loose.status,
+                clarabel::solver::SolverStatus::Solved,
+                "{what}"
             );
+            let xl =
+                nalgebra::SVector::<f64, N>::from_fn(|i, _| loose.x.get(i).copied().unwrap_or(0.0));
+            let diff = rel_diff(sol.objective, qp.objective(&xl));
+            assert!(
+                diff <= 1e-7,
+                "{what}: objective off Clarabel's (1e-8) by {diff:e}"
+            );
+        } else {
             let diff = rel_diff(sol.objective, qp.objective(&xr));
             stats.max_objective_diff = stats.max_objective_diff.max(diff);
             assert!(
@@ -92,7 +109,8 @@ fn check<const N: usize, const M: usize>(n: usize, max_m: usize, cases: usize, s
                 sol.objective,
                 qp.objective(&xr)
             );
-            if let Some(ours) = strict_active_set(&qp, &sol, 1e-6) {
+            let ours = strict_active_set(&qp, &sol, 1e-6);
+            if let (Some(ours), false) = (ours, reference.ambiguous) {
                 stats.sets_compared += 1;
                 assert_eq!(
                     ours,
@@ -122,7 +140,7 @@ fn report(n: usize, s: &Stats) {
     eprintln!(
         "n = {n}: {} cases ({} planted), {} active sets compared, max |objective - Clarabel's| \
          {:.1e}, max KKT {:.1e}, max planted x error {:.1e}, iterations mean {:.2} max {}, \
-         Clarabel not Solved {}",
+         Clarabel not Solved {} {:?}",
         s.cases,
         s.planted,
         s.sets_compared,
@@ -131,7 +149,8 @@ fn report(n: usize, s: &Stats) {
         s.max_planted_x_err,
         s.total_iterations as f64 / s.cases as f64,
         s.max_iterations,
-        s.clarabel_not_solved
+        s.clarabel_not_solved,
+        s.clarabel_statuses
     );
     // Clarabel must confirm nearly every case, or the comparison proves little.
     assert!(s.clarabel_not_solved * 100 <= s.cases, "{s:?}");

@@ -181,6 +181,10 @@ pub struct Reference {
     pub y: Vec<f64>,
     /// Per row: the bound Clarabel has active (multiplier above slack), if any.
     pub active: Vec<Option<Bound>>,
+    /// Whether some inequality's multiplier and slack are within a factor 100 of each other:
+    /// Clarabel has not resolved whether that row is active (its complementarity s z is
+    /// small, not s or z), so its active set is no reference.
+    pub ambiguous: bool,
     pub objective: f64,
 }
 
@@ -198,9 +202,18 @@ pub fn reference_settings() -> DefaultSettings<f64> {
     }
 }
 
-/// Solves `qp` with Clarabel: equality rows in a zero cone, then each finite upper bound as
-/// a_i x <= u_i and each finite lower bound as -a_i x <= -l_i in the nonnegative cone.
+/// Solves `qp` with Clarabel at [`reference_settings`]: equality rows in a zero cone, then each
+/// finite upper bound as a_i x <= u_i and each finite lower bound as -a_i x <= -l_i in the
+/// nonnegative cone.
 pub fn clarabel<const N: usize, const M: usize>(qp: &Qp<N, M>) -> Reference {
+    clarabel_with(qp, reference_settings())
+}
+
+/// [`clarabel`] with other settings.
+pub fn clarabel_with<const N: usize, const M: usize>(
+    qp: &Qp<N, M>,
+    settings: DefaultSettings<f64>,
+) -> Reference {
     let (n, m) = (qp.n(), qp.m());
     // (row of qp, sign, bound value) per Clarabel row.
     let mut rows: Vec<(usize, f64, f64)> = Vec::new();
@@ -248,13 +261,17 @@ pub fn clarabel<const N: usize, const M: usize>(qp: &Qp<N, M>) -> Reference {
         cones.push(NonnegativeConeT(rows.len() - n_eq));
     }
     let q: Vec<f64> = (0..n).map(|c| qp.g[c]).collect();
-    let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, reference_settings()).unwrap();
+    let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings).unwrap();
     solver.solve();
     let s = &solver.solution;
     let mut y = vec![0.0; m];
     let mut active = vec![None; m];
+    let mut ambiguous = false;
     for (r, &(i, sign, _)) in rows.iter().enumerate() {
         y[i] += sign * s.z[r];
+        if r >= n_eq && s.z[r] < 1e2 * s.s[r] && s.s[r] < 1e2 * s.z[r] {
+            ambiguous = true;
+        }
         if r < n_eq {
             active[i] = Some(Bound::Equality);
         } else if s.z[r] > s.s[r] {
@@ -270,6 +287,7 @@ pub fn clarabel<const N: usize, const M: usize>(qp: &Qp<N, M>) -> Reference {
         x: s.x.clone(),
         y,
         active,
+        ambiguous,
         objective: s.obj_val,
     }
 }
