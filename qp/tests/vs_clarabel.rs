@@ -29,6 +29,8 @@ struct Stats {
     max_iterations: u32,
     total_iterations: u64,
     clarabel_not_solved: usize,
+    /// Of those, the ones Clarabel could not solve at its default tolerances either.
+    clarabel_failed: usize,
     clarabel_statuses: std::collections::BTreeMap<String, usize>,
 }
 
@@ -77,7 +79,8 @@ fn check<const N: usize, const M: usize>(n: usize, max_m: usize, cases: usize, s
         if reference.status != clarabel::solver::SolverStatus::Solved {
             // Clarabel at 1e-13 sometimes stops short (AlmostSolved, InsufficientProgress).
             // Its default tolerances (1e-8) then give the reference for the objective, to
-            // 1e-7; the active set is not compared (counted).
+            // 1e-7; the active set is not compared (counted). Where Clarabel fails at both, the
+            // KKT certificate above is the only check (counted; they must be rare).
             stats.clarabel_not_solved += 1;
             *stats
                 .clarabel_statuses
@@ -88,18 +91,18 @@ fn check<const N: usize, const M: usize>(n: usize, max_m: usize, cases: usize, s
                 ..Default::default()
             };
             let loose = clarabel_with(&qp, defaults);
-            assert_eq!(
-                loose.status,
-                clarabel::solver::SolverStatus::Solved,
-                "{what}"
-            );
-            let xl =
-                nalgebra::SVector::<f64, N>::from_fn(|i, _| loose.x.get(i).copied().unwrap_or(0.0));
-            let diff = rel_diff(sol.objective, qp.objective(&xl));
-            assert!(
-                diff <= 1e-7,
-                "{what}: objective off Clarabel's (1e-8) by {diff:e}"
-            );
+            if loose.status == clarabel::solver::SolverStatus::Solved {
+                let xl = nalgebra::SVector::<f64, N>::from_fn(|i, _| {
+                    loose.x.get(i).copied().unwrap_or(0.0)
+                });
+                let diff = rel_diff(sol.objective, qp.objective(&xl));
+                assert!(
+                    diff <= 1e-7,
+                    "{what}: objective off Clarabel's (1e-8) by {diff:e}"
+                );
+            } else {
+                stats.clarabel_failed += 1;
+            }
         } else {
             let diff = rel_diff(sol.objective, qp.objective(&xr));
             stats.max_objective_diff = stats.max_objective_diff.max(diff);
@@ -140,7 +143,7 @@ fn report(n: usize, s: &Stats) {
     eprintln!(
         "n = {n}: {} cases ({} planted), {} active sets compared, max |objective - Clarabel's| \
          {:.1e}, max KKT {:.1e}, max planted x error {:.1e}, iterations mean {:.2} max {}, \
-         Clarabel not Solved {} {:?}",
+         Clarabel not Solved at 1e-13 {} {:?}, nor at its defaults {}",
         s.cases,
         s.planted,
         s.sets_compared,
@@ -150,10 +153,12 @@ fn report(n: usize, s: &Stats) {
         s.total_iterations as f64 / s.cases as f64,
         s.max_iterations,
         s.clarabel_not_solved,
-        s.clarabel_statuses
+        s.clarabel_statuses,
+        s.clarabel_failed
     );
     // Clarabel must confirm nearly every case, or the comparison proves little.
     assert!(s.clarabel_not_solved * 100 <= s.cases, "{s:?}");
+    assert!(s.clarabel_failed * 1000 <= s.cases, "{s:?}");
     assert!(s.sets_compared * 2 >= s.cases, "{s:?}");
 }
 
