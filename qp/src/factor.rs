@@ -119,12 +119,14 @@ impl<const N: usize> Factor<N> {
     /// foot), so this is several times cheaper than the dense product.
     #[inline(always)]
     pub(crate) fn project_sparse(&self, v: &[f64; N], nz: &[usize], n: usize, d: &mut [f64; N]) {
-        for c in 0..n {
-            let col = &self.j[c];
-            d[c] = nz.iter().map(|&k| col[k] * v[k]).sum();
-        }
-        for dc in d.iter_mut().skip(n) {
-            *dc = 0.0;
+        // By nonzero, then over J's columns: a short fixed loop per nonzero rather than a
+        // short variable one per column.
+        *d = [0.0; N];
+        for &k in nz {
+            let vk = v[k];
+            for c in 0..n {
+                d[c] += self.j[c][k] * vk;
+            }
         }
     }
 

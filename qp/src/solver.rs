@@ -140,6 +140,13 @@ pub struct Solver<const N: usize, const M: usize> {
     thr_lo: [f64; M],
     thr_up: [f64; M],
     norm1: [f64; M],
+    /// The bounds the violation check sees: a row's own while it is inactive, none (-inf,
+    /// +inf) while it is active or skipped, so that the check is one branch-free loop over all
+    /// rows.
+    wl: [f64; M],
+    wu: [f64; M],
+    /// The violation scores of the last check.
+    score: [f64; M],
     ax: [f64; M],
     x0: [f64; N],
     x: [f64; N],
@@ -180,6 +187,9 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             thr_lo: [0.0; M],
             thr_up: [0.0; M],
             norm1: [0.0; M],
+            wl: [f64::NEG_INFINITY; M],
+            wu: [f64::INFINITY; M],
+            score: [0.0; M],
             ax: [0.0; M],
             x0: [0.0; N],
             x: [0.0; N],
@@ -400,6 +410,11 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             self.inv_norm[i] = if norm > 0.0 { 1.0 / norm } else { 0.0 };
             self.thr_lo[i] = tol * norm.max(l.abs());
             self.thr_up[i] = tol * norm.max(u.abs());
+            (self.wl[i], self.wu[i]) = if self.state[i] == INACTIVE {
+                (l, u)
+            } else {
+                (f64::NEG_INFINITY, f64::INFINITY)
+            };
         }
         Ok(feasible)
     }
@@ -461,7 +476,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         self.j0 = self.f.j;
         for (row, bound) in set.iter() {
             if row >= m || self.state[row] != INACTIVE {
-                self.undo_warm_start();
+                self.undo_warm_start(qp);
                 return false;
             }
             let eq = qp.l[row] == qp.u[row];
@@ -470,14 +485,14 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 Bound::Lower if qp.l[row].is_finite() => 1.0,
                 Bound::Upper if qp.u[row].is_finite() => -1.0,
                 _ => {
-                    self.undo_warm_start();
+                    self.undo_warm_start(qp);
                     return false;
                 }
             };
             let b = self.load_row(qp, row, sign);
             self.project_np(n);
             if self.null_component(n).1 {
-                self.undo_warm_start();
+                self.undo_warm_start(qp);
                 return false;
             }
             self.push_active(n, row, sign, eq, b, 0.0);
@@ -498,14 +513,16 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 return true;
             }
             *iterations += 1;
-            self.drop_active(worst.1);
+            self.drop_active(qp, worst.1);
         }
     }
 
     #[inline(always)]
-    fn undo_warm_start(&mut self) {
+    fn undo_warm_start(&mut self, qp: &Qp<N, M>) {
         for k in 0..self.f.q {
-            self.state[self.act_row[k]] = INACTIVE;
+            let row = self.act_row[k];
+            self.state[row] = INACTIVE;
+            (self.wl[row], self.wu[row]) = (qp.l[row], qp.u[row]);
         }
         self.f.j = self.j0;
         self.f.r = [[0.0; N]; N];
@@ -525,6 +542,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         self.act_n[q] = self.np;
         self.act_b[q] = b;
         self.state[row] = ACTIVE;
+        (self.wl[row], self.wu[row]) = (f64::NEG_INFINITY, f64::INFINITY);
         self.f.add(&mut self.d, n);
     }
 
@@ -608,9 +626,11 @@ impl<const N: usize, const M: usize> Solver<N, M> {
 
     /// Removes the active row at position k.
     #[inline(always)]
-    fn drop_active(&mut self, k: usize) {
+    fn drop_active(&mut self, qp: &Qp<N, M>, k: usize) {
         let q = self.f.q;
-        self.state[self.act_row[k]] = INACTIVE;
+        let row = self.act_row[k];
+        self.state[row] = INACTIVE;
+        (self.wl[row], self.wu[row]) = (qp.l[row], qp.u[row]);
         self.act_row.copy_within(k + 1..q, k);
         self.act_sign.copy_within(k + 1..q, k);
         self.act_eq.copy_within(k + 1..q, k);
@@ -648,26 +668,40 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             // The most violated row by distance to its half-space. A violation counts beyond
             // tol_feas max(|a_i|, |bound|, |a_i|₁ |x|∞): the last term is the scale at which
             // a_i x is computed, whose rounding is no violation.
+            // Scores first, in one branch-free (vectorised) loop over the working bounds, then
+            // the largest.
             let x_inf = self.x.iter().fold(0.0f64, |s, v| s.max(v.abs()));
             let tol_x = self.settings.tol_feas * x_inf;
-            let (mut p, mut best, mut sign) = (usize::MAX, 0.0, 1.0);
             for i in 0..m {
-                if self.state[i] != INACTIVE {
-                    continue;
-                }
                 let grows = tol_x * self.norm1[i];
-                let below = l[i] - self.ax[i];
-                if below > self.thr_lo[i].max(grows) && below * self.inv_norm[i] > best {
-                    (p, best, sign) = (i, below * self.inv_norm[i], 1.0);
-                }
-                let above = self.ax[i] - u[i];
-                if above > self.thr_up[i].max(grows) && above * self.inv_norm[i] > best {
-                    (p, best, sign) = (i, above * self.inv_norm[i], -1.0);
+                let below = self.wl[i] - self.ax[i];
+                let above = self.ax[i] - self.wu[i];
+                let lo = if below > self.thr_lo[i].max(grows) {
+                    below
+                } else {
+                    0.0
+                };
+                let up = if above > self.thr_up[i].max(grows) {
+                    above
+                } else {
+                    0.0
+                };
+                self.score[i] = lo.max(up) * self.inv_norm[i];
+            }
+            let (mut p, mut best) = (usize::MAX, 0.0);
+            for (i, &sc) in self.score[..m].iter().enumerate() {
+                if sc > best {
+                    (p, best) = (i, sc);
                 }
             }
             if p == usize::MAX {
                 return Ok(());
             }
+            let sign = if l[p] - self.ax[p] > self.ax[p] - u[p] {
+                1.0
+            } else {
+                -1.0
+            };
             let eq = l[p] == u[p];
             let b = self.load_row(qp, p, sign);
             // s = n⁺·x - b < 0: p's (oriented) slack; u_p its multiplier.
@@ -732,7 +766,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 // Partial step: row k leaves; p is still violated, by less.
                 s += t * d2;
                 self.act_u[k] = 0.0;
-                self.drop_active(k);
+                self.drop_active(qp, k);
             }
         }
     }
