@@ -9,7 +9,8 @@
 //! row leaves, and the same p is tried again). If n⁺ depends linearly on the active normals
 //! (z = 0) only the dual step exists; if no multiplier limits it either, the QP is primally
 //! infeasible. The objective strictly increases with every full step, so no active set repeats
-//! and the method ends in finitely many steps (the paper's Theorem 3).
+//! and the method ends in finitely many steps (as Goldfarb and Idnani show; in floating point
+//! `max_iter` bounds it regardless).
 
 #![allow(clippy::needless_range_loop)] // Index loops over the run-time n, m and q.
 
