@@ -15,7 +15,14 @@ use std::path::{Path, PathBuf};
 type Module = Vec<String>;
 
 /// The workspace crates checked: their `src` folders.
-const CRATES: [&str; 5] = ["src", "cli/src", "model/src", "codegen/src", "python/src"];
+const CRATES: [&str; 6] = [
+    "src",
+    "cli/src",
+    "model/src",
+    "codegen/src",
+    "python/src",
+    "qp/src",
+];
 
 #[test]
 fn no_source_files_import_each_other_in_a_circle() {
