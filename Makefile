@@ -1,8 +1,9 @@
 # quadbal: build-time code generation, tests and benchmarks.
 #
 #   make codegen        per model file: Rust validator -> model JSON -> CasADi (Python) -> IR JSON
-#                       -> Rust emitter -> generated/src/<robot>/; then the crate's index (stops,
-#                       writing nothing, on a bad model); ROBOT=go1 for one robot
+#                       -> Rust emitter -> the robot's crate generated/robots/<robot>/; then the
+#                       index (generated/Cargo.toml, src/lib.rs, types/) (stops, writing nothing,
+#                       on a bad model); ROBOT=go1 for one robot
 #   make codegen-check  regenerate into target/ and fail if generated/ differs (CI)
 #   make test           everything CI checks: freshness, Rust tests, Python tests vs Pinocchio,
 #                       the 3-D replay in headless Chromium (make test-replay)
@@ -13,15 +14,17 @@
 PYTHON ?= python3
 VENV   := .venv
 PY     := $(VENV)/bin/python
-# Every model file is a robot with its module in the generated crate; `make codegen ROBOT=go1`
-# regenerates one (the index, generated/src/lib.rs, always covers all).
+# Every model file is a robot with its own crate in generated/robots/; `make codegen ROBOT=go1`
+# regenerates one (the index, generated/Cargo.toml and src/lib.rs, always covers all).
 MODELS := $(sort $(wildcard models/*.toml))
 ROBOTS := $(patsubst models/%.toml,%,$(MODELS))
 ROBOT  ?= $(ROBOTS)
 CHECK  := target/codegen-check
 PYPATH := PYTHONPATH=codegen/python
-# model-json: the model file's one validator (quadbal-model); render: the IR into Rust.
-CODEGEN := cargo run --quiet --release -p quadbal-codegen --
+# model-json: the model file's one validator (quadbal-model); render: the IR into Rust. Built
+# once, then run directly: running it needs no `cargo run`, whose workspace (generated/ is part
+# of it) is what the emitter is rewriting.
+CODEGEN := $(or $(CARGO_TARGET_DIR),target)/release/quadbal-codegen
 
 .PHONY: venv codegen codegen-check test test-rust test-dependant test-outside test-python lint bench bench-build clean-venv
 
@@ -33,12 +36,12 @@ $(VENV)/.stamp: codegen/python/requirements.txt
 
 venv: $(VENV)/.stamp
 
-# One robot: model file -> validated JSON -> CasADi -> IR -> its module in $(2)/src/$(1).
+# One robot: model file -> validated JSON -> CasADi -> IR -> its crate in $(2)/robots/$(1).
 define derive_robot
 	@mkdir -p target/codegen/$(1)
 	$(CODEGEN) model-json --model models/$(1).toml --out target/codegen/$(1)/model.json
 	$(PYPATH) $(PY) -m quadbal_codegen derive --model-json target/codegen/$(1)/model.json --out target/codegen/$(1)/ir.json
-	$(CODEGEN) render --ir target/codegen/$(1)/ir.json --out $(2)/src/$(1)
+	$(CODEGEN) render --ir target/codegen/$(1)/ir.json --model models/$(1).toml --out $(2)/robots/$(1)
 
 endef
 
@@ -49,13 +52,13 @@ codegen: venv
 
 codegen-check: venv
 	cargo build --quiet --release -p quadbal-codegen
-	@rm -rf $(CHECK) && mkdir -p $(CHECK)/src
+	@rm -rf $(CHECK) && mkdir -p $(CHECK)
 	$(foreach r,$(ROBOTS),$(call derive_robot,$(r),$(CHECK)))
 	$(CODEGEN) index --out $(CHECK) $(MODELS)
 	@diff -r -q generated $(CHECK) >/dev/null || { \
 	  diff -r generated $(CHECK) | head -40; \
 	  echo "generated/ is stale: run 'make codegen' and commit the result"; exit 1; }
-	rustfmt --edition 2021 --check $$(find generated/src -name '*.rs')
+	rustfmt --edition 2021 --check $$(find generated -name '*.rs')
 	@echo "generated/ is up to date with $(MODELS)"
 
 test-rust:
@@ -98,13 +101,13 @@ bench:
 clean-venv:
 	rm -rf $(VENV)
 
-# Wall time of the derivation + emission, and of a cold release build of the generated crate.
+# Wall time of the derivation + emission, and of a cold release build of the generated crates.
 bench-build: venv
 	@mkdir -p target/bench-build
 	@/usr/bin/time -f "make codegen-check (derive, emit, compare) wall time: %e s" \
 	  $(MAKE) --no-print-directory codegen-check >/dev/null
-	@CARGO_TARGET_DIR=target/bench-build cargo clean --release -p quadbal-generated 2>/dev/null; \
-	  /usr/bin/time -f "cold release build of quadbal-generated: %e s" \
+	@CARGO_TARGET_DIR=target/bench-build cargo clean --release 2>/dev/null; \
+	  /usr/bin/time -f "cold release build of quadbal-generated with every robot's crate: %e s" \
 	  env CARGO_TARGET_DIR=target/bench-build cargo build --quiet --release -p quadbal-generated
 
 # ---------------------------------------------------------------- URDF import

@@ -17,6 +17,10 @@ pub enum EmitError {
     },
     #[error("generated crate index: {0}")]
     Index(String),
+    /// The model file given to `render` cannot be the robot's: another file than the IR's, or a
+    /// name the generated tree reserves.
+    #[error("{0}")]
+    Model(String),
     #[error("malformed IR JSON: {0}")]
     Json(#[source] serde_json::Error),
     #[error("IR is `{found}`, this emitter reads `{expected}`")]

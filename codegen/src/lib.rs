@@ -1,5 +1,7 @@
 //! quadbal-codegen: renders the IR of the symbolic derivation (CasADi instruction streams, see
-//! `codegen/IR.md`) into the flat, allocation-free Rust of the `quadbal-generated` crate.
+//! `codegen/IR.md`) into the flat, allocation-free Rust of the generated crates: one per robot
+//! (`quadbal-generated-<robot>`), the shared `quadbal-generated-types`, and the index
+//! `quadbal-generated`.
 //!
 //! The pipeline is `Ir::parse` (check everything) -> `lower` (SSA statements per function) ->
 //! `render` (view-models into askama templates, which hold no logic) -> `write_atomically`.
@@ -15,6 +17,8 @@ pub mod lower;
 pub mod render;
 
 pub use error::EmitError;
-pub use index::{render_index, IndexedRobot};
+pub use index::{render_index, robot_crate_dir, stale_robot_crates, IndexedRobot};
 pub use ir::Ir;
-pub use render::{render, write_atomically, write_file_atomically, RenderedFile};
+pub use render::{
+    render, write_atomically, write_file_atomically, write_file_if_changed, RenderedFile,
+};

@@ -3,13 +3,15 @@
 //! * `quadbal-codegen model-json --model models/starleth.toml --out target/codegen/model.json`
 //!   reads and validates the model file with `quadbal-model` (the one validator) and writes the
 //!   validated model as the JSON the derivation reads (`quadbal_model::json`);
-//! * `quadbal-codegen render --ir target/codegen/ir.json --out generated/starleth` renders the
-//!   derivation's IR into the generated crate (`--ir .. --out ..` without the subcommand is
-//!   the same);
-//! * `quadbal-codegen index --out generated models/*.toml` writes the crate around the robots'
-//!   modules: `Cargo.toml` (a feature per robot), `src/lib.rs` (the modules and `Robot`, which
-//!   dispatches to them) and `src/types.rs`, after checking that each model's module exists and
-//!   was generated from that very file.
+//! * `quadbal-codegen render --ir target/codegen/ir.json --out generated/robots/starleth
+//!   [--model models/starleth.toml]` renders the derivation's IR into the robot's crate, with a
+//!   copy of the model file (by default the one the IR names), which must be the file the IR
+//!   was derived from (`--ir .. --out ..` without the subcommand is the same);
+//! * `quadbal-codegen index --out generated models/*.toml` writes what ties the robots' crates
+//!   together: the index crate (`Cargo.toml`, a dependency and feature per robot; `src/lib.rs`,
+//!   the robots' crates as modules and `Robot`, which dispatches to them) and the shared crate
+//!   `types/`, after checking that each model's crate exists and was generated from that very
+//!   file; it removes the crates of robots whose model file is gone.
 //!
 //! On any error: the message on stderr (for a model, naming the file and the field), exit code
 //! 1, and nothing written. Exit code 2 for a malformed command line.
@@ -19,13 +21,14 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use quadbal_codegen::{
-    render, render_index, write_atomically, write_file_atomically, EmitError, IndexedRobot, Ir,
+    render, render_index, stale_robot_crates, write_atomically, write_file_atomically,
+    write_file_if_changed, EmitError, IndexedRobot, Ir,
 };
 use quadbal_model::Model;
 
 const USAGE: &str = "usage: quadbal-codegen model-json --model MODEL.toml --out MODEL.json
-       quadbal-codegen render --ir IR.json --out DIR
-       quadbal-codegen index --out CRATE_DIR MODEL.toml...";
+       quadbal-codegen render --ir IR.json --out ROBOT_CRATE_DIR [--model MODEL.toml]
+       quadbal-codegen index --out GENERATED_DIR MODEL.toml...";
 
 fn model_json(model_path: &Path, out: &Path) -> Result<(), Box<dyn Error>> {
     // The path is recorded as given: the generated code's banner shows it.
@@ -40,14 +43,18 @@ fn model_json(model_path: &Path, out: &Path) -> Result<(), Box<dyn Error>> {
     Ok(())
 }
 
-fn render_ir(ir_path: &Path, out: &Path) -> Result<(), Box<dyn Error>> {
+fn render_ir(ir_path: &Path, out: &Path, model: Option<&Path>) -> Result<(), Box<dyn Error>> {
     let text = std::fs::read_to_string(ir_path).map_err(|source| EmitError::Read {
         path: ir_path.to_owned(),
         source,
     })?;
     let ir = Ir::parse(&text)?;
-    let (files, report) = render(&ir)?;
-    write_atomically(out, &files)?;
+    // The IR records the model's path as `model-json` was given it (relative to the
+    // repository, where `make codegen` runs).
+    let model_path = model.map_or_else(|| PathBuf::from(&ir.model.path), Path::to_owned);
+    let model = IndexedRobot::from_model_file(&model_path)?;
+    let (files, report) = render(&ir, &model)?;
+    let changed = write_atomically(out, &files)?;
     let (mut instr, mut ops, mut lines) = (0, 0, 0);
     eprintln!(
         "{:<44} {:>12} {:>8} {:>8}",
@@ -63,7 +70,11 @@ fn render_ir(ir_path: &Path, out: &Path) -> Result<(), Box<dyn Error>> {
         lines += r.n_lines;
     }
     eprintln!("{:<44} {instr:>12} {ops:>8} {lines:>8}", "total");
-    eprintln!("wrote {} files to {}", files.len(), out.display());
+    if changed {
+        eprintln!("wrote {} files to {}", files.len(), out.display());
+    } else {
+        eprintln!("{} is up to date ({} files)", out.display(), files.len());
+    }
     Ok(())
 }
 
@@ -72,10 +83,20 @@ fn index(out: &Path, models: &[PathBuf]) -> Result<(), Box<dyn Error>> {
         .iter()
         .map(|m| IndexedRobot::from_model_file(m))
         .collect::<Result<Vec<_>, _>>()?;
-    // Rendered (and every module checked) before anything is written.
+    // Rendered (and every robot's crate checked) before anything is written.
     let files = render_index(out, &robots)?;
+    let stale = stale_robot_crates(out, &robots)?;
+    // Only the files that change are rewritten: the shared crate's text, say, stays the same
+    // when a robot changes, and a rewrite would make Cargo rebuild every robot's crate on it.
     for f in &files {
-        write_file_atomically(&out.join(&f.path), &f.text)?;
+        write_file_if_changed(&out.join(&f.path), &f.text)?;
+    }
+    for dir in &stale {
+        std::fs::remove_dir_all(dir).map_err(|source| EmitError::Write {
+            path: dir.clone(),
+            source,
+        })?;
+        eprintln!("removed {} (no model file names it)", dir.display());
     }
     let names: Vec<&str> = robots.iter().map(|r| r.name.as_str()).collect();
     eprintln!(
@@ -112,6 +133,29 @@ fn index_args(args: &[String]) -> Result<(PathBuf, Vec<PathBuf>), String> {
 
 /// The values of exactly the flags `names`, each given once, in the order of `names`.
 fn flags<const N: usize>(args: &[String], names: [&str; N]) -> Result<[PathBuf; N], String> {
+    let values = optional_flags(args, names)?;
+    let mut missing = names.iter().zip(&values).filter(|(_, v)| v.is_none());
+    if let Some((name, _)) = missing.next() {
+        return Err(format!("missing `{name}`"));
+    }
+    Ok(values.map(|v| v.unwrap_or_default()))
+}
+
+/// `render`'s flags: `--ir` and `--out`, and optionally `--model`.
+fn render_flags(args: &[String]) -> Result<(PathBuf, PathBuf, Option<PathBuf>), String> {
+    let [ir, out, model] = optional_flags(args, ["--ir", "--out", "--model"])?;
+    match (ir, out) {
+        (Some(ir), Some(out)) => Ok((ir, out, model)),
+        (None, _) => Err("missing `--ir`".to_owned()),
+        (_, None) => Err("missing `--out`".to_owned()),
+    }
+}
+
+/// The values of the flags `names` that are given, each at most once; no other argument.
+fn optional_flags<const N: usize>(
+    args: &[String],
+    names: [&str; N],
+) -> Result<[Option<PathBuf>; N], String> {
     let mut values: [Option<PathBuf>; N] = std::array::from_fn(|_| None);
     let mut it = args.iter();
     while let Some(a) = it.next() {
@@ -124,11 +168,7 @@ fn flags<const N: usize>(args: &[String], names: [&str; N]) -> Result<[PathBuf; 
             return Err(format!("`{a}` given twice"));
         }
     }
-    let mut missing = names.iter().zip(&values).filter(|(_, v)| v.is_none());
-    if let Some((name, _)) = missing.next() {
-        return Err(format!("missing `{name}`"));
-    }
-    Ok(values.map(|v| v.unwrap_or_default()))
+    Ok(values)
 }
 
 fn main() -> ExitCode {
@@ -138,12 +178,12 @@ fn main() -> ExitCode {
             flags(&args[1..], ["--model", "--out"]).map(|[model, out]| model_json(&model, &out))
         }
         Some("render") => {
-            flags(&args[1..], ["--ir", "--out"]).map(|[ir, out]| render_ir(&ir, &out))
+            render_flags(&args[1..]).map(|(ir, out, model)| render_ir(&ir, &out, model.as_deref()))
         }
         Some("index") => index_args(&args[1..]).map(|(out, models)| index(&out, &models)),
         // The form from before the subcommands.
         Some(a) if a.starts_with("--") => {
-            flags(&args, ["--ir", "--out"]).map(|[ir, out]| render_ir(&ir, &out))
+            render_flags(&args).map(|(ir, out, model)| render_ir(&ir, &out, model.as_deref()))
         }
         Some(a) => Err(format!("unknown command `{a}`")),
         None => Err("no command".to_owned()),

@@ -1,7 +1,10 @@
 {{ banner }}
-//! Rigid-body dynamics of the quadbal robots, generated from their model files: one module per
-//! robot, each behind a Cargo feature of its name (all on by default), and [`Robot`], which
-//! names them at run time and dispatches to their functions.
+//! Rigid-body dynamics of the quadbal robots, generated from their model files: one crate per
+//! robot (`quadbal-generated-<robot>`, in `generated/robots/<robot>/`), re-exported here as a
+//! module of the robot's name behind a Cargo feature of that name (all on by default), and
+//! [`Robot`], which names them at run time and dispatches to their functions. A robot's own
+//! crate, so that changing or adding one robot recompiles that robot's code only; this index
+//! is small.
 //!
 //! Flat, allocation-free functions of fixed-size arrays, column-major, in the coordinates of
 //! the quadbal SPEC: q = [x, y, z, yaw, pitch, roll, then per leg HAA, HFE, KFE], v = dq/dt.
@@ -24,15 +27,12 @@
 )]
 {% for r in robots %}
 #[cfg(feature = "{{ r.module }}")]
-pub mod {{ r.module }};
+pub use quadbal_generated_{{ r.module }} as {{ r.module }};
 {%- endfor %}
-mod types;
 
-pub use types::{ContactSet, Joint, Leg, UnknownLeg};
-{%- for (name, value, doc) in dims %}
-/// {{ doc }}
-pub const {{ name }}: usize = {{ value }};
-{%- endfor %}
+pub use quadbal_generated_types::{
+    ContactSet, Joint, Leg, UnknownLeg, JOINTS_PER_LEG, NQ, NV, N_BASE, N_LEGS,
+};
 
 /// A robot whose generated code this build contains (its feature is on).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -71,7 +71,7 @@ impl Robot {
         match self {
 {%- for r in robots %}
             #[cfg(feature = "{{ r.module }}")]
-            Robot::{{ r.variant }} => include_str!("{{ r.module }}/model.toml"),
+            Robot::{{ r.variant }} => {{ r.module }}::MODEL_TEXT,
 {%- endfor %}
         }
     }

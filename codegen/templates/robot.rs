@@ -1,5 +1,8 @@
 {{ banner }}
-//! Rigid-body dynamics of the `{{ model_name }}` quadruped, generated from `{{ model_path }}`.
+//! Rigid-body dynamics of the `{{ model_name }}` quadruped, generated from `{{ model_path }}`:
+//! the crate `quadbal-generated-{{ model_name }}`, which `quadbal-generated` re-exports as its
+//! module `{{ model_name }}` (feature `{{ model_name }}`). One crate per robot, so that changing
+//! or adding a robot recompiles that robot's code only.
 //!
 //! Flat, allocation-free functions of fixed-size arrays, column-major, in the coordinates of
 //! the quadbal SPEC: q = [x, y, z, yaw, pitch, roll, then per leg HAA, HFE, KFE], v = dq/dt,
@@ -11,6 +14,16 @@
 {%- for row in table %}
 {{ row }}
 {%- endfor %}
+#![forbid(unsafe_code)]
+#![allow(
+    clippy::approx_constant,
+    clippy::excessive_precision,
+    clippy::unreadable_literal,
+    clippy::too_many_lines,
+    clippy::similar_names,
+    clippy::many_single_char_names,
+    clippy::too_many_arguments
+)]
 
 pub mod contact;
 pub mod dynamics;
@@ -20,12 +33,19 @@ pub mod kinematics;
 pub use {{ r.module }}::{ {{- r.names -}} };
 {%- endfor %}
 
+// The modules spell their array lengths and the contact set as `crate::...`: the shared
+// definitions, one type for every robot, so that a `ContactSet` passes to any robot's code.
+pub use quadbal_generated_types::{ContactSet, NQ, NV, N_BASE, N_LEGS};
+
 /// Name of the model the code was generated from.
 pub const MODEL_NAME: &str = "{{ model_name }}";
 /// Path of the model file, relative to the quadbal repository.
 pub const MODEL_PATH: &str = "{{ model_path }}";
 /// SHA-256 of the model file's bytes: the runtime refuses a model file that differs.
 pub const MODEL_SHA256: &str = "{{ model_sha256 }}";
+/// The model file itself, a copy kept beside the code (`model.toml`), so that a robot can be
+/// chosen by name alone.
+pub const MODEL_TEXT: &str = include_str!("../model.toml");
 /// Version of the IR the emitter read.
 pub const IR_VERSION: u32 = {{ ir_version }};
 /// Tools of the symbolic derivation.

@@ -1,10 +1,18 @@
 {{ banner }}
-//! Fixed-order names of the robot's parts and the contact configurations.
+//! What the generated code of every quadbal robot shares: the sizes, and the fixed-order names
+//! of the robot's parts and the contact configurations. One crate under every robot's crate
+//! (and re-exported by `quadbal-generated`), so that one `ContactSet` passes to any robot's
+//! code; it depends on no model file, so changing a robot leaves it, and the other robots'
+//! crates above it, as they are.
+#![forbid(unsafe_code)]
 
 use core::fmt;
 use core::str::FromStr;
+{%- for (name, value, doc) in dims %}
 
-use crate::{JOINTS_PER_LEG, N_BASE, N_LEGS};
+/// {{ doc }}
+pub const {{ name }}: usize = {{ value }};
+{%- endfor %}
 
 /// A leg, in the fixed order of the coordinates: `q[6 + 3 * leg.index() + joint.index()]`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]

@@ -1,6 +1,7 @@
 //! The `quadbal-codegen` command line: `model-json` writes the validated model as JSON, or on a
 //! bad model names the file and the field, exits non-zero and writes nothing; `render` (and the
-//! old `--ir .. --out ..` form) reads the IR.
+//! old `--ir .. --out ..` form) reads the IR and checks it against the model file it copies;
+//! `index` writes the crates around the robots' crates, after checking them.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -174,72 +175,209 @@ fn a_malformed_command_line_is_a_usage_error() {
     }
 }
 
-/// A crate directory holding the committed module of the paper's robot, as `make codegen` leaves
-/// it before the index is written.
-fn crate_with_starleth(name: &str) -> PathBuf {
+/// A generated tree holding the committed crate of the paper's robot (its manifest, its
+/// `lib.rs` with the model's hash, its model copy), as `make codegen` leaves it before the index
+/// is written.
+fn tree_with_starleth(name: &str) -> PathBuf {
     let dir = scratch(name);
-    let module = dir.join("src/starleth");
-    std::fs::create_dir_all(&module).unwrap();
-    let committed = root().join("generated/src/starleth/mod.rs");
-    std::fs::copy(committed, module.join("mod.rs")).unwrap();
+    copy_robot_crate("starleth", &dir.join("robots/starleth"));
     dir
 }
 
-#[test]
-fn index_writes_the_crate_around_the_modules_it_checked() {
-    let dir = crate_with_starleth("index-good");
-    let r = run(&[
-        "index",
-        "--out",
-        dir.to_str().unwrap(),
-        "models/starleth.toml",
-    ]);
-    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
-    assert_eq!(listing(&dir), ["Cargo.toml", "src"]);
-    assert_eq!(
-        listing(&dir.join("src")),
-        ["lib.rs", "starleth", "types.rs"]
-    );
-    assert_eq!(
-        std::fs::read_to_string(dir.join("src/starleth/model.toml")).unwrap(),
-        GOOD
-    );
-    let lib = std::fs::read_to_string(dir.join("src/lib.rs")).unwrap();
-    assert!(lib.contains("pub mod starleth;") && lib.contains("Robot::Starleth =>"));
+/// The committed crate of `robot`, without its generated functions (the index reads only the
+/// manifest, `lib.rs` and the model copy).
+fn copy_robot_crate(robot: &str, to: &Path) {
+    let from = root().join("generated/robots").join(robot);
+    std::fs::create_dir_all(to.join("src")).unwrap();
+    for file in ["Cargo.toml", "model.toml", "src/lib.rs"] {
+        std::fs::copy(from.join(file), to.join(file)).unwrap();
+    }
+}
+
+fn index(dir: &Path, models: &[&str]) -> Output {
+    let mut args = vec!["index", "--out", dir.to_str().unwrap()];
+    args.extend(models);
+    run(&args)
 }
 
 #[test]
-fn index_refuses_a_missing_or_stale_module_and_writes_nothing() {
-    // go1 has no module here; a changed starleth file is not the one its module came from.
-    let dir = crate_with_starleth("index-bad");
-    let r = run(&[
-        "index",
-        "--out",
-        dir.to_str().unwrap(),
-        "models/starleth.toml",
-        "models/go1.toml",
-    ]);
+fn index_writes_the_crates_around_the_robot_crates_it_checked() {
+    let dir = tree_with_starleth("index-good");
+    let r = index(&dir, &["models/starleth.toml"]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    assert_eq!(listing(&dir), ["Cargo.toml", "robots", "src", "types"]);
+    assert_eq!(listing(&dir.join("src")), ["lib.rs"]);
+    assert_eq!(listing(&dir.join("types")), ["Cargo.toml", "src"]);
+    assert_eq!(listing(&dir.join("types/src")), ["lib.rs"]);
+    let lib = std::fs::read_to_string(dir.join("src/lib.rs")).unwrap();
+    assert!(
+        lib.contains("pub use quadbal_generated_starleth as starleth;")
+            && lib.contains("Robot::Starleth => starleth::MODEL_TEXT"),
+        "{lib}"
+    );
+    let manifest = std::fs::read_to_string(dir.join("Cargo.toml")).unwrap();
+    assert!(
+        manifest.contains("starleth = [\"dep:quadbal-generated-starleth\"]")
+            && manifest.contains(
+                "quadbal-generated-starleth = { path = \"robots/starleth\", version = \"0.1.0\", optional = true }"
+            ),
+        "{manifest}"
+    );
+    // The shared crate names no model: a robot's change must not rebuild every robot's crate.
+    let types = std::fs::read_to_string(dir.join("types/src/lib.rs")).unwrap();
+    assert!(
+        !types.contains("sha256") && !types.contains("models/"),
+        "{types}"
+    );
+}
+
+#[test]
+fn index_refuses_a_missing_or_stale_robot_crate_and_writes_nothing() {
+    // go1 has no crate here; a changed starleth file is not the one its crate came from.
+    let dir = tree_with_starleth("index-bad");
+    let r = index(&dir, &["models/starleth.toml", "models/go1.toml"]);
     let stderr = String::from_utf8_lossy(&r.stderr);
     assert_eq!(r.status.code(), Some(1), "{stderr}");
     assert!(
-        stderr.contains("has no generated module (run `make codegen ROBOT=go1`)"),
+        stderr.contains("has no generated crate (run `make codegen ROBOT=go1`)"),
         "{stderr}"
     );
-    assert_eq!(listing(&dir), ["src"]);
+    assert_eq!(listing(&dir), ["robots"]);
 
     let changed = dir.join("starleth.toml");
     std::fs::write(&changed, GOOD.replace("gravity = 9.81", "gravity = 9.8")).unwrap();
-    let r = run(&[
-        "index",
-        "--out",
-        dir.to_str().unwrap(),
-        changed.to_str().unwrap(),
-    ]);
+    let r = index(&dir, &[changed.to_str().unwrap()]);
     let stderr = String::from_utf8_lossy(&r.stderr);
     assert_eq!(r.status.code(), Some(1), "{stderr}");
     assert!(
         stderr.contains("generated from another version of"),
         "{stderr}"
     );
-    assert_eq!(listing(&dir), ["src", "starleth.toml"]);
+    assert_eq!(listing(&dir), ["robots", "starleth.toml"]);
+
+    // The crate's copy of the model must be the file itself (Robot::model_text serves it).
+    std::fs::write(dir.join("robots/starleth/model.toml"), "# edited\n").unwrap();
+    let r = index(&dir, &["models/starleth.toml"]);
+    let stderr = String::from_utf8_lossy(&r.stderr);
+    assert_eq!(r.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("model.toml: missing, or not a copy of models/starleth.toml"),
+        "{stderr}"
+    );
+    assert_eq!(listing(&dir), ["robots", "starleth.toml"]);
+}
+
+#[test]
+fn index_removes_the_crate_of_a_robot_whose_model_file_is_gone() {
+    let dir = tree_with_starleth("index-prune");
+    copy_robot_crate("go1", &dir.join("robots/go1"));
+    let r = index(&dir, &["models/starleth.toml"]);
+    let stderr = String::from_utf8_lossy(&r.stderr);
+    assert!(r.status.success(), "{stderr}");
+    assert!(stderr.contains("removed "), "{stderr}");
+    assert_eq!(listing(&dir.join("robots")), ["starleth"]);
+    let lib = std::fs::read_to_string(dir.join("src/lib.rs")).unwrap();
+    assert!(!lib.contains("go1"), "{lib}");
+}
+
+#[test]
+fn index_refuses_a_directory_among_the_robots_that_it_did_not_write() {
+    let dir = tree_with_starleth("index-foreign");
+    let mine = dir.join("robots/mine");
+    std::fs::create_dir_all(&mine).unwrap();
+    std::fs::write(mine.join("Cargo.toml"), "[package]\nname = \"mine\"\n").unwrap();
+    let r = index(&dir, &["models/starleth.toml"]);
+    let stderr = String::from_utf8_lossy(&r.stderr);
+    assert_eq!(r.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("robots/mine: not a generated robot crate"),
+        "{stderr}"
+    );
+    assert_eq!(listing(&dir), ["robots"]);
+    assert_eq!(listing(&mine), ["Cargo.toml"]);
+}
+
+/// A one-function IR (it parses; rendering stops before its functions) of the model `name` at
+/// `path` with hash `sha256`.
+fn toy_ir(name: &str, path: &str, sha256: &str) -> String {
+    let dense = |n: usize| serde_json::json!({"name": "q", "nrow": n, "ncol": 1, "colind": [0, n], "row": (0..n).collect::<Vec<_>>()});
+    serde_json::json!({
+        "format": "quadbal-ir",
+        "version": 2,
+        "model": {"name": name, "path": path, "sha256": sha256},
+        "generator": {"casadi": "3.8.2"},
+        "dims": {"nq": 18, "nv": 18, "n_base": 6, "n_legs": 4, "joints_per_leg": 3},
+        "legs": [{"name": "LF", "doc": ""}, {"name": "RF", "doc": ""}, {"name": "LH", "doc": ""}, {"name": "RH", "doc": ""}],
+        "joints": [{"name": "HAA", "doc": ""}, {"name": "HFE", "doc": ""}, {"name": "KFE", "doc": ""}],
+        "op_names": {"1": "OP_INPUT", "2": "OP_OUTPUT", "3": "OP_CONST", "4": "OP_SIN", "5": "OP_MUL"},
+        "functions": [{
+            "name": "gravity", "module": "dynamics", "doc": "toy", "kind": "gravity", "contact_set": null,
+            "inputs": [dense(18)],
+            "outputs": [{"name": "g", "nrow": 18, "ncol": 1, "colind": [0, 1], "row": [0]}],
+            "n_instructions": 5,
+            "instruction_id": [1, 4, 3, 5, 2],
+            "instruction_input": [[0, 0], [0], [], [0, 1], [1]],
+            "instruction_output": [[0], [0], [1], [1], [0, 0]],
+            "instruction_constant": [0.0, 0.0, 2.5, 0.0, 0.0]
+        }]
+    })
+    .to_string()
+}
+
+#[test]
+fn render_refuses_a_model_file_that_is_not_the_one_the_ir_was_derived_from() {
+    let dir = scratch("render-other-model");
+    let ir = dir.join("ir.json");
+    std::fs::write(&ir, toy_ir("starleth", "models/starleth.toml", "00")).unwrap();
+    let out = dir.join("robots/starleth");
+    // `--model` defaults to the IR's path; given, it is checked the same way.
+    for model in [None, Some("models/starleth.toml")] {
+        let mut args = vec![
+            "render",
+            "--ir",
+            ir.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        args.extend(model.iter().flat_map(|m| ["--model", *m]));
+        let r = run(&args);
+        let stderr = String::from_utf8_lossy(&r.stderr);
+        assert_eq!(r.status.code(), Some(1), "{stderr}");
+        assert!(
+            stderr.contains("is not the file the IR was derived from"),
+            "{stderr}"
+        );
+        assert_eq!(listing(&dir), ["ir.json"]);
+    }
+}
+
+#[test]
+fn render_refuses_a_robot_named_like_the_shared_crate() {
+    let dir = scratch("render-types");
+    let model = dir.join("types.toml");
+    std::fs::write(
+        &model,
+        GOOD.replacen("name = \"starleth\"", "name = \"types\"", 1),
+    )
+    .unwrap();
+    let sha = quadbal_codegen::IndexedRobot::from_model_file(&model)
+        .unwrap()
+        .sha256;
+    let ir = dir.join("ir.json");
+    std::fs::write(&ir, toy_ir("types", model.to_str().unwrap(), &sha)).unwrap();
+    let out = dir.join("robots/types");
+    let r = run(&[
+        "render",
+        "--ir",
+        ir.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&r.stderr);
+    assert_eq!(r.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("a robot may not be named `types`"),
+        "{stderr}"
+    );
+    assert_eq!(listing(&dir), ["ir.json", "types.toml"]);
 }

@@ -6,9 +6,12 @@
 //   models/starleth.toml (sha256 0126ae3dbfe96880398418444f9630eed0c080f010f81d5d1bea112af5ceb724),
 // template codegen/templates/lib.rs.
 // DO NOT EDIT: change the model or the templates and run `make codegen`.
-//! Rigid-body dynamics of the quadbal robots, generated from their model files: one module per
-//! robot, each behind a Cargo feature of its name (all on by default), and [`Robot`], which
-//! names them at run time and dispatches to their functions.
+//! Rigid-body dynamics of the quadbal robots, generated from their model files: one crate per
+//! robot (`quadbal-generated-<robot>`, in `generated/robots/<robot>/`), re-exported here as a
+//! module of the robot's name behind a Cargo feature of that name (all on by default), and
+//! [`Robot`], which names them at run time and dispatches to their functions. A robot's own
+//! crate, so that changing or adding one robot recompiles that robot's code only; this index
+//! is small.
 //!
 //! Flat, allocation-free functions of fixed-size arrays, column-major, in the coordinates of
 //! the quadbal SPEC: q = [x, y, z, yaw, pitch, roll, then per leg HAA, HFE, KFE], v = dq/dt.
@@ -33,28 +36,19 @@
 )]
 
 #[cfg(feature = "anymal_c")]
-pub mod anymal_c;
+pub use quadbal_generated_anymal_c as anymal_c;
 #[cfg(feature = "go1")]
-pub mod go1;
+pub use quadbal_generated_go1 as go1;
 #[cfg(feature = "hyq")]
-pub mod hyq;
+pub use quadbal_generated_hyq as hyq;
 #[cfg(feature = "solo12")]
-pub mod solo12;
+pub use quadbal_generated_solo12 as solo12;
 #[cfg(feature = "starleth")]
-pub mod starleth;
-mod types;
+pub use quadbal_generated_starleth as starleth;
 
-pub use types::{ContactSet, Joint, Leg, UnknownLeg};
-/// Size of the configuration q.
-pub const NQ: usize = 18;
-/// Size of the velocity v = dq/dt.
-pub const NV: usize = 18;
-/// Coordinates of the floating body: x, y, z, yaw, pitch, roll.
-pub const N_BASE: usize = 6;
-/// Number of legs.
-pub const N_LEGS: usize = 4;
-/// Joints per leg.
-pub const JOINTS_PER_LEG: usize = 3;
+pub use quadbal_generated_types::{
+    ContactSet, Joint, Leg, UnknownLeg, JOINTS_PER_LEG, NQ, NV, N_BASE, N_LEGS,
+};
 
 /// A robot whose generated code this build contains (its feature is on).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -108,15 +102,15 @@ impl Robot {
     pub fn model_text(self) -> &'static str {
         match self {
             #[cfg(feature = "anymal_c")]
-            Robot::AnymalC => include_str!("anymal_c/model.toml"),
+            Robot::AnymalC => anymal_c::MODEL_TEXT,
             #[cfg(feature = "go1")]
-            Robot::Go1 => include_str!("go1/model.toml"),
+            Robot::Go1 => go1::MODEL_TEXT,
             #[cfg(feature = "hyq")]
-            Robot::Hyq => include_str!("hyq/model.toml"),
+            Robot::Hyq => hyq::MODEL_TEXT,
             #[cfg(feature = "solo12")]
-            Robot::Solo12 => include_str!("solo12/model.toml"),
+            Robot::Solo12 => solo12::MODEL_TEXT,
             #[cfg(feature = "starleth")]
-            Robot::Starleth => include_str!("starleth/model.toml"),
+            Robot::Starleth => starleth::MODEL_TEXT,
         }
     }
 

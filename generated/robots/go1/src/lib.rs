@@ -2,7 +2,10 @@
 // (sha256 79e0538f42f70fe02d24051328dffb9579d486cd9f326bb143390d7d65c55f07),
 // template codegen/templates/robot.rs.
 // DO NOT EDIT: change the model or the templates and run `make codegen`.
-//! Rigid-body dynamics of the `go1` quadruped, generated from `models/go1.toml`.
+//! Rigid-body dynamics of the `go1` quadruped, generated from `models/go1.toml`:
+//! the crate `quadbal-generated-go1`, which `quadbal-generated` re-exports as its
+//! module `go1` (feature `go1`). One crate per robot, so that changing
+//! or adding a robot recompiles that robot's code only.
 //!
 //! Flat, allocation-free functions of fixed-size arrays, column-major, in the coordinates of
 //! the quadbal SPEC: q = [x, y, z, yaw, pitch, roll, then per leg HAA, HFE, KFE], v = dq/dt,
@@ -83,6 +86,16 @@
 //! | `contact::stance_lf_rf_lh_rh::chidot_v` | 1470 | 1429 |
 //! | `contact::stance_lf_rf_lh_rh::chidot` | 2076 | 1975 |
 //! | `contact::stance_lf_rf_lh_rh::contact_terms` | 1565 | 1445 |
+#![forbid(unsafe_code)]
+#![allow(
+    clippy::approx_constant,
+    clippy::excessive_precision,
+    clippy::unreadable_literal,
+    clippy::too_many_lines,
+    clippy::similar_names,
+    clippy::many_single_char_names,
+    clippy::too_many_arguments
+)]
 
 pub mod contact;
 pub mod dynamics;
@@ -92,12 +105,19 @@ pub use dynamics::{all_terms, gravity, mass_matrix, nonlinear_effects};
 
 pub use kinematics::{foot_jacobians, foot_jdot_v, foot_positions, leg_jacobian_determinants};
 
+// The modules spell their array lengths and the contact set as `crate::...`: the shared
+// definitions, one type for every robot, so that a `ContactSet` passes to any robot's code.
+pub use quadbal_generated_types::{ContactSet, NQ, NV, N_BASE, N_LEGS};
+
 /// Name of the model the code was generated from.
 pub const MODEL_NAME: &str = "go1";
 /// Path of the model file, relative to the quadbal repository.
 pub const MODEL_PATH: &str = "models/go1.toml";
 /// SHA-256 of the model file's bytes: the runtime refuses a model file that differs.
 pub const MODEL_SHA256: &str = "79e0538f42f70fe02d24051328dffb9579d486cd9f326bb143390d7d65c55f07";
+/// The model file itself, a copy kept beside the code (`model.toml`), so that a robot can be
+/// chosen by name alone.
+pub const MODEL_TEXT: &str = include_str!("../model.toml");
 /// Version of the IR the emitter read.
 pub const IR_VERSION: u32 = 2;
 /// Tools of the symbolic derivation.

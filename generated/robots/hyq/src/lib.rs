@@ -2,7 +2,10 @@
 // (sha256 3a46dc77688a141c900500a98fc9675eafd28dabe22f94b321ebc0f6b727dc41),
 // template codegen/templates/robot.rs.
 // DO NOT EDIT: change the model or the templates and run `make codegen`.
-//! Rigid-body dynamics of the `hyq` quadruped, generated from `models/hyq.toml`.
+//! Rigid-body dynamics of the `hyq` quadruped, generated from `models/hyq.toml`:
+//! the crate `quadbal-generated-hyq`, which `quadbal-generated` re-exports as its
+//! module `hyq` (feature `hyq`). One crate per robot, so that changing
+//! or adding a robot recompiles that robot's code only.
 //!
 //! Flat, allocation-free functions of fixed-size arrays, column-major, in the coordinates of
 //! the quadbal SPEC: q = [x, y, z, yaw, pitch, roll, then per leg HAA, HFE, KFE], v = dq/dt,
@@ -83,6 +86,16 @@
 //! | `contact::stance_lf_rf_lh_rh::chidot_v` | 1469 | 1424 |
 //! | `contact::stance_lf_rf_lh_rh::chidot` | 2004 | 1899 |
 //! | `contact::stance_lf_rf_lh_rh::contact_terms` | 1576 | 1452 |
+#![forbid(unsafe_code)]
+#![allow(
+    clippy::approx_constant,
+    clippy::excessive_precision,
+    clippy::unreadable_literal,
+    clippy::too_many_lines,
+    clippy::similar_names,
+    clippy::many_single_char_names,
+    clippy::too_many_arguments
+)]
 
 pub mod contact;
 pub mod dynamics;
@@ -92,12 +105,19 @@ pub use dynamics::{all_terms, gravity, mass_matrix, nonlinear_effects};
 
 pub use kinematics::{foot_jacobians, foot_jdot_v, foot_positions, leg_jacobian_determinants};
 
+// The modules spell their array lengths and the contact set as `crate::...`: the shared
+// definitions, one type for every robot, so that a `ContactSet` passes to any robot's code.
+pub use quadbal_generated_types::{ContactSet, NQ, NV, N_BASE, N_LEGS};
+
 /// Name of the model the code was generated from.
 pub const MODEL_NAME: &str = "hyq";
 /// Path of the model file, relative to the quadbal repository.
 pub const MODEL_PATH: &str = "models/hyq.toml";
 /// SHA-256 of the model file's bytes: the runtime refuses a model file that differs.
 pub const MODEL_SHA256: &str = "3a46dc77688a141c900500a98fc9675eafd28dabe22f94b321ebc0f6b727dc41";
+/// The model file itself, a copy kept beside the code (`model.toml`), so that a robot can be
+/// chosen by name alone.
+pub const MODEL_TEXT: &str = include_str!("../model.toml");
 /// Version of the IR the emitter read.
 pub const IR_VERSION: u32 = 2;
 /// Tools of the symbolic derivation.
