@@ -26,7 +26,7 @@ PYPATH := PYTHONPATH=codegen/python
 # of it) is what the emitter is rewriting.
 CODEGEN := $(or $(CARGO_TARGET_DIR),target)/release/quadbal-codegen
 
-.PHONY: venv codegen codegen-check test test-rust test-dependant test-outside test-python lint bench bench-build clean-venv
+.PHONY: venv codegen codegen-check test test-rust test-dependant test-outside test-python lint bench bench-build bench-rebuild clean-venv
 
 $(VENV)/.stamp: codegen/python/requirements.txt
 	$(PYTHON) -m venv $(VENV)
@@ -109,6 +109,15 @@ bench-build: venv
 	@CARGO_TARGET_DIR=target/bench-build cargo clean --release 2>/dev/null; \
 	  /usr/bin/time -f "cold release build of quadbal-generated with every robot's crate: %e s" \
 	  env CARGO_TARGET_DIR=target/bench-build cargo build --quiet --release -p quadbal-generated
+
+# Issue 20: seconds from `make codegen ROBOT=$(BENCH_ROBOT)` to a rebuilt release CLI after a
+# real change to that robot's model file, then after restoring it (scripts/bench_rebuild.sh,
+# which puts the file back on any exit). From a full release build of the CLI, made first.
+BENCH_ROBOT ?= go1
+bench-rebuild: venv
+	cargo build --release --quiet -p quadbal-cli
+	cargo build --release --quiet -p quadbal-codegen
+	scripts/bench_rebuild.sh $(BENCH_ROBOT)
 
 # ---------------------------------------------------------------- URDF import
 # Model files from the robots' original URDFs (codegen/python/quadbal_codegen/urdf):
