@@ -31,12 +31,12 @@ def total_mass(model):
 
 
 def casadi_instructions(robot):
-    text = (ROOT / "generated" / "src" / robot / "mod.rs").read_text()
+    text = (ROOT / "generated" / "robots" / robot / "src" / "lib.rs").read_text()
     total = 0
     for name in TICK_FUNCTIONS:
         m = re.search(rf"^//! \| `{re.escape(name)}` \| (\d+) \|", text, re.MULTILINE)
         if not m:
-            sys.exit(f"generated/src/{robot}/mod.rs: no `{name}` in its doc table")
+            sys.exit(f"generated/robots/{robot}/src/lib.rs: no `{name}` in its doc table")
         total += int(m.group(1))
     return total
 
