@@ -34,6 +34,17 @@ pub use quadbal_generated_types::{
     ContactSet, Joint, Leg, UnknownLeg, JOINTS_PER_LEG, NQ, NV, N_BASE, N_LEGS,
 };
 
+/// Every robot of the generated tree this index was written for, by name, its feature on or
+/// off in this build ([`Robot::ALL`] has those that are on): a message about a robot this build
+/// lacks can then say whether it is a feature away or needs `make codegen`.
+// One name per line, whatever their number and lengths (rustfmt would re-flow them by both).
+#[rustfmt::skip]
+pub const INDEXED: &[&str] = &[
+{%- for r in robots %}
+    "{{ r.module }}",
+{%- endfor %}
+];
+
 /// A robot whose generated code this build contains (its feature is on).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Robot {
