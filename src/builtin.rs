@@ -16,12 +16,20 @@ pub const DEFAULT_ROBOT: &str = "starleth";
 
 /// A robot name that this build has no code for.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("unknown robot `{name}` (this build has: {})", .available.join(", "))]
+#[error(
+    "unknown robot `{name}` (this build has: {}){}",
+    .available.join(", "),
+    .remedy.as_deref().map(|r| format!("; {r}")).unwrap_or_default()
+)]
 pub struct UnknownRobot {
     /// The name asked for.
     pub name: String,
     /// The robots of this build, by name.
     pub available: Vec<&'static str>,
+    /// What to do, when the repository has the robot this build lacks (its crate in
+    /// `generated/robots/`: rebuild; its model file in `models/`: `make codegen`, then
+    /// rebuild), or its feature is off (`crate::rebuild`).
+    pub remedy: Option<String>,
 }
 
 /// The built-in model, validated (its nominal stance solved).
@@ -47,6 +55,7 @@ pub fn robot_model(name: &str) -> Result<Model, UnknownRobot> {
     let robot = Robot::from_name(name).ok_or_else(|| UnknownRobot {
         name: name.to_owned(),
         available: robot_names(),
+        remedy: crate::rebuild::for_robot_name(name),
     })?;
     // Validated when it was generated, and in this crate's tests for every robot.
     Ok(Model::from_toml_str(robot.model_text(), robot.model_path())

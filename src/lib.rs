@@ -52,6 +52,7 @@ pub mod bounds;
 pub mod builtin;
 pub mod controller;
 pub mod dynamics;
+pub mod rebuild;
 pub mod report;
 pub mod robustness;
 pub mod scenario;

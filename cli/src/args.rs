@@ -53,16 +53,63 @@ pub fn model(
 }
 
 /// `--robot`: one of the robots compiled into this build ([`quadbal::builtin::robot_names`]),
-/// which `--help` and the error for any other name list.
-pub fn robot_parser() -> PossibleValuesParser {
-    PossibleValuesParser::new(quadbal::builtin::robot_names())
+/// which `--help` and the error for any other name list; the error also says what to do when
+/// the repository has the robot this build lacks (rebuild after `make codegen`).
+pub fn robot_parser() -> RobotParser {
+    RobotParser { all: false }
 }
 
 /// `--robot` of `sweep`: a robot of this build, or `all` for every one of them.
-pub fn robot_or_all_parser() -> PossibleValuesParser {
-    let mut names = quadbal::builtin::robot_names();
-    names.push("all");
-    PossibleValuesParser::new(names)
+pub fn robot_or_all_parser() -> RobotParser {
+    RobotParser { all: true }
+}
+
+/// The parser of `--robot` ([`robot_parser`], [`robot_or_all_parser`]): clap's check of the
+/// possible values, with a tip from [`quadbal::builtin::UnknownRobot`]'s remedy.
+#[derive(Debug, Clone, Copy)]
+pub struct RobotParser {
+    all: bool,
+}
+
+impl RobotParser {
+    fn names(self) -> Vec<&'static str> {
+        let mut names = quadbal::builtin::robot_names();
+        if self.all {
+            names.push("all");
+        }
+        names
+    }
+}
+
+impl TypedValueParser for RobotParser {
+    type Value = String;
+
+    fn parse_ref(
+        &self,
+        cmd: &clap::Command,
+        arg: Option<&clap::Arg>,
+        value: &std::ffi::OsStr,
+    ) -> Result<String, clap::Error> {
+        let parsed = PossibleValuesParser::new(self.names()).parse_ref(cmd, arg, value);
+        parsed.map_err(|mut e| {
+            let remedy = value
+                .to_str()
+                .and_then(|name| quadbal::builtin::robot_model(name).err())
+                .and_then(|unknown| unknown.remedy);
+            if let Some(remedy) = remedy {
+                use clap::error::{ContextKind, ContextValue};
+                e.insert(
+                    ContextKind::Suggested,
+                    ContextValue::StyledStrs(vec![remedy.into()]),
+                );
+            }
+            e
+        })
+    }
+
+    fn possible_values(&self) -> Option<Box<dyn Iterator<Item = PossibleValue> + '_>> {
+        Some(Box::new(self.names().into_iter().map(PossibleValue::new)))
+    }
 }
 
 /// `--controller`: one of [`CONTROLLERS`] (listed by `--help`), as a [`ControllerKind`].

@@ -34,6 +34,11 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    // Before parsing: `--robot`'s error for a robot generated after this build says it.
+    quadbal::rebuild::set_program(
+        "the command line: `cargo build --release -p quadbal-cli` (target/release/quadbal), or \
+         `cargo install --locked --path cli` for the `quadbal` on your PATH",
+    );
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Dynamics(args) => dynamics::run(args).map_err(|e| e.to_string()),

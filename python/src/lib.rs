@@ -21,6 +21,13 @@ mod stance;
 
 #[pymodule]
 fn _quadbal(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    // What the errors about a model or robot this package has no code for tell the user to do:
+    // the package holds the generated code it was built with, so `make codegen` alone does not
+    // reach it.
+    quadbal::rebuild::set_program(
+        "the Python package: `make python` in the repository (or `pip install ./python`), then \
+         restart Python",
+    );
     let py = m.py();
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("QuadbalError", py.get_type::<errors::QuadbalError>())?;

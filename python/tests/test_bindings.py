@@ -196,8 +196,12 @@ def test_a_model_file_outside_the_build_runs_on_the_numeric_dynamics(tmp_path):
     text = (repo / src).read_text().replace("name = \"go1\"", "name = \"go1_heavy\"", 1)
     model = quadbal.Model.from_toml(text, "go1_heavy.toml")
     assert model.name == "go1_heavy"
-    with pytest.raises(quadbal.ModelError, match="no generated code"):
+    with pytest.raises(quadbal.ModelError, match="no generated code") as e:
         quadbal.Dynamics(model)
+    # The remedy is the package's: generate the code, then reinstall this package (a CLI
+    # rebuild would not reach it).
+    assert "put it at models/go1_heavy.toml and run `make codegen ROBOT=go1_heavy`" in str(e.value)
+    assert "rebuild the Python package: `make python`" in str(e.value), str(e.value)
     c = quadbal.Controller(model, dynamics="numeric")
     assert c.step(model.nominal_q, np.zeros(18)).status == "solved"
 

@@ -69,6 +69,20 @@ def test_another_robot_recovers_in_mujoco(tmp_path):
     assert s["max_torque_ratio"] <= 1.0 + 1e-6
 
 
+def test_the_runner_takes_every_robot_of_the_package_and_explains_any_other(capsys):
+    # The choices are the package's (quadbal.robots()), not a list of its own: a robot added by
+    # `make codegen` is taken once the package is reinstalled (make test-new-robot runs that).
+    from quadbal.mujoco.runner import _robot
+
+    assert [_robot(r) for r in quadbal.robots()] == quadbal.robots()
+    with pytest.raises(SystemExit) as e:
+        quadbal.mujoco.runner.main(["standing-push", "--out", "x", "--robot", "spot"])
+    assert e.value.code == 2
+    err = capsys.readouterr().err
+    assert "argument --robot: unknown robot `spot` (this build has: " in err, err
+    assert all(r in err for r in quadbal.robots()), err
+
+
 @pytest.mark.parametrize("name", ["payload-10kg", "com-y-2cm"])
 def test_a_perturbed_robot_recovers_in_mujoco(tmp_path, name):
     # [perturbation] reaches MuJoCo's model (the plant's robot), not the controller's.

@@ -8,11 +8,11 @@ use crate::dynamics::{
 };
 use crate::{ContactSet, Model, N_LEGS};
 
-/// No robot's generated code was derived from this model file.
+/// No robot's generated code in this build was derived from this model file.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error(
     "{path}: no generated code was built from this model file (sha256 {file}); this build has \
-     code for {known}. Run `make codegen` after changing or adding a model"
+     code for {known}. {remedy}"
 )]
 pub struct ModelMismatch {
     /// Where the offered model was read from.
@@ -21,6 +21,9 @@ pub struct ModelMismatch {
     pub file: String,
     /// The model files this build has code for, each with the start of its SHA-256.
     pub known: String,
+    /// What to do: `make codegen` and a rebuild, or a rebuild only when the repository's
+    /// generated tree already has code for this file (`crate::rebuild`).
+    pub remedy: String,
 }
 
 /// The generated dynamics, bound to the model they were derived from.
@@ -38,6 +41,11 @@ impl GeneratedDynamics {
             Some(robot) => Ok(Self { model, robot }),
             None => Err(ModelMismatch {
                 path: model.source.path.display().to_string(),
+                remedy: crate::rebuild::for_model_file(
+                    &model.name,
+                    &model.source.path,
+                    &model.source.sha256,
+                ),
                 file: model.source.sha256.clone(),
                 known: Robot::ALL
                     .iter()

@@ -50,6 +50,20 @@ def run(scenario, out=None, *, controller: str | None = None, robot: str | None 
     return summary
 
 
+def _robot(name: str) -> str:
+    """`--robot`: a robot compiled into the installed package (`quadbal.robots()`, as `quadbal
+    simulate --robot` takes the command line's). For any other name the error is the package's,
+    which says when the repository has the robot this package lacks (`make codegen` ran after
+    the package was installed: reinstall it)."""
+    if name in quadbal.robots():
+        return name
+    try:
+        quadbal.Model.builtin(name)
+    except quadbal.ModelError as e:
+        raise argparse.ArgumentTypeError(str(e)) from None
+    return name
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(
         prog="python -m quadbal.mujoco",
@@ -58,7 +72,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("scenario", help="a shipped scenario (standing-push, oblique-push, walking-push) or a scenario file")
     p.add_argument("--out", required=True, help="output directory (timeseries.csv, summary.json, figures, model.xml)")
     p.add_argument("--controller", choices=["qp", "pseudo-inverse"], help="instead of the scenario's")
-    p.add_argument("--robot", choices=quadbal.robots(), help="instead of the scenario's")
+    p.add_argument("--robot", type=_robot, metavar="ROBOT",
+                   help="instead of the scenario's: a robot compiled into this package, "
+                        f"{', '.join(quadbal.robots())}")
     p.add_argument("--no-plots", action="store_true", help="skip the figures")
     p.add_argument("--no-replay", action="store_true", help="skip the 3-D replay (replay.html)")
     p.add_argument("--friction-margin", type=float,
