@@ -3,8 +3,6 @@
 //! a file on disk. [`model`] and [`dynamics`] are the paper's StarlETH-like quadruped
 //! (`models/starleth.toml`), the default everywhere.
 
-use quadbal_generated::Robot;
-
 use crate::{GeneratedDynamics, Model};
 
 /// The text of the paper robot's model file.
@@ -47,18 +45,23 @@ pub fn dynamics() -> GeneratedDynamics {
 
 /// The names of the robots compiled into this build (the generated crate's features), sorted.
 pub fn robot_names() -> Vec<&'static str> {
-    Robot::ALL.iter().map(|r| r.name()).collect()
+    // Through the tables of `ROBOTS` rather than the `Robot` enum, as everywhere in the library:
+    // their type does not change when a robot is added, so neither does the library's code.
+    quadbal_generated::ROBOTS.iter().map(|r| r.name).collect()
 }
 
 /// The model of the robot `name`, from the copy of its file the generated code carries.
 pub fn robot_model(name: &str) -> Result<Model, UnknownRobot> {
-    let robot = Robot::from_name(name).ok_or_else(|| UnknownRobot {
-        name: name.to_owned(),
-        available: robot_names(),
-        remedy: crate::rebuild::for_robot_name(name),
-    })?;
+    let robot = quadbal_generated::ROBOTS
+        .iter()
+        .find(|r| r.name == name)
+        .ok_or_else(|| UnknownRobot {
+            name: name.to_owned(),
+            available: robot_names(),
+            remedy: crate::rebuild::for_robot_name(name),
+        })?;
     // Validated when it was generated, and in this crate's tests for every robot.
-    Ok(Model::from_toml_str(robot.model_text(), robot.model_path())
+    Ok(Model::from_toml_str(robot.model_text, robot.model_path)
         .expect("a generated robot's model file is valid"))
 }
 

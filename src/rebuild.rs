@@ -49,10 +49,7 @@ fn recorded_sha256(dir: &Path) -> Option<String> {
 /// The robot `name` is in the generated tree this build was compiled with, but its feature is
 /// off in this build.
 fn feature_off(name: &str) -> bool {
-    let compiled: Vec<&str> = quadbal_generated::Robot::ALL
-        .iter()
-        .map(|r| r.name())
-        .collect();
+    let compiled: Vec<&str> = quadbal_generated::ROBOTS.iter().map(|r| r.name).collect();
     indexed_but_not_compiled(name, quadbal_generated::INDEXED, &compiled)
 }
 

@@ -104,6 +104,7 @@ struct TypesManifestTemplate<'a> {
 struct TypesTemplate<'a> {
     banner: &'a str,
     dims: Vec<(&'static str, usize, &'static str)>,
+    functions: Vec<(&'static str, Vec<String>)>,
     legs: Vec<NamedView>,
     joints: Vec<NamedView>,
     leg_list: String,
@@ -159,8 +160,9 @@ fn shared_banner(template: &str, marker: &str) -> String {
     )
 }
 
-/// (method, its parameters after `self`, the path in a robot's module, the arguments passed)
-const DISPATCH: [(&str, &str, &[&str], &str); 12] = [
+/// The generated functions every robot has, in the order of `RobotFunctions`' fields: (what it
+/// computes, its name, its parameters, the arguments passed on).
+pub(crate) const DISPATCH: [(&str, &str, &[&str], &str); 12] = [
     (
         "M(q) (NV x NV, column-major).",
         "mass_matrix",
@@ -267,6 +269,36 @@ const DISPATCH: [(&str, &str, &[&str], &str); 12] = [
     ),
 ];
 
+/// Where a robot's crate has the function `name`: at its root (re-exported from `dynamics` or
+/// `kinematics`) or, for the per-contact-set dispatch, in `contact`.
+pub(crate) fn function_path(name: &str) -> &str {
+    match name {
+        "chi" => "contact::chi",
+        "chidot_v" => "contact::chidot_v",
+        "chidot" => "contact::chidot",
+        "contact_terms" => "contact::contact_terms",
+        other => other,
+    }
+}
+
+/// The fields of `RobotFunctions` (in the shared crate) for the functions of [`DISPATCH`]: a
+/// doc line and the field's declaration, laid out as rustfmt lays it out.
+fn function_fields() -> Vec<(&'static str, Vec<String>)> {
+    DISPATCH
+        .iter()
+        .map(|(doc, name, params, _)| {
+            let types: Vec<String> = params
+                .iter()
+                .map(|p| p.split_once(": ").map_or(*p, |(_, ty)| ty).to_owned())
+                .collect();
+            (
+                *doc,
+                wrapped(4, &format!("pub {name}: fn"), &types, ",", usize::MAX),
+            )
+        })
+        .collect()
+}
+
 /// The index files of the generated tree at `out` (`Cargo.toml`, `src/lib.rs`,
 /// `types/Cargo.toml`, `types/src/lib.rs`), for `robots`, which must each have their crate in
 /// `out/robots/<name>/`, generated from the very model file given.
@@ -335,13 +367,7 @@ pub fn render_index(out: &Path, robots: &[IndexedRobot]) -> Result<Vec<RenderedF
                 RobotDispatchView {
                     doc,
                     signature: wrapped(4, &format!("pub fn {name}"), &items, " {", usize::MAX),
-                    path: match *name {
-                        "chi" => "contact::chi",
-                        "chidot_v" => "contact::chidot_v",
-                        "chidot" => "contact::chidot",
-                        "contact_terms" => "contact::contact_terms",
-                        other => other,
-                    },
+                    path: function_path(name),
                     args: (*args).to_owned(),
                 }
             })
@@ -373,6 +399,7 @@ pub fn render_index(out: &Path, robots: &[IndexedRobot]) -> Result<Vec<RenderedF
     };
     let types = TypesTemplate {
         banner: &types_banner,
+        functions: function_fields(),
         dims: vec![
             ("NQ", NQ, "Size of the configuration q."),
             ("NV", NQ, "Size of the velocity v = dq/dt."),

@@ -71,6 +71,8 @@ struct RobotTemplate<'a> {
     ir_version: u32,
     reexports: Vec<ReexportView>,
     table: Vec<String>,
+    /// The fields of `FUNCTIONS`: `name` or `name: path`.
+    functions: Vec<String>,
 }
 
 struct DispatchView {
@@ -571,6 +573,13 @@ pub fn render(
             ir_version: ir.version,
             reexports,
             table,
+            functions: crate::index::DISPATCH
+                .iter()
+                .map(|(_, name, _, _)| match crate::index::function_path(name) {
+                    path if path == *name => (*name).to_owned(),
+                    path => format!("{name}: {path}"),
+                })
+                .collect(),
         },
     )?);
     let b = banner_with(ir, "robot-Cargo.toml", "#");

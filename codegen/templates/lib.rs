@@ -31,15 +31,26 @@ pub use quadbal_generated_{{ r.module }} as {{ r.module }};
 {%- endfor %}
 
 pub use quadbal_generated_types::{
-    ContactSet, Joint, Leg, UnknownLeg, JOINTS_PER_LEG, NQ, NV, N_BASE, N_LEGS,
+    ContactSet, Joint, Leg, RobotFunctions, UnknownLeg, JOINTS_PER_LEG, NQ, NV, N_BASE, N_LEGS,
 };
 
+/// The robots of this build (their features on), in the order of their names, as tables of
+/// their functions: the same type whatever the robots, so that a program that finds and holds
+/// robots through it is not recompiled when one is added (a `static`, not a `const`: its value
+/// is not copied into the program's code either). [`Robot`] names the same robots.
+pub static ROBOTS: &[&RobotFunctions] = &[
+{%- for r in robots %}
+    #[cfg(feature = "{{ r.module }}")]
+    &{{ r.module }}::FUNCTIONS,
+{%- endfor %}
+];
+
 /// Every robot of the generated tree this index was written for, by name, its feature on or
-/// off in this build ([`Robot::ALL`] has those that are on): a message about a robot this build
+/// off in this build ([`ROBOTS`] has those that are on): a message about a robot this build
 /// lacks can then say whether it is a feature away or needs `make codegen`.
 // One name per line, whatever their number and lengths (rustfmt would re-flow them by both).
 #[rustfmt::skip]
-pub const INDEXED: &[&str] = &[
+pub static INDEXED: &[&str] = &[
 {%- for r in robots %}
     "{{ r.module }}",
 {%- endfor %}
@@ -77,6 +88,16 @@ impl Robot {
         Robot::ALL.iter().copied().find(|r| r.name() == name)
     }
 
+    /// The robot's functions as a table of function pointers, the same type for every robot.
+    pub fn functions(self) -> &'static RobotFunctions {
+        match self {
+{%- for r in robots %}
+            #[cfg(feature = "{{ r.module }}")]
+            Robot::{{ r.variant }} => &{{ r.module }}::FUNCTIONS,
+{%- endfor %}
+        }
+    }
+
     /// The model file the code was generated from, as text (a copy kept beside the code).
     pub fn model_text(self) -> &'static str {
         match self {
@@ -98,10 +119,15 @@ impl Robot {
         }
     }
 {%- endfor %}
+
+    // The dispatch functions below are deliberately not `#[inline]`: inlined, each caller in
+    // the library and the command line would hold the match over the robots, and adding a
+    // robot would recompile all of them; called, a new robot changes this small crate only.
+    // It costs one direct call per generated function call, against the 0.1-2 us of the
+    // function itself.
 {%- for d in dispatch %}
 
     /// {{ d.doc }}
-    #[inline]
 {%- for line in d.signature %}
     {{ line }}
 {%- endfor %}

@@ -35,7 +35,18 @@ pub use {{ r.module }}::{ {{- r.names -}} };
 
 // The modules spell their array lengths and the contact set as `crate::...`: the shared
 // definitions, one type for every robot, so that a `ContactSet` passes to any robot's code.
-pub use quadbal_generated_types::{ContactSet, NQ, NV, N_BASE, N_LEGS};
+pub use quadbal_generated_types::{ContactSet, RobotFunctions, NQ, NV, N_BASE, N_LEGS};
+
+/// This robot's functions as one table, the type every robot's is (`RobotFunctions`).
+pub static FUNCTIONS: RobotFunctions = RobotFunctions {
+    name: MODEL_NAME,
+    model_path: MODEL_PATH,
+    model_sha256: MODEL_SHA256,
+    model_text: MODEL_TEXT,
+{%- for f in functions %}
+    {{ f }},
+{%- endfor %}
+};
 
 /// Name of the model the code was generated from.
 pub const MODEL_NAME: &str = "{{ model_name }}";

@@ -232,3 +232,29 @@ impl FromStr for ContactSet {
         Ok(set)
     }
 }
+
+/// One robot's generated functions as a table of plain function pointers, with the model they
+/// were generated from: every robot's crate has one (`FUNCTIONS`); `quadbal-generated` lists
+/// those of a build (`ROBOTS`). The same type for every robot, in this crate that no robot
+/// changes: a program that finds and holds robots through it (the library's
+/// `GeneratedDynamics`) keeps its types, and so its compiled code, when a robot is added, which
+/// holding a `Robot` (an enum that gains a variant) would not.
+#[derive(Debug, Clone, Copy)]
+// The fields' types are the generated functions' signatures, spelled out where they are read.
+#[allow(clippy::type_complexity)]
+pub struct RobotFunctions {
+    /// The model's name.
+    pub name: &'static str,
+    /// The model file the code was generated from, relative to the repository.
+    pub model_path: &'static str,
+    /// SHA-256 of that file's bytes (lowercase hex).
+    pub model_sha256: &'static str,
+    /// The model file itself (a copy kept beside the code).
+    pub model_text: &'static str,
+{%- for (doc, field) in functions %}
+    /// {{ doc }}
+{%- for line in field %}
+    {{ line }}
+{%- endfor %}
+{%- endfor %}
+}

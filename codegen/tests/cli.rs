@@ -226,8 +226,13 @@ fn index_writes_the_crates_around_the_robot_crates_it_checked() {
     // The shared crate names no model: a robot's change must not rebuild every robot's crate.
     let types = std::fs::read_to_string(dir.join("types/src/lib.rs")).unwrap();
     assert!(
-        !types.contains("sha256") && !types.contains("models/"),
+        !types.contains("starleth") && !types.contains("models/"),
         "{types}"
+    );
+    assert_eq!(
+        types,
+        std::fs::read_to_string(root().join("generated/types/src/lib.rs")).unwrap(),
+        "the shared crate is the same whatever the robots"
     );
 }
 

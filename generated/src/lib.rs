@@ -47,15 +47,32 @@ pub use quadbal_generated_solo12 as solo12;
 pub use quadbal_generated_starleth as starleth;
 
 pub use quadbal_generated_types::{
-    ContactSet, Joint, Leg, UnknownLeg, JOINTS_PER_LEG, NQ, NV, N_BASE, N_LEGS,
+    ContactSet, Joint, Leg, RobotFunctions, UnknownLeg, JOINTS_PER_LEG, NQ, NV, N_BASE, N_LEGS,
 };
 
+/// The robots of this build (their features on), in the order of their names, as tables of
+/// their functions: the same type whatever the robots, so that a program that finds and holds
+/// robots through it is not recompiled when one is added (a `static`, not a `const`: its value
+/// is not copied into the program's code either). [`Robot`] names the same robots.
+pub static ROBOTS: &[&RobotFunctions] = &[
+    #[cfg(feature = "anymal_c")]
+    &anymal_c::FUNCTIONS,
+    #[cfg(feature = "go1")]
+    &go1::FUNCTIONS,
+    #[cfg(feature = "hyq")]
+    &hyq::FUNCTIONS,
+    #[cfg(feature = "solo12")]
+    &solo12::FUNCTIONS,
+    #[cfg(feature = "starleth")]
+    &starleth::FUNCTIONS,
+];
+
 /// Every robot of the generated tree this index was written for, by name, its feature on or
-/// off in this build ([`Robot::ALL`] has those that are on): a message about a robot this build
+/// off in this build ([`ROBOTS`] has those that are on): a message about a robot this build
 /// lacks can then say whether it is a feature away or needs `make codegen`.
 // One name per line, whatever their number and lengths (rustfmt would re-flow them by both).
 #[rustfmt::skip]
-pub const INDEXED: &[&str] = &[
+pub static INDEXED: &[&str] = &[
     "anymal_c",
     "go1",
     "hyq",
@@ -109,6 +126,22 @@ impl Robot {
     /// The robot of this name (the model's `name`), if its code is in this build.
     pub fn from_name(name: &str) -> Option<Robot> {
         Robot::ALL.iter().copied().find(|r| r.name() == name)
+    }
+
+    /// The robot's functions as a table of function pointers, the same type for every robot.
+    pub fn functions(self) -> &'static RobotFunctions {
+        match self {
+            #[cfg(feature = "anymal_c")]
+            Robot::AnymalC => &anymal_c::FUNCTIONS,
+            #[cfg(feature = "go1")]
+            Robot::Go1 => &go1::FUNCTIONS,
+            #[cfg(feature = "hyq")]
+            Robot::Hyq => &hyq::FUNCTIONS,
+            #[cfg(feature = "solo12")]
+            Robot::Solo12 => &solo12::FUNCTIONS,
+            #[cfg(feature = "starleth")]
+            Robot::Starleth => &starleth::FUNCTIONS,
+        }
     }
 
     /// The model file the code was generated from, as text (a copy kept beside the code).
@@ -175,8 +208,13 @@ impl Robot {
         }
     }
 
+    // The dispatch functions below are deliberately not `#[inline]`: inlined, each caller in
+    // the library and the command line would hold the match over the robots, and adding a
+    // robot would recompile all of them; called, a new robot changes this small crate only.
+    // It costs one direct call per generated function call, against the 0.1-2 us of the
+    // function itself.
+
     /// M(q) (NV x NV, column-major).
-    #[inline]
     pub fn mass_matrix(self, q: &[f64; NQ], m: &mut [f64; NV * NV]) {
         match self {
             #[cfg(feature = "anymal_c")]
@@ -193,7 +231,6 @@ impl Robot {
     }
 
     /// h(q, v) = C(q, v) v + G(q).
-    #[inline]
     pub fn nonlinear_effects(self, q: &[f64; NQ], v: &[f64; NV], h: &mut [f64; NV]) {
         match self {
             #[cfg(feature = "anymal_c")]
@@ -210,7 +247,6 @@ impl Robot {
     }
 
     /// G(q).
-    #[inline]
     pub fn gravity(self, q: &[f64; NQ], g: &mut [f64; NV]) {
         match self {
             #[cfg(feature = "anymal_c")]
@@ -227,7 +263,6 @@ impl Robot {
     }
 
     /// The world positions of the four foot points (3 x N_LEGS).
-    #[inline]
     pub fn foot_positions(self, q: &[f64; NQ], p: &mut [f64; 3 * N_LEGS]) {
         match self {
             #[cfg(feature = "anymal_c")]
@@ -244,7 +279,6 @@ impl Robot {
     }
 
     /// The world-frame foot Jacobians (3 N_LEGS x NV).
-    #[inline]
     pub fn foot_jacobians(self, q: &[f64; NQ], j: &mut [f64; 3 * N_LEGS * NV]) {
         match self {
             #[cfg(feature = "anymal_c")]
@@ -261,7 +295,6 @@ impl Robot {
     }
 
     /// Jdot(q, v) v of the four feet, in the world frame.
-    #[inline]
     pub fn foot_jdot_v(self, q: &[f64; NQ], v: &[f64; NV], a: &mut [f64; 3 * N_LEGS]) {
         match self {
             #[cfg(feature = "anymal_c")]
@@ -278,7 +311,6 @@ impl Robot {
     }
 
     /// det J_L of each leg's 3 x 3 Jacobian.
-    #[inline]
     pub fn leg_jacobian_determinants(self, q: &[f64; NQ], det: &mut [f64; N_LEGS]) {
         match self {
             #[cfg(feature = "anymal_c")]
@@ -295,7 +327,6 @@ impl Robot {
     }
 
     /// M, h, foot positions, foot Jacobians and det J_L in one call.
-    #[inline]
     pub fn all_terms(
         self,
         q: &[f64; NQ],
@@ -321,7 +352,6 @@ impl Robot {
     }
 
     /// chi(q) of the contact set (NV x n_ind, the rest zeroed).
-    #[inline]
     pub fn chi(self, set: ContactSet, q: &[f64; NQ], chi: &mut [f64; NV * NV]) {
         match self {
             #[cfg(feature = "anymal_c")]
@@ -338,7 +368,6 @@ impl Robot {
     }
 
     /// chidot(q, chi v_ind) v_ind of the contact set.
-    #[inline]
     pub fn chidot_v(
         self,
         set: ContactSet,
@@ -361,7 +390,6 @@ impl Robot {
     }
 
     /// chidot(q, chi v_ind) of the contact set (NV x n_ind, the rest zeroed).
-    #[inline]
     pub fn chidot(
         self,
         set: ContactSet,
@@ -384,7 +412,6 @@ impl Robot {
     }
 
     /// chi and chidot v_ind of the contact set in one call.
-    #[inline]
     pub fn contact_terms(
         self,
         set: ContactSet,

@@ -1,7 +1,7 @@
 //! [`Dynamics`] on the generated code of the `quadbal-generated` crate, which holds one module
 //! per robot; a model is bound to its robot's module by the SHA-256 of its file.
 
-use quadbal_generated::{self as gen, Robot};
+use quadbal_generated::{self as gen, Robot, RobotFunctions};
 
 use crate::dynamics::{
     AllTerms, Dynamics, FootJacobians, FootPositions, FootVector, MatrixV, VectorQ,
@@ -30,15 +30,22 @@ pub struct ModelMismatch {
 #[derive(Debug, Clone)]
 pub struct GeneratedDynamics {
     model: Model,
-    robot: Robot,
+    /// The robot's functions as a table of function pointers, not the `Robot` enum: the table's
+    /// type is the same whatever robots exist, so adding one changes neither this type nor the
+    /// loops compiled over it (the controller, the plants), and the library rebuilds in seconds
+    /// (incrementally) instead of nearly all over.
+    code: &'static RobotFunctions,
 }
 
 impl GeneratedDynamics {
     /// Binds the generated code to `model`, which must be the very file one robot's code was
     /// generated from.
     pub fn new(model: Model) -> Result<Self, ModelMismatch> {
-        match Robot::from_model_sha256(&model.source.sha256) {
-            Some(robot) => Ok(Self { model, robot }),
+        let found = gen::ROBOTS
+            .iter()
+            .find(|r| r.model_sha256 == model.source.sha256);
+        match found {
+            Some(code) => Ok(Self { model, code }),
             None => Err(ModelMismatch {
                 path: model.source.path.display().to_string(),
                 remedy: crate::rebuild::for_model_file(
@@ -47,9 +54,9 @@ impl GeneratedDynamics {
                     &model.source.sha256,
                 ),
                 file: model.source.sha256.clone(),
-                known: Robot::ALL
+                known: gen::ROBOTS
                     .iter()
-                    .map(|r| format!("{} (sha256 {}...)", r.model_path(), &r.model_sha256()[..12]))
+                    .map(|r| format!("{} (sha256 {}...)", r.model_path, &r.model_sha256[..12]))
                     .collect::<Vec<_>>()
                     .join(", "),
             }),
@@ -58,7 +65,7 @@ impl GeneratedDynamics {
 
     /// The robot whose generated code this is.
     pub fn robot(&self) -> Robot {
-        self.robot
+        Robot::from_name(self.code.name).expect("the code was found among the robots of this build")
     }
 }
 
@@ -83,47 +90,41 @@ impl Dynamics for GeneratedDynamics {
     }
 
     fn mass_matrix(&self, q: &VectorQ, m: &mut MatrixV) {
-        self.robot
-            .mass_matrix(&q.data.0[0], flat_mut(&mut m.data.0));
+        (self.code.mass_matrix)(&q.data.0[0], flat_mut(&mut m.data.0));
     }
 
     fn nonlinear_effects(&self, q: &VectorQ, v: &VectorQ, h: &mut VectorQ) {
-        self.robot
-            .nonlinear_effects(&q.data.0[0], &v.data.0[0], &mut h.data.0[0]);
+        (self.code.nonlinear_effects)(&q.data.0[0], &v.data.0[0], &mut h.data.0[0]);
     }
 
     fn gravity(&self, q: &VectorQ, g: &mut VectorQ) {
-        self.robot.gravity(&q.data.0[0], &mut g.data.0[0]);
+        (self.code.gravity)(&q.data.0[0], &mut g.data.0[0]);
     }
 
     fn foot_positions(&self, q: &VectorQ, p: &mut FootPositions) {
-        self.robot
-            .foot_positions(&q.data.0[0], flat_mut(&mut p.data.0));
+        (self.code.foot_positions)(&q.data.0[0], flat_mut(&mut p.data.0));
     }
 
     fn foot_jacobians(&self, q: &VectorQ, j: &mut FootJacobians) {
-        self.robot
-            .foot_jacobians(&q.data.0[0], flat_mut(&mut j.data.0));
+        (self.code.foot_jacobians)(&q.data.0[0], flat_mut(&mut j.data.0));
     }
 
     fn foot_jdot_v(&self, q: &VectorQ, v: &VectorQ, a: &mut FootVector) {
-        self.robot
-            .foot_jdot_v(&q.data.0[0], &v.data.0[0], &mut a.data.0[0]);
+        (self.code.foot_jdot_v)(&q.data.0[0], &v.data.0[0], &mut a.data.0[0]);
     }
 
     fn leg_jacobian_determinants(&self, q: &VectorQ) -> [f64; N_LEGS] {
         let mut det = [0.0; N_LEGS];
-        self.robot.leg_jacobian_determinants(&q.data.0[0], &mut det);
+        (self.code.leg_jacobian_determinants)(&q.data.0[0], &mut det);
         det
     }
 
     fn chi(&self, set: ContactSet, q: &VectorQ, chi: &mut MatrixV) {
-        self.robot
-            .chi(gen_set(set), &q.data.0[0], flat_mut(&mut chi.data.0));
+        (self.code.chi)(gen_set(set), &q.data.0[0], flat_mut(&mut chi.data.0));
     }
 
     fn chidot_v(&self, set: ContactSet, q: &VectorQ, v_ind: &VectorQ, out: &mut VectorQ) {
-        self.robot.chidot_v(
+        (self.code.chidot_v)(
             gen_set(set),
             &q.data.0[0],
             &v_ind.data.0[0],
@@ -134,7 +135,7 @@ impl Dynamics for GeneratedDynamics {
     /// One generated function (`all_terms`): the five terms share each joint's sine and
     /// cosine and the link rotations.
     fn all_terms(&self, q: &VectorQ, v: &VectorQ, out: &mut AllTerms) {
-        self.robot.all_terms(
+        (self.code.all_terms)(
             &q.data.0[0],
             &v.data.0[0],
             flat_mut(&mut out.mass_matrix.data.0),
@@ -155,7 +156,7 @@ impl Dynamics for GeneratedDynamics {
         chi: &mut MatrixV,
         chidot_v: &mut VectorQ,
     ) {
-        self.robot.contact_terms(
+        (self.code.contact_terms)(
             gen_set(set),
             &q.data.0[0],
             &v_ind.data.0[0],

@@ -251,3 +251,55 @@ impl FromStr for ContactSet {
         Ok(set)
     }
 }
+
+/// One robot's generated functions as a table of plain function pointers, with the model they
+/// were generated from: every robot's crate has one (`FUNCTIONS`); `quadbal-generated` lists
+/// those of a build (`ROBOTS`). The same type for every robot, in this crate that no robot
+/// changes: a program that finds and holds robots through it (the library's
+/// `GeneratedDynamics`) keeps its types, and so its compiled code, when a robot is added, which
+/// holding a `Robot` (an enum that gains a variant) would not.
+#[derive(Debug, Clone, Copy)]
+// The fields' types are the generated functions' signatures, spelled out where they are read.
+#[allow(clippy::type_complexity)]
+pub struct RobotFunctions {
+    /// The model's name.
+    pub name: &'static str,
+    /// The model file the code was generated from, relative to the repository.
+    pub model_path: &'static str,
+    /// SHA-256 of that file's bytes (lowercase hex).
+    pub model_sha256: &'static str,
+    /// The model file itself (a copy kept beside the code).
+    pub model_text: &'static str,
+    /// M(q) (NV x NV, column-major).
+    pub mass_matrix: fn(&[f64; NQ], &mut [f64; NV * NV]),
+    /// h(q, v) = C(q, v) v + G(q).
+    pub nonlinear_effects: fn(&[f64; NQ], &[f64; NV], &mut [f64; NV]),
+    /// G(q).
+    pub gravity: fn(&[f64; NQ], &mut [f64; NV]),
+    /// The world positions of the four foot points (3 x N_LEGS).
+    pub foot_positions: fn(&[f64; NQ], &mut [f64; 3 * N_LEGS]),
+    /// The world-frame foot Jacobians (3 N_LEGS x NV).
+    pub foot_jacobians: fn(&[f64; NQ], &mut [f64; 3 * N_LEGS * NV]),
+    /// Jdot(q, v) v of the four feet, in the world frame.
+    pub foot_jdot_v: fn(&[f64; NQ], &[f64; NV], &mut [f64; 3 * N_LEGS]),
+    /// det J_L of each leg's 3 x 3 Jacobian.
+    pub leg_jacobian_determinants: fn(&[f64; NQ], &mut [f64; N_LEGS]),
+    /// M, h, foot positions, foot Jacobians and det J_L in one call.
+    pub all_terms: fn(
+        &[f64; NQ],
+        &[f64; NV],
+        &mut [f64; NV * NV],
+        &mut [f64; NV],
+        &mut [f64; 3 * N_LEGS],
+        &mut [f64; 3 * N_LEGS * NV],
+        &mut [f64; N_LEGS],
+    ),
+    /// chi(q) of the contact set (NV x n_ind, the rest zeroed).
+    pub chi: fn(ContactSet, &[f64; NQ], &mut [f64; NV * NV]),
+    /// chidot(q, chi v_ind) v_ind of the contact set.
+    pub chidot_v: fn(ContactSet, &[f64; NQ], &[f64; NV], &mut [f64; NV]),
+    /// chidot(q, chi v_ind) of the contact set (NV x n_ind, the rest zeroed).
+    pub chidot: fn(ContactSet, &[f64; NQ], &[f64; NV], &mut [f64; NV * NV]),
+    /// chi and chidot v_ind of the contact set in one call.
+    pub contact_terms: fn(ContactSet, &[f64; NQ], &[f64; NV], &mut [f64; NV * NV], &mut [f64; NV]),
+}

@@ -107,7 +107,27 @@ pub use kinematics::{foot_jacobians, foot_jdot_v, foot_positions, leg_jacobian_d
 
 // The modules spell their array lengths and the contact set as `crate::...`: the shared
 // definitions, one type for every robot, so that a `ContactSet` passes to any robot's code.
-pub use quadbal_generated_types::{ContactSet, NQ, NV, N_BASE, N_LEGS};
+pub use quadbal_generated_types::{ContactSet, RobotFunctions, NQ, NV, N_BASE, N_LEGS};
+
+/// This robot's functions as one table, the type every robot's is (`RobotFunctions`).
+pub static FUNCTIONS: RobotFunctions = RobotFunctions {
+    name: MODEL_NAME,
+    model_path: MODEL_PATH,
+    model_sha256: MODEL_SHA256,
+    model_text: MODEL_TEXT,
+    mass_matrix,
+    nonlinear_effects,
+    gravity,
+    foot_positions,
+    foot_jacobians,
+    foot_jdot_v,
+    leg_jacobian_determinants,
+    all_terms,
+    chi: contact::chi,
+    chidot_v: contact::chidot_v,
+    chidot: contact::chidot,
+    contact_terms: contact::contact_terms,
+};
 
 /// Name of the model the code was generated from.
 pub const MODEL_NAME: &str = "solo12";
