@@ -34,7 +34,7 @@ derive() { # robot: the per-robot step of `make codegen`, into $tmp
   target/release/quadbal-codegen model-json --model "models/$1.toml" --out "$tmp/gen/$1/model.json"
   PYTHONPATH=codegen/python .venv/bin/python -m quadbal_codegen derive \
     --model-json "$tmp/gen/$1/model.json" --out "$tmp/gen/$1/ir.json"
-  target/release/quadbal-codegen render --ir "$tmp/gen/$1/ir.json" --out "$tmp/gen/src/$1"
+  target/release/quadbal-codegen render --ir "$tmp/gen/$1/ir.json" --model "models/$1.toml" --out "$tmp/gen/robots/$1"
 }
 for m in models/*.toml; do
   r=$(basename "$m" .toml)

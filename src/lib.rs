@@ -72,6 +72,7 @@ pub mod bounds;
 pub mod builtin;
 pub mod controller;
 pub mod dynamics;
+pub mod rebuild;
 pub mod report;
 pub mod robustness;
 pub mod scenario;

@@ -6,9 +6,12 @@
 //   models/starleth.toml (sha256 0126ae3dbfe96880398418444f9630eed0c080f010f81d5d1bea112af5ceb724),
 // template codegen/templates/lib.rs.
 // DO NOT EDIT: change the model or the templates and run `make codegen`.
-//! Rigid-body dynamics of the quadbal robots, generated from their model files: one module per
-//! robot, each behind a Cargo feature of its name (all on by default), and [`Robot`], which
-//! names them at run time and dispatches to their functions.
+//! Rigid-body dynamics of the quadbal robots, generated from their model files: one crate per
+//! robot (`quadbal-generated-<robot>`, in `generated/robots/<robot>/`), re-exported here as a
+//! module of the robot's name behind a Cargo feature of that name (all on by default), and
+//! [`Robot`], which names them at run time and dispatches to their functions. A robot's own
+//! crate, so that changing or adding one robot recompiles that robot's code only; this index
+//! is small.
 //!
 //! Flat, allocation-free functions of fixed-size arrays, column-major, in the coordinates of
 //! the quadbal SPEC: q = [x, y, z, yaw, pitch, roll, then per leg HAA, HFE, KFE], v = dq/dt.
@@ -33,28 +36,49 @@
 )]
 
 #[cfg(feature = "anymal_c")]
-pub mod anymal_c;
+pub use quadbal_generated_anymal_c as anymal_c;
 #[cfg(feature = "go1")]
-pub mod go1;
+pub use quadbal_generated_go1 as go1;
 #[cfg(feature = "hyq")]
-pub mod hyq;
+pub use quadbal_generated_hyq as hyq;
 #[cfg(feature = "solo12")]
-pub mod solo12;
+pub use quadbal_generated_solo12 as solo12;
 #[cfg(feature = "starleth")]
-pub mod starleth;
-mod types;
+pub use quadbal_generated_starleth as starleth;
 
-pub use types::{ContactSet, Joint, Leg, UnknownLeg};
-/// Size of the configuration q.
-pub const NQ: usize = 18;
-/// Size of the velocity v = dq/dt.
-pub const NV: usize = 18;
-/// Coordinates of the floating body: x, y, z, yaw, pitch, roll.
-pub const N_BASE: usize = 6;
-/// Number of legs.
-pub const N_LEGS: usize = 4;
-/// Joints per leg.
-pub const JOINTS_PER_LEG: usize = 3;
+pub use quadbal_generated_types::{
+    ContactSet, Joint, Leg, RobotFunctions, UnknownLeg, JOINTS_PER_LEG, NQ, NV, N_BASE, N_LEGS,
+};
+
+/// The robots of this build (their features on), in the order of their names, as tables of
+/// their functions: the same type whatever the robots, so that a program that finds and holds
+/// robots through it is not recompiled when one is added (a `static`, not a `const`: its value
+/// is not copied into the program's code either). [`Robot`] names the same robots.
+pub static ROBOTS: &[&RobotFunctions] = &[
+    #[cfg(feature = "anymal_c")]
+    &anymal_c::FUNCTIONS,
+    #[cfg(feature = "go1")]
+    &go1::FUNCTIONS,
+    #[cfg(feature = "hyq")]
+    &hyq::FUNCTIONS,
+    #[cfg(feature = "solo12")]
+    &solo12::FUNCTIONS,
+    #[cfg(feature = "starleth")]
+    &starleth::FUNCTIONS,
+];
+
+/// Every robot of the generated tree this index was written for, by name, its feature on or
+/// off in this build ([`ROBOTS`] has those that are on): a message about a robot this build
+/// lacks can then say whether it is a feature away or needs `make codegen`.
+// One name per line, whatever their number and lengths (rustfmt would re-flow them by both).
+#[rustfmt::skip]
+pub static INDEXED: &[&str] = &[
+    "anymal_c",
+    "go1",
+    "hyq",
+    "solo12",
+    "starleth",
+];
 
 /// A robot whose generated code this build contains (its feature is on).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -104,19 +128,35 @@ impl Robot {
         Robot::ALL.iter().copied().find(|r| r.name() == name)
     }
 
+    /// The robot's functions as a table of function pointers, the same type for every robot.
+    pub fn functions(self) -> &'static RobotFunctions {
+        match self {
+            #[cfg(feature = "anymal_c")]
+            Robot::AnymalC => &anymal_c::FUNCTIONS,
+            #[cfg(feature = "go1")]
+            Robot::Go1 => &go1::FUNCTIONS,
+            #[cfg(feature = "hyq")]
+            Robot::Hyq => &hyq::FUNCTIONS,
+            #[cfg(feature = "solo12")]
+            Robot::Solo12 => &solo12::FUNCTIONS,
+            #[cfg(feature = "starleth")]
+            Robot::Starleth => &starleth::FUNCTIONS,
+        }
+    }
+
     /// The model file the code was generated from, as text (a copy kept beside the code).
     pub fn model_text(self) -> &'static str {
         match self {
             #[cfg(feature = "anymal_c")]
-            Robot::AnymalC => include_str!("anymal_c/model.toml"),
+            Robot::AnymalC => anymal_c::MODEL_TEXT,
             #[cfg(feature = "go1")]
-            Robot::Go1 => include_str!("go1/model.toml"),
+            Robot::Go1 => go1::MODEL_TEXT,
             #[cfg(feature = "hyq")]
-            Robot::Hyq => include_str!("hyq/model.toml"),
+            Robot::Hyq => hyq::MODEL_TEXT,
             #[cfg(feature = "solo12")]
-            Robot::Solo12 => include_str!("solo12/model.toml"),
+            Robot::Solo12 => solo12::MODEL_TEXT,
             #[cfg(feature = "starleth")]
-            Robot::Starleth => include_str!("starleth/model.toml"),
+            Robot::Starleth => starleth::MODEL_TEXT,
         }
     }
 
@@ -168,8 +208,13 @@ impl Robot {
         }
     }
 
+    // The dispatch functions below are deliberately not `#[inline]`: inlined, each caller in
+    // the library and the command line would hold the match over the robots, and adding a
+    // robot would recompile all of them; called, a new robot changes this small crate only.
+    // It costs one direct call per generated function call, against the 0.1-2 us of the
+    // function itself.
+
     /// M(q) (NV x NV, column-major).
-    #[inline]
     pub fn mass_matrix(self, q: &[f64; NQ], m: &mut [f64; NV * NV]) {
         match self {
             #[cfg(feature = "anymal_c")]
@@ -186,7 +231,6 @@ impl Robot {
     }
 
     /// h(q, v) = C(q, v) v + G(q).
-    #[inline]
     pub fn nonlinear_effects(self, q: &[f64; NQ], v: &[f64; NV], h: &mut [f64; NV]) {
         match self {
             #[cfg(feature = "anymal_c")]
@@ -203,7 +247,6 @@ impl Robot {
     }
 
     /// G(q).
-    #[inline]
     pub fn gravity(self, q: &[f64; NQ], g: &mut [f64; NV]) {
         match self {
             #[cfg(feature = "anymal_c")]
@@ -220,7 +263,6 @@ impl Robot {
     }
 
     /// The world positions of the four foot points (3 x N_LEGS).
-    #[inline]
     pub fn foot_positions(self, q: &[f64; NQ], p: &mut [f64; 3 * N_LEGS]) {
         match self {
             #[cfg(feature = "anymal_c")]
@@ -237,7 +279,6 @@ impl Robot {
     }
 
     /// The world-frame foot Jacobians (3 N_LEGS x NV).
-    #[inline]
     pub fn foot_jacobians(self, q: &[f64; NQ], j: &mut [f64; 3 * N_LEGS * NV]) {
         match self {
             #[cfg(feature = "anymal_c")]
@@ -254,7 +295,6 @@ impl Robot {
     }
 
     /// Jdot(q, v) v of the four feet, in the world frame.
-    #[inline]
     pub fn foot_jdot_v(self, q: &[f64; NQ], v: &[f64; NV], a: &mut [f64; 3 * N_LEGS]) {
         match self {
             #[cfg(feature = "anymal_c")]
@@ -271,7 +311,6 @@ impl Robot {
     }
 
     /// det J_L of each leg's 3 x 3 Jacobian.
-    #[inline]
     pub fn leg_jacobian_determinants(self, q: &[f64; NQ], det: &mut [f64; N_LEGS]) {
         match self {
             #[cfg(feature = "anymal_c")]
@@ -288,7 +327,6 @@ impl Robot {
     }
 
     /// M, h, foot positions, foot Jacobians and det J_L in one call.
-    #[inline]
     pub fn all_terms(
         self,
         q: &[f64; NQ],
@@ -314,7 +352,6 @@ impl Robot {
     }
 
     /// chi(q) of the contact set (NV x n_ind, the rest zeroed).
-    #[inline]
     pub fn chi(self, set: ContactSet, q: &[f64; NQ], chi: &mut [f64; NV * NV]) {
         match self {
             #[cfg(feature = "anymal_c")]
@@ -331,7 +368,6 @@ impl Robot {
     }
 
     /// chidot(q, chi v_ind) v_ind of the contact set.
-    #[inline]
     pub fn chidot_v(
         self,
         set: ContactSet,
@@ -354,7 +390,6 @@ impl Robot {
     }
 
     /// chidot(q, chi v_ind) of the contact set (NV x n_ind, the rest zeroed).
-    #[inline]
     pub fn chidot(
         self,
         set: ContactSet,
@@ -377,7 +412,6 @@ impl Robot {
     }
 
     /// chi and chidot v_ind of the contact set in one call.
-    #[inline]
     pub fn contact_terms(
         self,
         set: ContactSet,
