@@ -12,42 +12,12 @@
 use std::path::{Path, PathBuf};
 
 use askama::Template;
-use quadbal_model::{Model, JOINTS_PER_LEG, JOINT_NAMES, LEG_NAMES, NQ, N_BASE, N_LEGS};
+use quadbal_model::{JOINTS_PER_LEG, JOINT_NAMES, LEG_NAMES, NQ, N_BASE, N_LEGS};
 
+use crate::functions::{function_path, DISPATCH};
 use crate::render::{rendered, wrapped, RenderedFile, TYPES_CRATE};
+use crate::robot_file::IndexedRobot;
 use crate::EmitError;
-
-/// One robot: its model file, validated (what `render` copies into the robot's crate and
-/// `index` checks the crate against).
-#[derive(Debug, Clone, PartialEq)]
-pub struct IndexedRobot {
-    /// The model's name: the robot's crate (`quadbal-generated-<name>`), module and feature.
-    pub name: String,
-    /// The model file's path as given (recorded in the banner and in `Robot`'s docs).
-    pub model_path: String,
-    /// SHA-256 of the model file's bytes.
-    pub sha256: String,
-    /// The model file's text, copied into the robot's crate.
-    pub text: String,
-}
-
-impl IndexedRobot {
-    /// Reads `path` with the model validator.
-    pub fn from_model_file(path: &Path) -> Result<Self, quadbal_model::ModelError> {
-        let text =
-            std::fs::read_to_string(path).map_err(|source| quadbal_model::ModelError::Io {
-                path: path.to_owned(),
-                source,
-            })?;
-        let model = Model::from_toml_str(&text, path)?;
-        Ok(IndexedRobot {
-            name: model.name,
-            model_path: path.display().to_string(),
-            sha256: model.source.sha256,
-            text,
-        })
-    }
-}
 
 struct RobotView {
     module: String,
@@ -158,127 +128,6 @@ fn shared_banner(template: &str, marker: &str) -> String {
          {marker} DO NOT EDIT: change the templates and run `make codegen`.",
         env!("CARGO_PKG_VERSION")
     )
-}
-
-/// The generated functions every robot has, in the order of `RobotFunctions`' fields: (what it
-/// computes, its name, its parameters, the arguments passed on).
-pub(crate) const DISPATCH: [(&str, &str, &[&str], &str); 12] = [
-    (
-        "M(q) (NV x NV, column-major).",
-        "mass_matrix",
-        &["q: &[f64; NQ]", "m: &mut [f64; NV * NV]"],
-        "q, m",
-    ),
-    (
-        "h(q, v) = C(q, v) v + G(q).",
-        "nonlinear_effects",
-        &["q: &[f64; NQ]", "v: &[f64; NV]", "h: &mut [f64; NV]"],
-        "q, v, h",
-    ),
-    (
-        "G(q).",
-        "gravity",
-        &["q: &[f64; NQ]", "g: &mut [f64; NV]"],
-        "q, g",
-    ),
-    (
-        "The world positions of the four foot points (3 x N_LEGS).",
-        "foot_positions",
-        &["q: &[f64; NQ]", "p: &mut [f64; 3 * N_LEGS]"],
-        "q, p",
-    ),
-    (
-        "The world-frame foot Jacobians (3 N_LEGS x NV).",
-        "foot_jacobians",
-        &["q: &[f64; NQ]", "j: &mut [f64; 3 * N_LEGS * NV]"],
-        "q, j",
-    ),
-    (
-        "Jdot(q, v) v of the four feet, in the world frame.",
-        "foot_jdot_v",
-        &[
-            "q: &[f64; NQ]",
-            "v: &[f64; NV]",
-            "a: &mut [f64; 3 * N_LEGS]",
-        ],
-        "q, v, a",
-    ),
-    (
-        "det J_L of each leg's 3 x 3 Jacobian.",
-        "leg_jacobian_determinants",
-        &["q: &[f64; NQ]", "det: &mut [f64; N_LEGS]"],
-        "q, det",
-    ),
-    (
-        "M, h, foot positions, foot Jacobians and det J_L in one call.",
-        "all_terms",
-        &[
-            "q: &[f64; NQ]",
-            "v: &[f64; NV]",
-            "m: &mut [f64; NV * NV]",
-            "h: &mut [f64; NV]",
-            "p: &mut [f64; 3 * N_LEGS]",
-            "j: &mut [f64; 3 * N_LEGS * NV]",
-            "det: &mut [f64; N_LEGS]",
-        ],
-        "q, v, m, h, p, j, det",
-    ),
-    (
-        "chi(q) of the contact set (NV x n_ind, the rest zeroed).",
-        "chi",
-        &[
-            "set: ContactSet",
-            "q: &[f64; NQ]",
-            "chi: &mut [f64; NV * NV]",
-        ],
-        "set, q, chi",
-    ),
-    (
-        "chidot(q, chi v_ind) v_ind of the contact set.",
-        "chidot_v",
-        &[
-            "set: ContactSet",
-            "q: &[f64; NQ]",
-            "v_ind: &[f64; NV]",
-            "chidot_v: &mut [f64; NV]",
-        ],
-        "set, q, v_ind, chidot_v",
-    ),
-    (
-        "chidot(q, chi v_ind) of the contact set (NV x n_ind, the rest zeroed).",
-        "chidot",
-        &[
-            "set: ContactSet",
-            "q: &[f64; NQ]",
-            "v_ind: &[f64; NV]",
-            "chidot: &mut [f64; NV * NV]",
-        ],
-        "set, q, v_ind, chidot",
-    ),
-    (
-        "chi and chidot v_ind of the contact set in one call.",
-        "contact_terms",
-        &[
-            "set: ContactSet",
-            "q: &[f64; NQ]",
-            "v_ind: &[f64; NV]",
-            "chi: &mut [f64; NV * NV]",
-            "chidot_v: &mut [f64; NV]",
-        ],
-        "set, q, v_ind, chi, chidot_v",
-    ),
-];
-
-/// Where a robot's crate has the function `name`: at its root (re-exported from `dynamics` or
-/// `kinematics`) or, for the per-contact-set dispatch, in `contact`.
-pub(crate) fn function_path(name: &str) -> &str {
-    match name {
-        "chi" => "contact::chi",
-        "chidot_v" => "contact::chidot_v",
-        "chidot" => "contact::chidot",
-        "contact_terms" => "contact::contact_terms",
-        other => other,
-    }
 }
 
 /// The fields of `RobotFunctions` (in the shared crate) for the functions of [`DISPATCH`]: a

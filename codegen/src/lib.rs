@@ -11,14 +11,17 @@
 //! derivation reads (`quadbal_model::json`).
 
 mod error;
+mod functions;
 pub mod index;
 pub mod ir;
 pub mod lower;
 pub mod render;
+mod robot_file;
 
 pub use error::EmitError;
-pub use index::{render_index, robot_crate_dir, stale_robot_crates, IndexedRobot};
+pub use index::{render_index, robot_crate_dir, stale_robot_crates};
 pub use ir::Ir;
 pub use render::{
     render, write_atomically, write_file_atomically, write_file_if_changed, RenderedFile,
 };
+pub use robot_file::IndexedRobot;

@@ -6,9 +6,10 @@ use std::path::{Path, PathBuf};
 
 use askama::Template;
 
-use crate::index::IndexedRobot;
+use crate::functions::{function_path, DISPATCH};
 use crate::ir::{Function, Ir, Kind};
 use crate::lower::{lower, Body};
+use crate::robot_file::IndexedRobot;
 use crate::EmitError;
 
 /// One generated file, relative to the directory it is written to (a robot's crate, or the
@@ -573,9 +574,9 @@ pub fn render(
             ir_version: ir.version,
             reexports,
             table,
-            functions: crate::index::DISPATCH
+            functions: DISPATCH
                 .iter()
-                .map(|(_, name, _, _)| match crate::index::function_path(name) {
+                .map(|(_, name, _, _)| match function_path(name) {
                     path if path == *name => (*name).to_owned(),
                     path => format!("{name}: {path}"),
                 })
