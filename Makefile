@@ -6,8 +6,10 @@
 #                       on a bad model); ROBOT=go1 for one robot
 #   make codegen-check  regenerate into target/ and fail if generated/ differs (CI)
 #   make test           everything CI checks: freshness, Rust tests, Python tests vs Pinocchio,
-#                       the 3-D replay in headless Chromium (make test-replay)
+#                       the 3-D replay in headless Chromium (make test-replay), a new robot end
+#                       to end (make test-new-robot)
 #   make bench          criterion benchmarks
+#   make bench-rebuild  seconds from `make codegen ROBOT=go1` to a rebuilt release CLI
 #
 # Python is needed only for codegen and its tests; it lives in a virtual environment made here.
 
@@ -97,7 +99,7 @@ lint:
 # Every check CI runs. The setup comes first and stops at once if something needs a root; then
 # every check runs even when one fails (make -k), so one failure does not hide the others.
 TESTS := codegen-check import-check lint test-rust test-dependant test-outside test-python \
-         test-python-package test-replay
+         test-python-package test-replay test-new-robot
 
 test-setup:
 	@PYTHON=$(PYTHON) scripts/test_setup.sh
@@ -193,6 +195,17 @@ test-python-package: python
 
 bench-python: python
 	$(PY) scripts/bench_python.py
+
+# ---------------------------------------------------------------- a new robot, end to end
+# A robot the project does not ship (Unitree A1, example-robot-data's URDF) through the documented
+# path in a copy of the checkout (scripts/test_new_robot.sh; the checkout is never written):
+# make import-urdf, make codegen ROBOT=a1, the stale CLI's and package's messages, the CLI rebuilt
+# running `quadbal simulate standing-push --robot a1`, the package reinstalled running a tick and
+# `python -m quadbal.mujoco --robot a1`, the robot removed again, generated/ as the checkout's.
+.PHONY: test-new-robot
+
+test-new-robot: python
+	scripts/test_new_robot.sh
 
 # ---------------------------------------------------------------- 3-D replay
 # replay.html (quadbal simulate) in headless Chromium, Debian's /usr/bin/chromium driven by

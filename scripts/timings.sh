@@ -2,7 +2,7 @@
 # The wall times and sizes the docs quote, measured in one run on this machine, written with the
 # machine to docs/figures/timings.md: each figure is stated there once, and the README and docs
 # point to it instead of repeating it.
-#   scripts/timings.sh            (about 3 minutes on 2 cores, after a release build)
+#   scripts/timings.sh            (about 8 minutes on 2 cores, after a release build)
 # Each is one run: on a machine shared with other work the figures vary by tens of percent.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -42,6 +42,10 @@ for m in models/*.toml; do
 done
 rows+=("$(wall "\`make codegen-check\` (every robot derived, rendered and compared)" \
   make --no-print-directory codegen-check)")
+rows+=("$(wall "\`make test-new-robot\` (A1 imported, derived, built, run in the CLI, the package and MuJoCo, removed)" \
+  scripts/test_new_robot.sh)")
+# Issue 20's bound: at most 60 s from make codegen ROBOT=x to a rebuilt command line.
+scripts/bench_rebuild.sh >"$tmp/rebuild"
 
 venv_mb=$(du -sm .venv | cut -f1)
 {
@@ -54,6 +58,13 @@ venv_mb=$(du -sm .venv | cut -f1)
   echo "| what | wall time (s) |"
   echo "|---|---:|"
   for row in "${rows[@]}"; do echo "| ${row%|*} | ${row##*|} |"; done
+  echo
+  echo "From \`make codegen ROBOT=...\` to a rebuilt release command line (\`scripts/bench_rebuild.sh\`,"
+  echo "\`make bench-rebuild\`; docs/robots.md, *Rebuild time*):"
+  echo
+  echo '\`\`\`'
+  cat "$tmp/rebuild"
+  echo '\`\`\`'
   echo
   echo "The Python virtual environment \`make test\` builds (\`.venv\`: CasADi, Pinocchio, numpy,"
   echo "example-robot-data, MuJoCo, maturin, Playwright, the package itself) takes ${venv_mb} MB on disk."
