@@ -35,5 +35,6 @@ for f in capability-starleth.png capability-starleth-swing.png capability.csv; d
 done
 cp "$runs/capability-robots/capability-robots.png" docs/figures/capability-robots.png
 cp "$runs/capability-robots/capability.csv" docs/figures/capability-robots.csv
+python3 scripts/capability_table.py docs/figures/capability-robots.csv > docs/figures/capability-robots.md
 python3 scripts/summary_table.py "$runs" > docs/figures/summaries.md
 echo "wrote docs/figures"

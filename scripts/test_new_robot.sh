@@ -32,6 +32,8 @@ start=$(date +%s)
 
 step() { printf '\n== %s (%ds)\n' "$*" $(($(date +%s) - start)); }
 fail() { echo "test-new-robot: FAILED: $*" >&2; exit 1; }
+# quiet COMMAND...: its output (make codegen's instruction tables) only if it fails.
+quiet() { "$@" >"$work/quiet.log" 2>&1 || { cat "$work/quiet.log" >&2; fail "$*"; }; }
 # The checkout's state that the test must not change: asserted at the end.
 checkout_state() { git -C "$root" status --porcelain -- generated Cargo.lock "models/$robot.toml"; }
 before=$(checkout_state)
@@ -109,7 +111,7 @@ expect_failure "quadbal simulate --robot $robot before make codegen" \
   "$cli" simulate standing-push --robot $robot --out "$out/x"
 
 step "make codegen ROBOT=$robot"
-make --no-print-directory codegen ROBOT=$robot >/dev/null
+quiet make --no-print-directory codegen ROBOT=$robot
 test -f "generated/robots/$robot/src/lib.rs" || fail "make codegen wrote no generated/robots/$robot"
 
 step "the programs built before make codegen say what to rebuild"
@@ -164,7 +166,7 @@ echo "$verdict"
 
 step "removing the robot again: rm models/$robot.toml, make codegen"
 rm "models/$robot.toml"
-make --no-print-directory codegen ROBOT=starleth >/dev/null
+quiet make --no-print-directory codegen ROBOT=starleth
 cargo metadata --quiet --format-version 1 >/dev/null   # Cargo.lock without the robot's crate
 diff -r "$root/generated" generated || fail "generated/ differs from the checkout's after removing $robot"
 cmp "$root/Cargo.lock" Cargo.lock || fail "Cargo.lock differs from the checkout's after removing $robot"
