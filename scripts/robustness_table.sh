@@ -1,7 +1,7 @@
 #!/bin/sh
 # The issue-14 perturbations before and after the real-robot terms: every scenario in
 # scenarios/robust/ run with the controller's defaults ("after") and with the new terms off
-# ("before": integral_gain 0, min_normal_force 0, slip_speed 0, velocity_filter 0), on the
+# ("before": integral.gain 0, min_normal_force 0, slip.speed 0, velocity_filter 0), on the
 # compliant plant; prints a Markdown table (docs/figures/robustness-table.md).
 #
 #   scripts/robustness_table.sh [OUT_DIR]   # default out/robust; needs a release build

@@ -11,7 +11,7 @@
 use serde::Serialize;
 
 use crate::report::Summary;
-use crate::scenario::file::SettingsOverrides;
+use crate::controller::SettingsOverlay;
 use crate::scenario::{self, PlantKind, RunError, Scenario};
 
 /// The pushes every probe must survive: the paper's three scenarios.
@@ -148,19 +148,14 @@ impl Variant {
     }
 
     /// The settings overrides of the variant.
-    pub fn overrides(self) -> SettingsOverrides {
+    pub fn overrides(self) -> SettingsOverlay {
         match self {
-            Variant::Without => SettingsOverrides {
-                integral_gain: Some([0.0; 6]),
-                min_normal_force: Some(0.0),
-                slip_speed: Some(0.0),
-                velocity_filter: Some(0.0),
-                ..SettingsOverrides::default()
-            },
-            Variant::With => SettingsOverrides {
-                velocity_filter: Some(20.0),
-                ..SettingsOverrides::default()
-            },
+            Variant::Without => SettingsOverlay::new()
+                .with("integral.gain", vec![0.0; 6])
+                .with("min_normal_force", 0.0)
+                .with("slip.speed", 0.0)
+                .with("velocity_filter", 0.0),
+            Variant::With => SettingsOverlay::new().with("velocity_filter", 20.0),
         }
     }
 }

@@ -50,7 +50,7 @@ pub fn run(args: &RobustnessArgs) -> Result<String, String> {
         "plant": args.plant.name(),
         "pushes": PUSHES,
         "variants": {
-            "without": "Settings::for_model without the issue-14 terms: integral_gain 0, min_normal_force 0, slip_speed 0, velocity_filter 0",
+            "without": "Settings::for_model without the issue-14 terms: integral.gain 0, min_normal_force 0, slip.speed 0, velocity_filter 0",
             "with": "Settings::for_model (integral action, minimum normal force, slip reaction) with velocity_filter 20 Hz",
         },
         "wall_time_s": wall,

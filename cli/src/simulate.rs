@@ -99,11 +99,13 @@ pub fn run(args: &SimulateArgs) -> Result<String, SimulateError> {
     }
     override_push(&mut scenario, args)?;
     if let Some(margin) = args.friction_margin {
-        scenario.controller_settings.friction_margin = Some(margin);
+        scenario.controller_settings = scenario.controller_settings.with("friction_margin", margin);
     }
     if args.no_torque_limits {
-        scenario.controller_settings.torque_limits = Some(false);
+        scenario.controller_settings = scenario.controller_settings.with("torque_limits", false);
     }
+    // The flags' values within the settings' bounds, on the run's robot.
+    scenario.check()?;
     let outputs = Outputs {
         plots: !args.no_plots,
         replay: !args.no_replay,

@@ -149,12 +149,12 @@ pub fn run(args: &SolveArgs) -> Result<String, SolveCliError> {
     // Checked here so that a bad value names its flag (the controller would name the field).
     settings.validate().map_err(|e| match e {
         ControlError::InvalidSettings { field, reason } => ArgError {
-            flag: match field {
+            flag: match field.as_str() {
                 "friction_coefficient" => "friction",
                 "friction_margin" => "friction-margin",
-                other => other,
+                _ => "settings",
             },
-            message: reason.to_owned(),
+            message: format!("`{field}` {reason}"),
         },
         other => ArgError {
             flag: "settings",

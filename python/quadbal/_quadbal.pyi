@@ -83,8 +83,46 @@ class Dynamics:
     def chidot_v(self, stance_legs: Stance, q: ArrayLike, v_ind: ArrayLike) -> Vec:
         """(18,) chidot qd_ind."""
 
+class SettingsGroup:
+    """A group of a Settings' fields (integral, slip, solver, slack_weights): attributes read
+    from and written to the Settings it belongs to."""
+
+class _Integral(SettingsGroup):
+    """Settings.integral: the integral action on the body pose error."""
+    gain: list[float]
+    band: list[float]
+    limit: list[float]
+    speed_gate: float
+    reset_on_contact_change: bool
+
+class _Slip(SettingsGroup):
+    """Settings.slip: the slip reaction (a moving stance foot's friction bound scaled)."""
+    speed: float
+    friction_scale: float
+
+class _SlackWeights(SettingsGroup):
+    """Settings.slack_weights: the relaxed fallback QP's slack weights."""
+    normal_force: float
+    cop: float
+    torque: float
+    friction: float
+
+class _Solver(SettingsGroup):
+    """Settings.solver: the QP solvers' settings."""
+    max_iter: int
+    tol_gap: float
+    tol_feas: float
+    iterative_refinement: bool
+    equilibrate: bool
+    max_step_fraction: float
+    polish: bool
+    polish_tol: float
+    warm_start: bool
+
 class Settings:
-    """The controller's settings (plain attributes, checked when a controller is built)."""
+    """The controller's settings: the Rust Settings' fields by the same names (groups as
+    objects: s.integral.gain); names and types checked when set, bounds when a controller is
+    built or by validate(). Settings.fields() lists every dotted path."""
     kp_body: list[float]
     kv_body: list[float]
     kp_swing: float
@@ -104,22 +142,23 @@ class Settings:
     torque_limits: bool
     singular_leg_ratio: float
     strict: bool
-    integral_gain: list[float]
-    integral_band: list[float]
-    integral_limit: list[float]
-    integral_speed_gate: float
-    integral_reset_on_contact_change: bool
+    slack_weights: _SlackWeights
+    integral: _Integral
     velocity_filter: float
-    slip_speed: float
-    slip_friction_scale: float
-    warm_start: bool
-    max_iter: int
+    slip: _Slip
+    solver: _Solver
     @staticmethod
     def for_model(model: Model) -> Settings:
         """A real robot's defaults: torque limits on, friction margin 0.1, scaled COP margins."""
     @staticmethod
     def paper() -> Settings:
         """The paper's QP: mu 0.25, no torque limits, no friction margin."""
+    @staticmethod
+    def fields() -> list[str]:
+        """The dotted path of every field (kp_body, integral.gain, solver.max_iter)."""
+    def update(self, table: dict[str, Any]) -> Settings:
+        """Sets the keys of a [controller_settings]-like dict (groups as dicts)."""
+    def to_dict(self) -> dict[str, Any]: ...
     def friction_bound(self) -> float: ...
     def validate(self) -> None: ...
 
@@ -225,12 +264,8 @@ class Scenario:
     def with_robot(self, robot: str) -> Scenario: ...
     def override_settings(
         self,
-        *,
-        friction_margin: float | None = None,
-        torque_limits: bool | None = None,
-        strict: bool | None = None,
-        friction_coefficient: float | None = None,
-        min_normal_force: float | None = None,
+        table: dict[str, Any] | None = None,
+        **keys: Any,
     ) -> None:
         """Overrides keys of the scenario's [controller_settings] (None keeps one)."""
     def settings(self) -> Settings: ...

@@ -3,12 +3,12 @@
 //! tick) kept between calls.
 
 use numpy::{IntoPyArray, PyArray1, PyArray2};
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyAttributeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use quadbal::controller::{
-    BalanceController, Command, FootTarget, FrictionModel, PseudoInverseController, QpController,
-    QpStatus, Reference, Robust, Settings, State,
+    BalanceController, Command, FootTarget, FrictionModel, OverlayError, PseudoInverseController,
+    QpController, QpStatus, Reference, Robust, Settings, SettingsOverlay, State,
 };
 use quadbal::{Leg, VectorQ};
 
@@ -18,192 +18,148 @@ use crate::errors;
 use crate::model::PyModel;
 use crate::stance::{names, stance};
 
-/// The controller's settings. `Settings.for_model(model)` gives the defaults for a real robot
-/// (torque limits on, friction margin 0.1, COP margins scaled to the stance);
-/// `Settings.paper()` the paper's QP. Fields are plain attributes, checked when a controller
-/// is built (the error names the field).
+/// The controller's settings: the Rust `Settings` (its one definition), its fields as
+/// attributes by the same names, the groups (`integral`, `slip`, `solver`, `slack_weights`) as
+/// objects of their own (`s.integral.gain = [...]`). `Settings.for_model(model)` gives the
+/// defaults for a real robot (torque limits on, friction margin 0.1, COP margins scaled to the
+/// stance); `Settings.paper()` the paper's QP. Setting an attribute checks its name and type
+/// (AttributeError, TypeError, ValueError); the bounds are checked when a controller is built
+/// (ControlError naming the field) or by `validate()`.
 #[pyclass(name = "Settings", module = "quadbal")]
 #[derive(Clone)]
 pub struct PySettings {
-    /// Body PD stiffness per coordinate x, y, z, yaw, pitch, roll (1/s^2).
-    #[pyo3(get, set)]
-    pub kp_body: [f64; 6],
-    /// Body PD damping per coordinate (1/s).
-    #[pyo3(get, set)]
-    pub kv_body: [f64; 6],
-    /// Joint-space stiffness of a swing leg without a foot target (1/s^2).
-    #[pyo3(get, set)]
-    pub kp_swing: f64,
-    /// Joint-space damping of a swing leg (1/s).
-    #[pyo3(get, set)]
-    pub kv_swing: f64,
-    /// Cartesian stiffness of a swing foot with a target (1/s^2).
-    #[pyo3(get, set)]
-    pub kp_foot: f64,
-    /// Cartesian damping of a swing foot (1/s).
-    #[pyo3(get, set)]
-    pub kv_foot: f64,
-    /// Cost weights of the body accelerations.
-    #[pyo3(get, set)]
-    pub weight_body: [f64; 6],
-    /// Cost weights of a swing leg's accelerations.
-    #[pyo3(get, set)]
-    pub weight_swing: [f64; 3],
-    /// Weight of the force regularisation, relative to the largest cost curvature.
-    #[pyo3(get, set)]
-    pub force_regularization: f64,
-    /// The friction coefficient mu the controller assumes.
-    #[pyo3(get, set)]
-    pub friction_coefficient: f64,
-    /// `"pyramid"` (the paper's, |F_x|, |F_y| <= mu F_z / sqrt 2) or `"cone"`.
-    #[pyo3(get, set)]
-    pub friction_model: String,
-    /// Fraction of mu kept in reserve: the QP plans with mu (1 - margin).
-    #[pyo3(get, set)]
-    pub friction_margin: f64,
-    /// Minimum normal force per stance foot (N).
-    #[pyo3(get, set)]
-    pub min_normal_force: f64,
-    /// COP margin inside the support polygon with four feet (m).
-    #[pyo3(get, set)]
-    pub margin_four_feet: f64,
-    /// COP margin with three feet (m).
-    #[pyo3(get, set)]
-    pub margin_three_feet: f64,
-    /// COP margin with two feet (m).
-    #[pyo3(get, set)]
-    pub margin_two_feet: f64,
-    /// The model's joint torque limits as rows of the QP.
-    #[pyo3(get, set)]
-    pub torque_limits: bool,
-    /// A stance leg with |det J_L| below this fraction of its nominal value is singular.
-    #[pyo3(get, set)]
-    pub singular_leg_ratio: f64,
-    /// A singular stance leg raises ControlError instead of a hold tick.
-    #[pyo3(get, set)]
-    pub strict: bool,
-    /// Warm-start the QP from the previous tick's active set.
-    #[pyo3(get, set)]
-    pub warm_start: bool,
-    /// Clarabel's iteration limit.
-    #[pyo3(get, set)]
-    pub max_iter: u32,
-    /// Integral gain on the body pose error per coordinate (1/s^3); 0: the paper's PD law.
-    #[pyo3(get, set)]
-    pub integral_gain: [f64; 6],
-    /// Clamp on the integrated error (m, rad).
-    #[pyo3(get, set)]
-    pub integral_band: [f64; 6],
-    /// Anti-windup clamp on the integral (m/s^2, rad/s^2).
-    #[pyo3(get, set)]
-    pub integral_limit: [f64; 6],
-    /// The integral runs only below this body speed (m/s; 0: always).
-    #[pyo3(get, set)]
-    pub integral_speed_gate: f64,
-    /// Reset the integral on every contact change.
-    #[pyo3(get, set)]
-    pub integral_reset_on_contact_change: bool,
-    /// Cutoff of the base-velocity low-pass filter (Hz; 0: off).
-    #[pyo3(get, set)]
-    pub velocity_filter: f64,
-    /// A stance foot faster than this (m/s) is slipping: its friction bound is scaled (0: off).
-    #[pyo3(get, set)]
-    pub slip_speed: f64,
-    /// The factor on a slipping foot's friction bound.
-    #[pyo3(get, set)]
-    pub slip_friction_scale: f64,
-    /// Everything not mirrored here keeps the value of the settings this came from.
-    rest: Settings,
+    pub inner: Settings,
+}
+
+/// A group of the settings (`Settings.integral`, ...): its fields as attributes, read from and
+/// written to the settings it belongs to.
+#[pyclass(name = "SettingsGroup", module = "quadbal")]
+pub struct PySettingsGroup {
+    parent: Py<PySettings>,
+    path: String,
 }
 
 impl PySettings {
-    pub fn from_settings(s: Settings) -> Self {
-        PySettings {
-            kp_body: s.kp_body,
-            kv_body: s.kv_body,
-            kp_swing: s.kp_swing,
-            kv_swing: s.kv_swing,
-            kp_foot: s.kp_foot,
-            kv_foot: s.kv_foot,
-            weight_body: s.weight_body,
-            weight_swing: s.weight_swing,
-            force_regularization: s.force_regularization,
-            friction_coefficient: s.friction_coefficient,
-            friction_model: match s.friction_model {
-                FrictionModel::Pyramid => "pyramid".to_owned(),
-                FrictionModel::Cone => "cone".to_owned(),
-            },
-            friction_margin: s.friction_margin,
-            min_normal_force: s.min_normal_force,
-            margin_four_feet: s.margin_four_feet,
-            margin_three_feet: s.margin_three_feet,
-            margin_two_feet: s.margin_two_feet,
-            torque_limits: s.torque_limits,
-            singular_leg_ratio: s.singular_leg_ratio,
-            strict: s.strict,
-            warm_start: s.solver.warm_start,
-            integral_gain: s.integral_gain,
-            integral_band: s.integral_band,
-            integral_limit: s.integral_limit,
-            integral_speed_gate: s.integral_speed_gate,
-            integral_reset_on_contact_change: s.integral_reset_on_contact_change,
-            velocity_filter: s.velocity_filter,
-            slip_speed: s.slip_speed,
-            slip_friction_scale: s.slip_friction_scale,
-            max_iter: s.solver.max_iter,
-            rest: s,
+    pub fn from_settings(inner: Settings) -> Self {
+        PySettings { inner }
+    }
+
+    /// The Rust settings, validated (ControlError naming the field).
+    pub fn to_settings(&self) -> PyResult<Settings> {
+        self.inner.validate().map_err(errors::control)?;
+        Ok(self.inner.clone())
+    }
+
+    fn get(slf: &Bound<'_, Self>, path: String) -> PyResult<Py<PyAny>> {
+        let py = slf.py();
+        match slf.borrow().inner.field(&path) {
+            Some(toml::Value::Table(_)) => Ok(Py::new(
+                py,
+                PySettingsGroup {
+                    parent: slf.clone().unbind(),
+                    path,
+                },
+            )?
+            .into_any()),
+            Some(value) => to_python(py, &value),
+            None => Err(PyAttributeError::new_err(format!(
+                "Settings has no field `{path}` (Settings.fields() lists them)"
+            ))),
         }
     }
 
-    /// The Rust settings, validated (ControlError naming the field, ValueError for an
-    /// unknown friction model).
-    pub fn to_settings(&self) -> PyResult<Settings> {
-        let friction_model = match self.friction_model.as_str() {
-            "pyramid" => FrictionModel::Pyramid,
-            "cone" => FrictionModel::Cone,
-            other => {
-                return Err(PyValueError::new_err(format!(
-                    "friction_model: `{other}` is neither `pyramid` nor `cone`"
-                )))
-            }
-        };
-        let mut solver = self.rest.solver;
-        solver.warm_start = self.warm_start;
-        solver.max_iter = self.max_iter;
-        let s = Settings {
-            kp_body: self.kp_body,
-            kv_body: self.kv_body,
-            kp_swing: self.kp_swing,
-            kv_swing: self.kv_swing,
-            kp_foot: self.kp_foot,
-            kv_foot: self.kv_foot,
-            weight_body: self.weight_body,
-            weight_swing: self.weight_swing,
-            force_regularization: self.force_regularization,
-            friction_coefficient: self.friction_coefficient,
-            friction_model,
-            friction_margin: self.friction_margin,
-            min_normal_force: self.min_normal_force,
-            margin_four_feet: self.margin_four_feet,
-            margin_three_feet: self.margin_three_feet,
-            margin_two_feet: self.margin_two_feet,
-            torque_limits: self.torque_limits,
-            singular_leg_ratio: self.singular_leg_ratio,
-            strict: self.strict,
-            integral_gain: self.integral_gain,
-            integral_band: self.integral_band,
-            integral_limit: self.integral_limit,
-            integral_speed_gate: self.integral_speed_gate,
-            integral_reset_on_contact_change: self.integral_reset_on_contact_change,
-            velocity_filter: self.velocity_filter,
-            slip_speed: self.slip_speed,
-            slip_friction_scale: self.slip_friction_scale,
-            solver,
-            ..self.rest.clone()
-        };
-        s.validate().map_err(errors::control)?;
-        Ok(s)
+    fn set(&mut self, path: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
+        let value = to_toml(value).map_err(|m| PyTypeError::new_err(format!("{path}: {m}")))?;
+        let overlay = SettingsOverlay::new()
+            .set(path, value)
+            .map(|o| o.clone())
+            .map_err(overlay_error)?;
+        self.inner = overlay.apply(&self.inner);
+        Ok(())
     }
+}
+
+/// An overlay's error as Python's: an unknown name is an AttributeError, an unknown choice a
+/// ValueError, a wrong type a TypeError.
+pub fn overlay_error(e: OverlayError) -> PyErr {
+    if e.message.starts_with("unknown field") {
+        PyAttributeError::new_err(e.to_string())
+    } else if e.message.starts_with("unknown variant") {
+        PyValueError::new_err(e.to_string())
+    } else {
+        PyTypeError::new_err(e.to_string())
+    }
+}
+
+/// A settings value in Python: float, int, bool, str, list.
+fn to_python(py: Python<'_>, value: &toml::Value) -> PyResult<Py<PyAny>> {
+    use pyo3::IntoPyObjectExt;
+    match value {
+        toml::Value::Float(x) => x.into_py_any(py),
+        toml::Value::Integer(i) => i.into_py_any(py),
+        toml::Value::Boolean(b) => b.into_py_any(py),
+        toml::Value::String(t) => t.into_py_any(py),
+        toml::Value::Array(items) => {
+            let items = items
+                .iter()
+                .map(|x| to_python(py, x))
+                .collect::<PyResult<Vec<_>>>()?;
+            items.into_py_any(py)
+        }
+        toml::Value::Table(t) => {
+            let d = PyDict::new(py);
+            for (k, v) in t {
+                d.set_item(k, to_python(py, v)?)?;
+            }
+            d.into_py_any(py)
+        }
+        toml::Value::Datetime(_) => Err(PyTypeError::new_err("a date is no setting")),
+    }
+}
+
+/// A Python value as a settings value: bool, int, float, str, a sequence (list, tuple, numpy
+/// array) of them, a dict of them (a group).
+pub fn to_toml(obj: &Bound<'_, PyAny>) -> Result<toml::Value, String> {
+    use pyo3::types::{PyBool, PyFloat, PyInt, PyString};
+    if obj.is_instance_of::<PyBool>() {
+        return Ok(toml::Value::Boolean(obj.extract().map_err(|e: PyErr| e.to_string())?));
+    }
+    if obj.is_instance_of::<PyInt>() {
+        return obj
+            .extract::<i64>()
+            .map(toml::Value::Integer)
+            .map_err(|e| e.to_string());
+    }
+    if obj.is_instance_of::<PyFloat>() {
+        return Ok(toml::Value::Float(obj.extract().map_err(|e: PyErr| e.to_string())?));
+    }
+    if obj.is_instance_of::<PyString>() {
+        return Ok(toml::Value::String(obj.extract().map_err(|e: PyErr| e.to_string())?));
+    }
+    if let Ok(d) = obj.cast::<PyDict>() {
+        let mut t = toml::Table::new();
+        for (k, v) in d.iter() {
+            let k: String = k.extract().map_err(|_| "a group's keys are strings".to_owned())?;
+            t.insert(k, to_toml(&v)?);
+        }
+        return Ok(toml::Value::Table(t));
+    }
+    // numpy arrays and their scalars (float64 is a float subclass; int64 is not an int).
+    if let Ok(list) = obj.call_method0("tolist") {
+        if !list.is(obj) {
+            return to_toml(&list);
+        }
+    }
+    if let Ok(items) = obj.try_iter() {
+        return items
+            .map(|x| x.map_err(|e| e.to_string()).and_then(|x| to_toml(&x)))
+            .collect::<Result<Vec<_>, _>>()
+            .map(toml::Value::Array);
+    }
+    Err(format!(
+        "expected a number, a bool, a string or a sequence, found {}",
+        obj.get_type()
+    ))
 }
 
 #[pymethods]
@@ -215,10 +171,39 @@ impl PySettings {
         PySettings::from_settings(Settings::for_model(&model.inner))
     }
 
-    /// The paper's QP (SPEC section 4, mu 0.25, no torque limits, no friction margin).
+    /// The paper's QP (mu 0.25, no torque limits, no friction margin).
     #[staticmethod]
     fn paper() -> Self {
         PySettings::from_settings(Settings::default())
+    }
+
+    /// The dotted path of every field (`kp_body`, `integral.gain`, `solver.max_iter`).
+    #[staticmethod]
+    fn fields() -> Vec<String> {
+        Settings::field_paths()
+    }
+
+    /// Sets the keys of `table`, a dict as a scenario file's `[controller_settings]` table
+    /// (groups as dicts: `{"integral": {"gain": [...]}}`), and returns the settings.
+    fn update<'py>(
+        mut slf: PyRefMut<'py, Self>,
+        table: &Bound<'py, PyDict>,
+    ) -> PyResult<PyRefMut<'py, Self>> {
+        let table = match to_toml(table.as_any()) {
+            Ok(toml::Value::Table(t)) => t,
+            Ok(_) => unreachable!("a dict converts to a table"),
+            Err(m) => return Err(PyTypeError::new_err(m)),
+        };
+        let overlay = SettingsOverlay::from_table(&table).map_err(overlay_error)?;
+        slf.inner = overlay.apply(&slf.inner);
+        Ok(slf)
+    }
+
+    /// Every field, as nested dicts (the groups as dicts).
+    fn to_dict(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        let value = toml::Value::try_from(&self.inner)
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        to_python(py, &value)
     }
 
     /// The friction bound per unit normal force the QP applies to each tangential component:
@@ -232,17 +217,72 @@ impl PySettings {
         self.to_settings().map(|_| ())
     }
 
+    fn __getattr__(slf: &Bound<'_, Self>, name: String) -> PyResult<Py<PyAny>> {
+        PySettings::get(slf, name)
+    }
+
+    fn __setattr__(&mut self, name: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
+        self.set(name, value)
+    }
+
+    fn __dir__(&self) -> Vec<String> {
+        let mut names: Vec<String> = Settings::field_paths()
+            .into_iter()
+            .map(|p| p.split('.').next().unwrap_or(&p).to_owned())
+            .collect();
+        names.dedup();
+        names.extend(
+            ["for_model", "paper", "fields", "update", "to_dict", "friction_bound", "validate"]
+                .map(String::from),
+        );
+        names
+    }
+
+    fn __eq__(&self, other: &Self) -> bool {
+        self.inner == other.inner
+    }
+
     fn __repr__(&self) -> String {
+        let s = &self.inner;
         format!(
             "Settings(friction_coefficient={}, friction_margin={}, friction_model='{}', \
              torque_limits={}, min_normal_force={}, strict={}, ...)",
-            self.friction_coefficient,
-            self.friction_margin,
-            self.friction_model,
-            if self.torque_limits { "True" } else { "False" },
-            self.min_normal_force,
-            if self.strict { "True" } else { "False" },
+            s.friction_coefficient,
+            s.friction_margin,
+            match s.friction_model {
+                FrictionModel::Pyramid => "pyramid",
+                FrictionModel::Cone => "cone",
+            },
+            if s.torque_limits { "True" } else { "False" },
+            s.min_normal_force,
+            if s.strict { "True" } else { "False" },
         )
+    }
+}
+
+#[pymethods]
+impl PySettingsGroup {
+    fn __getattr__(&self, py: Python<'_>, name: &str) -> PyResult<Py<PyAny>> {
+        PySettings::get(self.parent.bind(py), format!("{}.{name}", self.path))
+    }
+
+    fn __setattr__(&self, py: Python<'_>, name: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
+        let path = format!("{}.{name}", self.path);
+        self.parent.bind(py).borrow_mut().set(&path, value)
+    }
+
+    fn __dir__(&self) -> Vec<String> {
+        let prefix = format!("{}.", self.path);
+        Settings::field_paths()
+            .iter()
+            .filter_map(|p| p.strip_prefix(&prefix))
+            .map(str::to_owned)
+            .collect()
+    }
+
+    fn __repr__(&self, py: Python<'_>) -> String {
+        let value = self.parent.borrow(py).inner.field(&self.path);
+        format!("SettingsGroup({}: {})", self.path, value.map(|v| v.to_string()).unwrap_or_default())
     }
 }
 

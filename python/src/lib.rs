@@ -40,6 +40,7 @@ fn _quadbal(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<model::PyModel>()?;
     m.add_class::<dynamics::PyDynamics>()?;
     m.add_class::<controller::PySettings>()?;
+    m.add_class::<controller::PySettingsGroup>()?;
     m.add_class::<controller::PyReference>()?;
     m.add_class::<controller::PyController>()?;
     m.add_class::<controller::PyTick>()?;

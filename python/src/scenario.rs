@@ -6,8 +6,9 @@
 use std::path::PathBuf;
 
 use numpy::PyArray1;
-use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 use quadbal::dynamics::FootPositions;
 use quadbal::report::Summary;
 use quadbal::scenario::{self, ControllerKind, Gait, PlantKind, Scenario, Simulation};
@@ -126,24 +127,32 @@ impl PyScenario {
         Ok(())
     }
 
-    /// Overrides the scenario's `[controller_settings]` (None keeps a key as it is): the
-    /// friction margin, the torque-limit rows, strict singular-leg errors, the controller's mu,
-    /// the minimum normal force. Checked when the simulation is built.
-    #[pyo3(signature = (*, friction_margin = None, torque_limits = None, strict = None, friction_coefficient = None, min_normal_force = None))]
+    /// Sets keys of the scenario's `[controller_settings]`: `table`, a dict as that table
+    /// (groups as dicts: `{"integral": {"gain": [0.0] * 6}}`), and keyword arguments, one per
+    /// top-level key (`friction_margin=0.0`, `torque_limits=False`; None keeps a key as it
+    /// is). Names and types are checked here; the bounds when the simulation is built.
+    #[pyo3(signature = (table = None, **keys))]
     fn override_settings(
         &mut self,
-        friction_margin: Option<f64>,
-        torque_limits: Option<bool>,
-        strict: Option<bool>,
-        friction_coefficient: Option<f64>,
-        min_normal_force: Option<f64>,
-    ) {
-        let c = &mut self.inner.controller_settings;
-        c.friction_margin = friction_margin.or(c.friction_margin);
-        c.torque_limits = torque_limits.or(c.torque_limits);
-        c.strict = strict.or(c.strict);
-        c.friction_coefficient = friction_coefficient.or(c.friction_coefficient);
-        c.min_normal_force = min_normal_force.or(c.min_normal_force);
+        table: Option<&Bound<'_, PyDict>>,
+        keys: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<()> {
+        let mut overlay = self.inner.controller_settings.clone();
+        for dict in [table, keys].into_iter().flatten() {
+            for (k, v) in dict.iter() {
+                if v.is_none() {
+                    continue;
+                }
+                let k: String = k.extract()?;
+                let v = crate::controller::to_toml(&v)
+                    .map_err(|m| PyTypeError::new_err(format!("{k}: {m}")))?;
+                overlay
+                    .set(&k, v)
+                    .map_err(crate::controller::overlay_error)?;
+            }
+        }
+        self.inner.controller_settings = overlay;
+        Ok(())
     }
 
     /// The controller's settings for this scenario: the robot's defaults with the scenario's

@@ -108,7 +108,7 @@ def test_the_controller_keeps_its_warm_start_between_steps():
     assert again.warm_started and again.iterations == 0
     np.testing.assert_allclose(again.tau, first.tau, rtol=0, atol=1e-9)
     s = quadbal.Settings.for_model(model)
-    s.warm_start = False
+    s.solver.warm_start = False
     cold = quadbal.Controller(model, s)
     cold.step(q, v)
     assert cold.step(q, v).iterations > 0

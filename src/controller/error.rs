@@ -49,10 +49,10 @@ pub enum ControlError {
     #[error("invalid settings: field `{field}` {reason}")]
     InvalidSettings {
         /// Path of the [`Settings`](crate::controller::Settings) field, with the index of an
-        /// array element: `kp_body[2]`, `solver.tol_gap`.
-        field: &'static str,
-        /// The bound it breaks, e.g. `must be finite and > 0`.
-        reason: &'static str,
+        /// array element: `kp_body[2]`, `integral.gain[4]`, `solver.tol_gap`.
+        field: String,
+        /// The bound it breaks, e.g. `must be finite and > 0 (is -1)`.
+        reason: String,
     },
     /// A leg is singular in the model's nominal stance, so it cannot be the reference of the
     /// singular-leg test.

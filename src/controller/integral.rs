@@ -14,7 +14,7 @@
 //! not wind the integral up; it integrates at most `band` per second); the integral itself is
 //! clamped (anti-windup: it never asks for more than `limit`); it is reset when no foot is on
 //! the ground (there is no load to estimate in flight, and the touch-down starts afresh), and
-//! optionally on every change of the contact set (`integral_reset_on_contact_change`; off by
+//! optionally on every change of the contact set (`integral.reset_on_contact_change`; off by
 //! default: a payload's weight does not change when a foot lifts, and a crawl that forgets it
 //! at every lift-off and touch-down sags again each time).
 //! Without a model error the error is zero at rest and the integral stays at zero.
@@ -40,15 +40,15 @@ pub struct BodyIntegral {
 }
 
 impl BodyIntegral {
-    /// The integral of `settings` (its `integral_gain`, `integral_band`, `integral_limit`) at
+    /// The integral of `settings` (its `integral` group) at
     /// the control period `dt` (s), starting at zero.
     pub fn new(settings: &Settings, dt: f64) -> Self {
         BodyIntegral {
-            gain: settings.integral_gain,
-            band: settings.integral_band,
-            limit: settings.integral_limit,
-            speed_gate: settings.integral_speed_gate,
-            reset_on_contact_change: settings.integral_reset_on_contact_change,
+            gain: settings.integral.gain,
+            band: settings.integral.band,
+            limit: settings.integral.limit,
+            speed_gate: settings.integral.speed_gate,
+            reset_on_contact_change: settings.integral.reset_on_contact_change,
             dt,
             value: [0.0; N_BASE],
             last: None,

@@ -10,6 +10,7 @@ pub mod error;
 mod forces;
 pub mod hold;
 pub mod integral;
+mod overlay;
 pub mod pd;
 pub mod polygon;
 pub mod qp;
@@ -24,6 +25,7 @@ pub mod velocity_filter;
 pub use baseline::PseudoInverseController;
 pub use error::ControlError;
 pub use integral::BodyIntegral;
+pub use overlay::{OverlayError, SettingsOverlay};
 pub use polygon::{HalfPlane, SupportPolygon};
 pub use qp::DenseProblem;
 pub use qp_controller::QpController;
@@ -32,8 +34,8 @@ pub use reference::{
 };
 pub use robust::Robust;
 pub use settings::{
-    min_normal_force, stance_half_width, FrictionModel, Settings, SlackWeights, SolverSettings,
-    MIN_NORMAL_FORCE_SHARE, PAPER_STANCE_HALF_WIDTH,
+    min_normal_force, stance_half_width, FrictionModel, IntegralSettings, Settings, SlackWeights,
+    SlipSettings, SolverSettings, MIN_NORMAL_FORCE_SHARE, PAPER_STANCE_HALF_WIDTH,
 };
 pub use velocity_filter::VelocityFilter;
 

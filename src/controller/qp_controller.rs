@@ -86,8 +86,8 @@ impl<D: Dynamics> QpController<D> {
         }
         if settings.torque_limits && torque_limits.iter().any(|&t| !(t > 0.0 && t.is_finite())) {
             return Err(ControlError::InvalidSettings {
-                field: "torque_limits",
-                reason: "needs every model torque limit finite and > 0",
+                field: "torque_limits".into(),
+                reason: "needs every model torque limit finite and > 0".into(),
             });
         }
         let mut controller = QpController {

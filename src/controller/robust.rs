@@ -19,7 +19,7 @@ pub struct Robust<C> {
 }
 
 impl<C: BalanceController> Robust<C> {
-    /// `inner` with the terms of `settings` (`integral_*`, `velocity_filter`), ticking every
+    /// `inner` with the terms of `settings` (`integral`, `velocity_filter`), ticking every
     /// `dt` s.
     pub fn new(inner: C, settings: &Settings, dt: f64) -> Self {
         Robust {

@@ -32,6 +32,7 @@ pub enum FrictionModel {
 /// solver compute with identical data. A larger `max_step_fraction` (0.995, 0.999) saves an
 /// iteration on some three-foot problems only.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct SolverSettings {
     /// Maximum interior-point iterations. The QPs converge in 8-13 iterations near the
     /// stance; 50 leaves ample room and bounds the worst-case tick.
@@ -86,6 +87,7 @@ impl Default for SolverSettings {
 /// penalty: a group is only relaxed when the others cannot make the problem feasible, and the
 /// groups with the smaller weights are relaxed first.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct SlackWeights {
     /// The minimum-normal-force rows (relaxed first; F_z >= 0 itself is never relaxed).
     pub normal_force: f64,
@@ -108,8 +110,73 @@ impl Default for SlackWeights {
     }
 }
 
+/// The integral action on the body pose error (`controller::integral`), applied by the
+/// [`Robust`](crate::controller::Robust) wrapper (`quadbal simulate` wraps every controller):
+/// the integral of the error, added to the desired accelerations, removes the steady error of a
+/// constant model error (a payload, a COM off the model's).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct IntegralSettings {
+    /// Integral gains K_i, x, y, z, yaw, pitch, roll (1/s^3). `Settings::default()`: all 0 (the
+    /// paper's PD); [`Settings::for_model`]: 300 on z, pitch and roll (the directions gravity
+    /// loads; x, y and yaw hold no steady error at rest), a slow pole near -3.9 /s beside the
+    /// PD's. Each must stay below `kv_body * kp_body` (stability).
+    pub gain: [f64; 6],
+    /// The error integrated is clamped to +-this per coordinate (m, rad), so that a push's
+    /// large transient does not wind the integral up. Default 0.02 m, 0.05 rad.
+    pub band: [f64; 6],
+    /// Anti-windup: the integral is clamped to +-this (m/s^2, rad/s^2). Default 3 m/s^2 (a
+    /// load 30 % of the weight) and 20 rad/s^2.
+    pub limit: [f64; 6],
+    /// The integral integrates only while the body's linear speed (as the controller sees it)
+    /// is below this (m/s): a load's error is there at rest, a push's is a transient. 0: always.
+    /// Default 0.05 m/s.
+    pub speed_gate: f64,
+    /// Reset the integral whenever the contact set changes (it is always reset in flight).
+    /// Default false: the load it estimates is the same whichever feet carry it.
+    pub reset_on_contact_change: bool,
+}
+
+impl Default for IntegralSettings {
+    /// Off (all gains 0), with the clamps [`Settings::for_model`] keeps.
+    fn default() -> Self {
+        IntegralSettings {
+            gain: [0.0; 6],
+            band: [0.02, 0.02, 0.02, 0.05, 0.05, 0.05],
+            limit: [3.0, 3.0, 3.0, 20.0, 20.0, 20.0],
+            speed_gate: 0.05,
+            reset_on_contact_change: false,
+        }
+    }
+}
+
+/// The slip reaction (`controller::slip`): a stance foot whose measured horizontal speed
+/// exceeds `speed` is slipping and gets its friction bound scaled by `friction_scale` for the
+/// tick, so that the QP moves tangential load onto the feet that hold.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SlipSettings {
+    /// The speed (m/s) above which a stance foot slips. `Settings::default()`: 0, off (the
+    /// paper's); [`Settings::for_model`]: 0.1 m/s, above what a holding foot on the compliant
+    /// ground moves (its stiction spring's deflection).
+    pub speed: f64,
+    /// The factor on a slipping foot's friction bound, in (0, 1]. Default 0.5.
+    pub friction_scale: f64,
+}
+
+impl Default for SlipSettings {
+    /// Off, with the factor [`Settings::for_model`] keeps.
+    fn default() -> Self {
+        SlipSettings {
+            speed: 0.0,
+            friction_scale: 0.5,
+        }
+    }
+}
+
 /// Everything the controller can be tuned by. `Settings::for_model` gives the defaults.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Settings {
     /// Proportional gains of the body PD law (eq. 22), x, y, z, yaw, pitch, roll. SPEC: 100.
     pub kp_body: [f64; 6],
@@ -177,39 +244,15 @@ pub struct Settings {
     pub strict: bool,
     /// Slack weights of the relaxed fallback QP.
     pub slack_weights: SlackWeights,
-    /// Integral gains K_i on the body pose error, x, y, z, yaw, pitch, roll (1/s^3), applied by
-    /// the [`Robust`](crate::controller::Robust) wrapper (`quadbal simulate` wraps every
-    /// controller; see `controller::integral`): the integral of the error, added to the desired
-    /// accelerations, removes the steady error of a constant model error (a payload, a COM off
-    /// the model's). `Settings::default()`: all 0 (the paper's PD); [`Settings::for_model`]:
-    /// 300 on z, pitch and roll (the directions gravity loads; x, y and yaw hold no steady
-    /// error at rest), a slow pole near -3.9 /s beside the PD's. Each must stay below
-    /// `kv_body * kp_body` (stability).
-    pub integral_gain: [f64; 6],
-    /// The error integrated is clamped to +-this per coordinate (m, rad), so that a push's
-    /// large transient does not wind the integral up. Default 0.02 m, 0.05 rad.
-    pub integral_band: [f64; 6],
-    /// Anti-windup: the integral is clamped to +-this (m/s^2, rad/s^2). Default 3 m/s^2 (a
-    /// load 30 % of the weight) and 20 rad/s^2.
-    pub integral_limit: [f64; 6],
-    /// The integral integrates only while the body's linear speed (as the controller sees it)
-    /// is below this (m/s): a load's error is there at rest, a push's is a transient. 0: always.
-    /// Default 0.05 m/s.
-    pub integral_speed_gate: f64,
-    /// Reset the integral whenever the contact set changes (it is always reset in flight).
-    /// Default false: the load it estimates is the same whichever feet carry it.
-    pub integral_reset_on_contact_change: bool,
+    /// The integral action on the body pose error, applied by the
+    /// [`Robust`](crate::controller::Robust) wrapper.
+    pub integral: IntegralSettings,
     /// Cutoff (Hz) of a first-order low-pass filter on the base velocity the controller sees
     /// (applied by the [`Robust`](crate::controller::Robust) wrapper); 0: none (the default,
     /// the paper's exact state).
     pub velocity_filter: f64,
-    /// A stance foot whose measured horizontal speed exceeds this (m/s) is slipping and gets
-    /// its friction bound scaled by `slip_friction_scale` for the tick (`controller::slip`).
-    /// `Settings::default()`: 0, off (the paper's); [`Settings::for_model`]: 0.1 m/s, above
-    /// what a holding foot on the compliant ground moves (its stiction spring's deflection).
-    pub slip_speed: f64,
-    /// The factor on a slipping foot's friction bound, in (0, 1]. Default 0.5.
-    pub slip_friction_scale: f64,
+    /// The slip reaction: a stance foot that moves gets a smaller friction bound.
+    pub slip: SlipSettings,
     /// Clarabel's settings.
     pub solver: SolverSettings,
 }
@@ -266,9 +309,15 @@ impl Settings {
             margin_two_feet: margin(d.margin_two_feet),
             torque_limits: true,
             friction_margin: 0.1,
-            integral_gain: [0.0, 0.0, 300.0, 0.0, 300.0, 300.0],
+            integral: IntegralSettings {
+                gain: [0.0, 0.0, 300.0, 0.0, 300.0, 300.0],
+                ..d.integral
+            },
             min_normal_force: min_normal_force(model),
-            slip_speed: 0.1,
+            slip: SlipSettings {
+                speed: 0.1,
+                ..d.slip
+            },
             ..d
         }
     }
@@ -294,106 +343,83 @@ impl Settings {
         }
     }
 
-    /// Checks every field; the error names the first invalid one.
+    /// Checks every field against its bound (the physical ones are the constants of
+    /// [`crate::bounds`]); the error names the first invalid one, with the index of an array
+    /// element (`kp_body[2]`, `integral.gain[4]`, `solver.tol_gap`).
     pub fn validate(&self) -> Result<(), ControlError> {
-        fn bad(field: &'static str, reason: &'static str) -> Result<(), ControlError> {
-            Err(ControlError::InvalidSettings { field, reason })
-        }
-        fn nonneg(field: &'static str, x: f64) -> Result<(), ControlError> {
-            if x.is_finite() && x >= 0.0 {
-                Ok(())
-            } else {
-                bad(field, "must be finite and >= 0")
-            }
-        }
-        fn positive(field: &'static str, x: f64) -> Result<(), ControlError> {
-            if x.is_finite() && x > 0.0 {
-                Ok(())
-            } else {
-                bad(field, "must be finite and > 0")
-            }
-        }
-        const KP: [&str; 6] = [
-            "kp_body[0]",
-            "kp_body[1]",
-            "kp_body[2]",
-            "kp_body[3]",
-            "kp_body[4]",
-            "kp_body[5]",
-        ];
-        const KV: [&str; 6] = [
-            "kv_body[0]",
-            "kv_body[1]",
-            "kv_body[2]",
-            "kv_body[3]",
-            "kv_body[4]",
-            "kv_body[5]",
-        ];
-        const WB: [&str; 6] = [
-            "weight_body[0]",
-            "weight_body[1]",
-            "weight_body[2]",
-            "weight_body[3]",
-            "weight_body[4]",
-            "weight_body[5]",
-        ];
-        const WS: [&str; 3] = ["weight_swing[0]", "weight_swing[1]", "weight_swing[2]"];
-        for i in 0..6 {
-            nonneg(KP[i], self.kp_body[i])?;
-            nonneg(KV[i], self.kv_body[i])?;
-            positive(WB[i], self.weight_body[i])?;
-        }
-        for (i, name) in WS.iter().enumerate() {
-            positive(name, self.weight_swing[i])?;
-        }
-        nonneg("kp_swing", self.kp_swing)?;
-        nonneg("kv_swing", self.kv_swing)?;
-        nonneg("kp_foot", self.kp_foot)?;
-        nonneg("kv_foot", self.kv_foot)?;
-        positive("force_regularization", self.force_regularization)?;
-        if self.force_regularization > 1e-2 {
-            return bad(
-                "force_regularization",
-                "must be <= 1e-2 (it biases the accelerations)",
-            );
-        }
-        positive("friction_coefficient", self.friction_coefficient)?;
-        if !(self.friction_margin.is_finite() && (0.0..1.0).contains(&self.friction_margin)) {
-            return bad("friction_margin", "must be in [0, 1)");
-        }
-        nonneg("min_normal_force", self.min_normal_force)?;
-        nonneg("margin_four_feet", self.margin_four_feet)?;
-        nonneg("margin_three_feet", self.margin_three_feet)?;
-        nonneg("margin_two_feet", self.margin_two_feet)?;
-        if !(self.singular_leg_ratio.is_finite()
-            && self.singular_leg_ratio > 0.0
-            && self.singular_leg_ratio < 1.0)
-        {
-            return bad("singular_leg_ratio", "must be in (0, 1)");
-        }
-        positive(
-            "slack_weights.normal_force",
-            self.slack_weights.normal_force,
+        use crate::bounds;
+        let c = Check;
+        let (kp, kv) = (bounds::MAX_STIFFNESS_GAIN, bounds::MAX_DAMPING_GAIN);
+        c.each("kp_body", &self.kp_body, 0.0, kp)?;
+        c.each("kv_body", &self.kv_body, 0.0, kv)?;
+        c.each_positive("weight_body", &self.weight_body)?;
+        c.each_positive("weight_swing", &self.weight_swing)?;
+        c.within("kp_swing", self.kp_swing, 0.0, kp)?;
+        c.within("kv_swing", self.kv_swing, 0.0, kv)?;
+        c.within("kp_foot", self.kp_foot, 0.0, kp)?;
+        c.within("kv_foot", self.kv_foot, 0.0, kv)?;
+        c.positive("force_regularization", self.force_regularization)?;
+        // Larger, it biases the accelerations.
+        c.within("force_regularization", self.force_regularization, 0.0, 1e-2)?;
+        c.positive("friction_coefficient", self.friction_coefficient)?;
+        c.within(
+            "friction_coefficient",
+            self.friction_coefficient,
+            0.0,
+            bounds::MAX_FRICTION_COEFFICIENT,
         )?;
-        positive("slack_weights.cop", self.slack_weights.cop)?;
-        positive("slack_weights.torque", self.slack_weights.torque)?;
-        positive("slack_weights.friction", self.slack_weights.friction)?;
-        if self.solver.max_iter == 0 {
-            return bad("solver.max_iter", "must be >= 1");
+        c.below("friction_margin", self.friction_margin, 0.0, 1.0)?;
+        c.within(
+            "min_normal_force",
+            self.min_normal_force,
+            0.0,
+            bounds::max_push_force(),
+        )?;
+        c.within("margin_four_feet", self.margin_four_feet, 0.0, bounds::MAX_MARGIN)?;
+        c.within("margin_three_feet", self.margin_three_feet, 0.0, bounds::MAX_MARGIN)?;
+        c.within("margin_two_feet", self.margin_two_feet, 0.0, bounds::MAX_MARGIN)?;
+        c.open("singular_leg_ratio", self.singular_leg_ratio, 0.0, 1.0)?;
+        let w = &self.slack_weights;
+        c.positive("slack_weights.normal_force", w.normal_force)?;
+        c.positive("slack_weights.cop", w.cop)?;
+        c.positive("slack_weights.torque", w.torque)?;
+        c.positive("slack_weights.friction", w.friction)?;
+        let i = &self.integral;
+        c.each("integral.gain", &i.gain, 0.0, kp * kv)?;
+        for k in 0..N_BASE {
+            // s^3 + k_v s^2 + k_p s + k_i is stable only for k_i < k_v k_p (Routh-Hurwitz).
+            if i.gain[k] > 0.0 && i.gain[k] >= self.kv_body[k] * self.kp_body[k] {
+                return Err(c.bad(
+                    format!("integral.gain[{k}]"),
+                    "must be below kv_body * kp_body (else the loop is unstable)".into(),
+                ));
+            }
         }
-        positive("solver.tol_gap", self.solver.tol_gap)?;
-        positive("solver.tol_feas", self.solver.tol_feas)?;
-        if !(self.solver.max_step_fraction > 0.0 && self.solver.max_step_fraction < 1.0) {
-            return bad("solver.max_step_fraction", "must be in (0, 1)");
+        c.each("integral.band", &i.band, 0.0, bounds::MAX_MARGIN)?;
+        c.each("integral.limit", &i.limit, 0.0, bounds::MAX_INTEGRAL)?;
+        c.within(
+            "integral.speed_gate",
+            i.speed_gate,
+            0.0,
+            bounds::MAX_LINEAR_VELOCITY,
+        )?;
+        c.within(
+            "velocity_filter",
+            self.velocity_filter,
+            0.0,
+            bounds::MAX_CONTROL_RATE,
+        )?;
+        c.within("slip.speed", self.slip.speed, 0.0, bounds::MAX_LINEAR_VELOCITY)?;
+        c.open_closed("slip.friction_scale", self.slip.friction_scale, 0.0, 1.0)?;
+        let o = &self.solver;
+        if o.max_iter == 0 {
+            return Err(c.bad("solver.max_iter".into(), "must be >= 1".into()));
         }
-        positive("solver.polish_tol", self.solver.polish_tol)?;
-        validate_robust_terms(self)?;
-        if self.solver.tol_gap >= 1e-2 {
-            return bad("solver.tol_gap", "must be < 1e-2");
-        }
-        if self.solver.tol_feas >= 1e-2 {
-            return bad("solver.tol_feas", "must be < 1e-2");
-        }
+        // A looser tolerance is not a solution.
+        c.open("solver.tol_gap", o.tol_gap, 0.0, 1e-2)?;
+        c.open("solver.tol_feas", o.tol_feas, 0.0, 1e-2)?;
+        c.open("solver.max_step_fraction", o.max_step_fraction, 0.0, 1.0)?;
+        c.positive("solver.polish_tol", o.polish_tol)?;
         Ok(())
     }
 }
@@ -423,75 +449,75 @@ impl Default for Settings {
             singular_leg_ratio: 0.05,
             strict: false,
             slack_weights: SlackWeights::default(),
-            integral_gain: [0.0; 6],
-            integral_band: [0.02, 0.02, 0.02, 0.05, 0.05, 0.05],
-            integral_limit: [3.0, 3.0, 3.0, 20.0, 20.0, 20.0],
-            integral_speed_gate: 0.05,
-            integral_reset_on_contact_change: false,
+            integral: IntegralSettings::default(),
             velocity_filter: 0.0,
-            slip_speed: 0.0,
-            slip_friction_scale: 0.5,
+            slip: SlipSettings::default(),
             solver: SolverSettings::default(),
         }
     }
 }
 
-/// Checks the fields of the integral and the filter; the error names the first bad one.
-fn validate_robust_terms(s: &Settings) -> Result<(), ControlError> {
-    const GAIN: [&str; 6] = [
-        "integral_gain[0]",
-        "integral_gain[1]",
-        "integral_gain[2]",
-        "integral_gain[3]",
-        "integral_gain[4]",
-        "integral_gain[5]",
-    ];
-    const BAND: [&str; 6] = [
-        "integral_band[0]",
-        "integral_band[1]",
-        "integral_band[2]",
-        "integral_band[3]",
-        "integral_band[4]",
-        "integral_band[5]",
-    ];
-    const LIMIT: [&str; 6] = [
-        "integral_limit[0]",
-        "integral_limit[1]",
-        "integral_limit[2]",
-        "integral_limit[3]",
-        "integral_limit[4]",
-        "integral_limit[5]",
-    ];
-    let bad = |field, reason| Err(ControlError::InvalidSettings { field, reason });
-    for i in 0..N_BASE {
-        for (name, x) in [
-            (GAIN[i], s.integral_gain[i]),
-            (BAND[i], s.integral_band[i]),
-            (LIMIT[i], s.integral_limit[i]),
-        ] {
-            if !(x.is_finite() && x >= 0.0) {
-                return bad(name, "must be finite and >= 0");
-            }
+/// The bound checks of [`Settings::validate`], each an error naming the field.
+struct Check;
+
+impl Check {
+    fn bad(&self, field: String, reason: String) -> ControlError {
+        ControlError::InvalidSettings { field, reason }
+    }
+
+    /// lo <= x <= hi.
+    fn within(&self, field: &str, x: f64, lo: f64, hi: f64) -> Result<(), ControlError> {
+        if x.is_finite() && (lo..=hi).contains(&x) {
+            return Ok(());
         }
-        // s^3 + k_v s^2 + k_p s + k_i is stable only for k_i < k_v k_p (Routh-Hurwitz).
-        if s.integral_gain[i] > 0.0 && s.integral_gain[i] >= s.kv_body[i] * s.kp_body[i] {
-            return bad(
-                GAIN[i],
-                "must be below kv_body * kp_body (else the loop is unstable)",
-            );
+        Err(self.bad(field.into(), format!("must be in [{lo}, {hi}] (is {x})")))
+    }
+
+    /// lo <= x < hi.
+    fn below(&self, field: &str, x: f64, lo: f64, hi: f64) -> Result<(), ControlError> {
+        if x.is_finite() && x >= lo && x < hi {
+            return Ok(());
         }
+        Err(self.bad(field.into(), format!("must be in [{lo}, {hi}) (is {x})")))
     }
-    if !(s.integral_speed_gate.is_finite() && s.integral_speed_gate >= 0.0) {
-        return bad("integral_speed_gate", "must be finite and >= 0");
+
+    /// lo < x < hi.
+    fn open(&self, field: &str, x: f64, lo: f64, hi: f64) -> Result<(), ControlError> {
+        if x.is_finite() && x > lo && x < hi {
+            return Ok(());
+        }
+        Err(self.bad(field.into(), format!("must be in ({lo}, {hi}) (is {x})")))
     }
-    if !(s.slip_speed.is_finite() && s.slip_speed >= 0.0) {
-        return bad("slip_speed", "must be finite and >= 0");
+
+    /// lo < x <= hi.
+    fn open_closed(&self, field: &str, x: f64, lo: f64, hi: f64) -> Result<(), ControlError> {
+        if x.is_finite() && x > lo && x <= hi {
+            return Ok(());
+        }
+        Err(self.bad(field.into(), format!("must be in ({lo}, {hi}] (is {x})")))
     }
-    if !(s.slip_friction_scale > 0.0 && s.slip_friction_scale <= 1.0) {
-        return bad("slip_friction_scale", "must be in (0, 1]");
+
+    /// 0 < x < infinity.
+    fn positive(&self, field: &str, x: f64) -> Result<(), ControlError> {
+        if x.is_finite() && x > 0.0 {
+            return Ok(());
+        }
+        Err(self.bad(field.into(), format!("must be finite and > 0 (is {x})")))
     }
-    if !(s.velocity_filter.is_finite() && s.velocity_filter >= 0.0) {
-        return bad("velocity_filter", "must be finite and >= 0");
+
+    /// Every element within [lo, hi].
+    fn each(&self, field: &str, xs: &[f64], lo: f64, hi: f64) -> Result<(), ControlError> {
+        for (i, &x) in xs.iter().enumerate() {
+            self.within(&format!("{field}[{i}]"), x, lo, hi)?;
+        }
+        Ok(())
     }
-    Ok(())
+
+    /// Every element finite and > 0.
+    fn each_positive(&self, field: &str, xs: &[f64]) -> Result<(), ControlError> {
+        for (i, &x) in xs.iter().enumerate() {
+            self.positive(&format!("{field}[{i}]"), x)?;
+        }
+        Ok(())
+    }
 }

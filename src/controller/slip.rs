@@ -2,8 +2,8 @@
 //! friction limit (the ground has less friction than the controller assumed, or the foot's
 //! real normal force is below the planned one), and planning the same tangential force on it
 //! again keeps it sliding. A foot whose measured velocity J v has a horizontal speed above
-//! [`Settings::slip_speed`] gets its friction bound scaled by
-//! [`Settings::slip_friction_scale`] for that tick, so the QP moves tangential load onto the
+//! [`SlipSettings::speed`](crate::controller::SlipSettings::speed) gets its friction bound scaled by
+//! [`SlipSettings::friction_scale`](crate::controller::SlipSettings::friction_scale) for that tick, so the QP moves tangential load onto the
 //! feet that hold. The detection is the state's alone (no memory): the bound is back as soon
 //! as the foot holds again.
 
@@ -21,8 +21,8 @@ pub fn foot_speeds(jacobians: &FootJacobians, state: &State) -> [f64; N_LEGS] {
 }
 
 /// The factor on each stance foot's friction bound this tick, in the order of the stance feet
-/// (the QP's): [`Settings::slip_friction_scale`] for a slipping foot, 1 for the others and
-/// past the stance feet; all 1 with `slip_speed` 0 (off).
+/// (the QP's): [`SlipSettings::friction_scale`](crate::controller::SlipSettings::friction_scale) for a slipping foot, 1 for the others and
+/// past the stance feet; all 1 with `slip.speed` 0 (off).
 pub fn friction_scales(
     settings: &Settings,
     contacts: ContactSet,
@@ -30,13 +30,13 @@ pub fn friction_scales(
     state: &State,
 ) -> [f64; N_LEGS] {
     let mut scales = [1.0; N_LEGS];
-    if settings.slip_speed <= 0.0 {
+    if settings.slip.speed <= 0.0 {
         return scales;
     }
     let speeds = foot_speeds(jacobians, state);
     for (i, leg) in contacts.stance_legs().enumerate() {
-        if speeds[leg.index()] > settings.slip_speed {
-            scales[i] = settings.slip_friction_scale;
+        if speeds[leg.index()] > settings.slip.speed {
+            scales[i] = settings.slip.friction_scale;
         }
     }
     scales

@@ -37,7 +37,7 @@ use serde::Deserialize;
 
 use super::perturbation::{Perturbation, RawPerturbation, RawSensors, Sensors};
 use crate::bounds;
-use crate::controller::{FrictionModel, Settings};
+use crate::controller::{ControlError, Settings, SettingsOverlay};
 use crate::sim::{GroundParams, Push, COMPLIANT_SUBSTEP, RIGID_SUBSTEP};
 use crate::{Leg, Model};
 
@@ -304,100 +304,6 @@ impl Default for RecoveryCriteria {
     }
 }
 
-/// Overrides of the controller's settings (the rest keep [`Settings::for_model`]).
-#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SettingsOverrides {
-    /// [`Settings::kp_body`]: body PD stiffness per coordinate, x, y, z, yaw, pitch, roll
-    /// (1/s^2).
-    pub kp_body: Option<[f64; 6]>,
-    /// [`Settings::kv_body`]: body PD damping per coordinate, same order (1/s).
-    pub kv_body: Option<[f64; 6]>,
-    /// [`Settings::kp_swing`]: joint-space stiffness of the swing legs without a foot target
-    /// (1/s^2).
-    pub kp_swing: Option<f64>,
-    /// [`Settings::kv_swing`]: joint-space damping of the swing legs (1/s).
-    pub kv_swing: Option<f64>,
-    /// [`Settings::kp_foot`]: Cartesian stiffness of a swing foot with a target (1/s^2).
-    pub kp_foot: Option<f64>,
-    /// [`Settings::kv_foot`]: Cartesian damping of a swing foot with a target (1/s).
-    pub kv_foot: Option<f64>,
-    /// [`Settings::margin_four_feet`]: how far the COP must stay inside the four-foot support
-    /// polygon (m).
-    pub margin_four_feet: Option<f64>,
-    /// [`Settings::margin_three_feet`]: the same inside the support triangle (m).
-    pub margin_three_feet: Option<f64>,
-    /// [`Settings::min_normal_force`]: lower bound on each stance foot's F_z (N).
-    pub min_normal_force: Option<f64>,
-    /// [`Settings::friction_model`]: `"pyramid"` (the paper's) or `"cone"`.
-    pub friction_model: Option<FrictionModel>,
-    /// The friction coefficient the controller assumes (default: the model's mu). Below the
-    /// ground's, it leaves the feet a safety margin inside the real cone.
-    pub friction_coefficient: Option<f64>,
-    /// [`Settings::friction_margin`]: the fraction of mu the QP keeps in reserve (default 0.1;
-    /// 0 plans on the limit, as the paper does).
-    pub friction_margin: Option<f64>,
-    /// [`Settings::torque_limits`]: the model's torque limits as QP rows (default true; false
-    /// is the paper's QP).
-    pub torque_limits: Option<bool>,
-    /// [`Settings::strict`]: a singular stance leg stops the run with an error instead of a
-    /// hold tick (default false).
-    pub strict: Option<bool>,
-    /// [`Settings::integral_gain`]: K_i on the body pose error, x, y, z, yaw, pitch, roll
-    /// (1/s^3).
-    pub integral_gain: Option<[f64; 6]>,
-    /// [`Settings::integral_band`]: the clamp on the integrated error (m, rad).
-    pub integral_band: Option<[f64; 6]>,
-    /// [`Settings::integral_limit`]: the clamp on the integral (m/s^2, rad/s^2).
-    pub integral_limit: Option<[f64; 6]>,
-    /// [`Settings::integral_speed_gate`]: the integral runs only below this body speed (m/s;
-    /// 0: always).
-    pub integral_speed_gate: Option<f64>,
-    /// [`Settings::integral_reset_on_contact_change`]: reset the integral on every change of
-    /// the contact set.
-    pub integral_reset_on_contact_change: Option<bool>,
-    /// [`Settings::velocity_filter`]: the base-velocity filter's cutoff (Hz; 0: none).
-    pub velocity_filter: Option<f64>,
-    /// [`Settings::slip_speed`]: a stance foot faster than this (m/s) is slipping (0: off).
-    pub slip_speed: Option<f64>,
-    /// [`Settings::slip_friction_scale`]: the factor on a slipping foot's friction bound.
-    pub slip_friction_scale: Option<f64>,
-}
-
-impl SettingsOverrides {
-    /// `base` with the overrides applied.
-    pub fn apply(&self, mut base: Settings) -> Settings {
-        macro_rules! set {
-            ($($f:ident),*) => { $( if let Some(x) = self.$f { base.$f = x; } )* };
-        }
-        set!(
-            kp_body,
-            kv_body,
-            kp_swing,
-            kv_swing,
-            kp_foot,
-            kv_foot,
-            margin_four_feet,
-            margin_three_feet,
-            min_normal_force,
-            friction_model,
-            friction_coefficient,
-            friction_margin,
-            torque_limits,
-            strict,
-            integral_gain,
-            integral_band,
-            integral_limit,
-            integral_speed_gate,
-            integral_reset_on_contact_change,
-            velocity_filter,
-            slip_speed,
-            slip_friction_scale
-        );
-        base
-    }
-}
-
 /// Overrides of the compliant ground (the rest keep [`GroundParams::for_model`]).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -412,7 +318,7 @@ pub struct GroundOverrides {
     pub tangential_damping: Option<f64>,
     /// [`GroundParams::friction_coefficient`]: the ground's real Coulomb mu (> 0), the slip
     /// limit of the compliant plant; the controller's assumed mu is set separately
-    /// ([`SettingsOverrides::friction_coefficient`]).
+    /// (`friction_coefficient` of `[controller_settings]`).
     pub friction_coefficient: Option<f64>,
 }
 
@@ -466,10 +372,10 @@ pub struct Scenario {
     pub gait: GaitSpec,
     /// The thresholds of `recovered` in `summary.json`.
     pub recovery: RecoveryCriteria,
-    /// The `[controller_settings]` table, applied to [`Settings::for_model`] when the run
-    /// starts. Validated when the file is read, on the defaults with mu = 0.25 (no model is
-    /// known then).
-    pub controller_settings: SettingsOverrides,
+    /// The `[controller_settings]` table, applied to [`Settings::for_model`] of the run's
+    /// robot when the run starts (keys and types checked when the file is read, and the
+    /// bounds on the file's robot; [`SettingsOverlay::set`] adds a key).
+    pub controller_settings: SettingsOverlay,
     /// The `[ground]` table, applied to [`GroundParams::for_model`] when the run starts; used
     /// by the compliant plant only.
     pub ground: GroundOverrides,
@@ -707,6 +613,7 @@ impl Scenario {
         self.sensors
             .check(period)
             .map_err(|(field, m)| fail(field, m))?;
+        check_settings(&self.controller_settings, &model).map_err(|(field, m)| fail(&field, m))?;
         Ok(())
     }
 
@@ -735,6 +642,25 @@ pub const BUILTIN: [(&str, &str); 3] = [
     ),
 ];
 
+/// `overlay` on `model`'s defaults within [`Settings::validate`]'s bounds; the error names
+/// the key (`controller_settings.kp_body`) and the element (`kp_body[2]`).
+pub(crate) fn check_settings(
+    overlay: &SettingsOverlay,
+    model: &Model,
+) -> Result<(), (String, String)> {
+    match overlay.apply(&Settings::for_model(model)).validate() {
+        Ok(()) => Ok(()),
+        Err(ControlError::InvalidSettings { field, reason }) => Err((
+            format!(
+                "controller_settings.{}",
+                field.split('[').next().unwrap_or(&field)
+            ),
+            format!("`{field}` {reason}"),
+        )),
+        Err(other) => Err(("controller_settings".into(), other.to_string())),
+    }
+}
+
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawScenario {
@@ -749,7 +675,7 @@ struct RawScenario {
     push: Option<RawPush>,
     gait: RawGait,
     recovery: Option<RawRecovery>,
-    controller_settings: Option<SettingsOverrides>,
+    controller_settings: Option<toml::Table>,
     ground: Option<GroundOverrides>,
     perturbation: Option<RawPerturbation>,
     sensors: Option<RawSensors>,
@@ -904,26 +830,11 @@ impl Validator<'_> {
             .transpose()?;
         let gait = self.gait(raw.gait, duration)?;
         let recovery = self.recovery(raw.recovery)?;
-        let controller_settings = raw.controller_settings.unwrap_or_default();
-        // Checked on the defaults of no particular model (any positive mu).
-        let base = Settings {
-            friction_coefficient: 0.25,
-            ..Settings::default()
-        };
-        controller_settings
-            .apply(base)
-            .validate()
-            .map_err(|e| match e {
-                crate::controller::ControlError::InvalidSettings { field, reason } => self.fail(
-                    format!(
-                        "controller_settings.{}",
-                        field.split('[').next().unwrap_or(field)
-                    ),
-                    format!("`{field}` {reason}"),
-                ),
-                other => self.fail("controller_settings", other.to_string()),
-            })?;
-        self.settings_bounds(&controller_settings)?;
+        let controller_settings =
+            SettingsOverlay::from_table(&raw.controller_settings.unwrap_or_default())
+                .map_err(|e| self.fail(format!("controller_settings.{}", e.field), e.message))?;
+        check_settings(&controller_settings, &model)
+            .map_err(|(field, m)| self.fail(field, m))?;
         let ground = raw.ground.unwrap_or_default();
         let (k_lo, k_hi) = bounds::GROUND_STIFFNESS;
         for (field, value, lo, hi) in [
@@ -989,58 +900,6 @@ impl Validator<'_> {
     fn within(&self, field: &str, x: f64, lo: f64, hi: f64) -> Result<(), ScenarioError> {
         if x < lo || x > hi {
             return Err(self.fail(field, format!("{x} is outside the bounds [{lo}, {hi}]")));
-        }
-        Ok(())
-    }
-
-    fn settings_bounds(&self, s: &SettingsOverrides) -> Result<(), ScenarioError> {
-        let f = |k: &str| format!("controller_settings.{k}");
-        let kp = bounds::MAX_STIFFNESS_GAIN;
-        let kv = bounds::MAX_DAMPING_GAIN;
-        let body = [
-            ("kp_body", s.kp_body, kp),
-            ("kv_body", s.kv_body, kv),
-            ("integral_gain", s.integral_gain, kp * kv),
-            ("integral_band", s.integral_band, bounds::MAX_MARGIN),
-            ("integral_limit", s.integral_limit, bounds::MAX_INTEGRAL),
-        ];
-        for (name, gains, hi) in body {
-            for x in gains.iter().flatten() {
-                self.within(&f(name), *x, 0.0, hi)?;
-            }
-        }
-        for (name, x, hi) in [
-            ("kp_swing", s.kp_swing, kp),
-            ("kv_swing", s.kv_swing, kv),
-            ("kp_foot", s.kp_foot, kp),
-            ("kv_foot", s.kv_foot, kv),
-            ("margin_four_feet", s.margin_four_feet, bounds::MAX_MARGIN),
-            ("margin_three_feet", s.margin_three_feet, bounds::MAX_MARGIN),
-            (
-                "min_normal_force",
-                s.min_normal_force,
-                bounds::max_push_force(),
-            ),
-            (
-                "friction_coefficient",
-                s.friction_coefficient,
-                bounds::MAX_FRICTION_COEFFICIENT,
-            ),
-            (
-                "velocity_filter",
-                s.velocity_filter,
-                bounds::MAX_CONTROL_RATE,
-            ),
-            (
-                "integral_speed_gate",
-                s.integral_speed_gate,
-                bounds::MAX_LINEAR_VELOCITY,
-            ),
-            ("slip_speed", s.slip_speed, bounds::MAX_LINEAR_VELOCITY),
-        ] {
-            if let Some(x) = x {
-                self.within(&f(name), x, f64::NEG_INFINITY, hi)?;
-            }
         }
         Ok(())
     }

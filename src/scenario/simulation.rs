@@ -162,7 +162,7 @@ impl Stop {
 pub fn settings(scenario: &Scenario, model: &Model) -> Settings {
     scenario
         .controller_settings
-        .apply(Settings::for_model(model))
+        .apply(&Settings::for_model(model))
 }
 
 /// The compliant ground of `scenario` for `model`.

@@ -14,6 +14,7 @@ mod kkt;
 mod min_normal_force;
 mod robots;
 mod robust_terms;
+mod settings_overlay;
 mod support;
 mod tick_time;
 mod torque_limits;

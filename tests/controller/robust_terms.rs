@@ -43,7 +43,7 @@ fn the_integral_is_zero_without_error_and_clamped_with_one() {
     for _ in 0..5000 {
         i.update(&low, &at_rest(), four_feet());
     }
-    assert_eq!(i.value()[2], real().integral_limit[2]);
+    assert_eq!(i.value()[2], real().integral.limit[2]);
     // In flight it resets.
     i.update(&low, &at_rest(), ContactSet::NONE);
     assert_eq!(i.value(), &[0.0; 6]);
@@ -119,10 +119,10 @@ type BadField = (&'static str, fn(&mut Settings));
 #[test]
 fn bad_terms_name_their_field() {
     let cases: [BadField; 5] = [
-        ("integral_gain[2]", |s| s.integral_gain[2] = 1000.0),
-        ("integral_band[4]", |s| s.integral_band[4] = -1.0),
-        ("integral_limit[0]", |s| s.integral_limit[0] = f64::NAN),
-        ("slip_friction_scale", |s| s.slip_friction_scale = 0.0),
+        ("integral.gain[2]", |s| s.integral.gain[2] = 1000.0),
+        ("integral.band[4]", |s| s.integral.band[4] = -1.0),
+        ("integral.limit[0]", |s| s.integral.limit[0] = f64::NAN),
+        ("slip.friction_scale", |s| s.slip.friction_scale = 0.0),
         ("velocity_filter", |s| s.velocity_filter = -1.0),
     ];
     for (field, set) in cases {
@@ -138,10 +138,8 @@ fn the_integral_carries_over_stance_changes_unless_told_otherwise() {
     let mut low = rest_state();
     low.q[2] -= 0.01;
     for reset in [false, true] {
-        let s = Settings {
-            integral_reset_on_contact_change: reset,
-            ..real()
-        };
+        let mut s = real();
+        s.integral.reset_on_contact_change = reset;
         let mut i = BodyIntegral::new(&s, 1e-3);
         for _ in 0..10 {
             i.update(&low, &at_rest(), four_feet());

@@ -3,7 +3,9 @@
 #![allow(dead_code)]
 
 use nalgebra::{DMatrix, DVector, Vector2};
-use quadbal::controller::{Command, FrictionModel, Reference, Settings, State};
+use quadbal::controller::{
+    Command, FrictionModel, IntegralSettings, Reference, Settings, SlipSettings, State,
+};
 use quadbal::dynamics::{Dynamics, FootJacobians, FootPositions, MatrixV, VectorQ};
 use quadbal::{ContactSet, Leg, Model, NumericDynamics};
 use rand::{Rng, SeedableRng};
@@ -30,8 +32,14 @@ pub fn settings() -> Settings {
         torque_limits: false,
         friction_margin: 0.0,
         min_normal_force: 0.0,
-        integral_gain: [0.0; 6],
-        slip_speed: 0.0,
+        integral: IntegralSettings {
+            gain: [0.0; 6],
+            ..Default::default()
+        },
+        slip: SlipSettings {
+            speed: 0.0,
+            ..Default::default()
+        },
         ..Settings::for_model(&model())
     }
 }

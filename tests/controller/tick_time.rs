@@ -7,7 +7,9 @@
 use std::time::Instant;
 
 use crate::support::*;
-use quadbal::controller::{BalanceController, QpController, Robust, Settings, State};
+use quadbal::controller::{
+    BalanceController, IntegralSettings, QpController, Robust, Settings, SlipSettings, State,
+};
 use quadbal::GeneratedDynamics;
 
 fn median_us<C: BalanceController>(ctrl: &mut C, states: &[State]) -> f64 {
@@ -49,9 +51,15 @@ fn tick_time() {
         .collect();
     let new = Settings::for_model(&model());
     let old = Settings {
-        integral_gain: [0.0; 6],
+        integral: IntegralSettings {
+            gain: [0.0; 6],
+            ..Default::default()
+        },
         min_normal_force: 0.0,
-        slip_speed: 0.0,
+        slip: SlipSettings {
+            speed: 0.0,
+            ..Default::default()
+        },
         ..new.clone()
     };
     let generated = || GeneratedDynamics::new(model()).unwrap();

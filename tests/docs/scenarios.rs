@@ -110,6 +110,19 @@ fn every_key_the_parser_accepts_is_documented_and_no_other() {
         ("sensors", "`[sensors]`"),
     ] {
         let mut keys = accepted(table);
+        if table == "controller_settings" {
+            // The groups' fields by their dotted paths (`integral.gain`): every field of
+            // `Settings`, the one definition the overlay reads.
+            let groups: BTreeSet<String> = keys.iter().cloned().collect();
+            keys = quadbal::controller::Settings::field_paths()
+                .into_iter()
+                .collect();
+            let tops: BTreeSet<String> = keys
+                .iter()
+                .map(|k| k.split('.').next().unwrap().to_owned())
+                .collect();
+            assert_eq!(tops, groups, "the keys the parser names are the fields' first parts");
+        }
         if table == "top" {
             // The tables themselves have sections of their own.
             for t in [

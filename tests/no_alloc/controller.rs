@@ -92,7 +92,7 @@ fn step_does_not_allocate() {
     // the slip reaction (random states move the feet, so some ticks have slipping feet).
     let mut s = quadbal::controller::Settings::for_model(&model());
     s.velocity_filter = 20.0;
-    s.slip_speed = 0.5;
+    s.slip.speed = 0.5;
     let qp = QpController::new(dynamics(), s.clone()).unwrap();
     let mut robust = quadbal::controller::Robust::new(qp, &s, 1e-3);
     check(

@@ -12,8 +12,10 @@ fn oblique(controller_mu: Option<f64>) -> (Run, Summary) {
     let mut s = Scenario::resolve("oblique-push").unwrap();
     s.plant = PlantKind::Compliant;
     s.controller = ControllerKind::Qp;
-    s.controller_settings.friction_coefficient = controller_mu;
-    s.controller_settings.friction_margin = Some(0.0);
+    if let Some(mu) = controller_mu {
+        s.controller_settings.set("friction_coefficient", mu).unwrap();
+    }
+    s.controller_settings.set("friction_margin", 0.0).unwrap();
     let r = run(&s).unwrap();
     assert_eq!(r.info.failure, None);
     let summary = Summary::new(&r.info, &r.samples);

@@ -93,7 +93,7 @@ fn the_rigid_plant_carries_the_payload() {
     let sag = last.q_des[2] - last.q[2];
     assert!(sag.abs() < 1e-3, "{sag}");
     // ... which without it is about dm g / (m kp), 20 mm.
-    s.controller_settings.integral_gain = Some([0.0; 6]);
+    s.controller_settings.set("integral.gain", vec![0.0; 6]).unwrap();
     let r = run(&s).unwrap();
     let last = r.samples.last().unwrap();
     let sag = last.q_des[2] - last.q[2];

@@ -99,7 +99,7 @@ fn the_walking_push_recovers_on_perturbed_plants() {
 fn without_the_integral_a_payload_leaves_a_steady_sag() {
     let p = cases()[0].1;
     let mut s = perturbed("standing-push", p);
-    s.controller_settings.integral_gain = Some([0.0; 6]);
+    s.controller_settings.set("integral.gain", vec![0.0; 6]).unwrap();
     let r = run(&s).unwrap();
     let last = r.samples.last().unwrap();
     // dm g / (m kp) = 10 g / (50 100) = 20 mm.
@@ -122,7 +122,7 @@ fn the_slip_reaction_keeps_a_robot_on_a_slippery_ground_standing() {
         ..Perturbation::default()
     };
     let mut off = perturbed("oblique-push", p);
-    off.controller_settings.slip_speed = Some(0.0);
+    off.controller_settings.set("slip.speed", 0.0).unwrap();
     let r = run(&off).unwrap();
     assert!(r.info.failure.is_some(), "it stood without the reaction");
     let s = summary(&perturbed("oblique-push", p));
@@ -143,8 +143,8 @@ fn without_error_the_integral_and_the_slip_reaction_change_little() {
         let mut plain = Scenario::resolve(name).unwrap();
         plain.plant = PlantKind::Compliant;
         let with = summary(&plain);
-        plain.controller_settings.integral_gain = Some([0.0; 6]);
-        plain.controller_settings.slip_speed = Some(0.0);
+        plain.controller_settings.set("integral.gain", vec![0.0; 6]).unwrap();
+        plain.controller_settings.set("slip.speed", 0.0).unwrap();
         let without = summary(&plain);
         assert!(with.recovered && without.recovered, "{name}");
         let (a, b) = (with.settle_time_s.unwrap(), without.settle_time_s.unwrap());

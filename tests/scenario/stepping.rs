@@ -33,7 +33,7 @@ fn cases() -> Vec<Scenario> {
         PlantKind::Compliant,
         ControllerKind::PseudoInverse,
     );
-    strict.controller_settings.strict = Some(true);
+    strict.controller_settings.set("strict", true).unwrap();
     v.push(strict);
     v
 }

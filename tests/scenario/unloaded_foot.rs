@@ -21,8 +21,8 @@ fn an_unloaded_stance_foot_is_not_a_lift_off_on_the_rigid_plant() {
         push.force = quadbal::scenario::PushForce::Newtons(Vector3::new(0.0, -200.0, 0.0));
         push.start = start;
         // The paper's QP, which plans on the friction limit and so unloads a foot.
-        s.controller_settings.friction_margin = Some(0.0);
-        s.controller_settings.min_normal_force = Some(0.0);
+        s.controller_settings.set("friction_margin", 0.0).unwrap();
+        s.controller_settings.set("min_normal_force", 0.0).unwrap();
         let r = run(&s).unwrap();
         let sum = Summary::new(&r.info, &r.samples);
         let tag = format!("push at {start} s");

@@ -21,7 +21,7 @@ fn a_stopped_run_says_when_and_why() {
     let mut scenario = Scenario::resolve("standing-push").unwrap();
     scenario.plant = PlantKind::Compliant;
     scenario.controller = ControllerKind::PseudoInverse;
-    scenario.controller_settings.strict = Some(true);
+    scenario.controller_settings.set("strict", true).unwrap();
     let r = run(&scenario).unwrap();
     let s = Summary::new(&r.info, &r.samples);
     let v = s.verdict();
