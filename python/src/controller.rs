@@ -397,14 +397,17 @@ impl PyTick {
     }
 
     /// `solved`, `almost_solved`, `solved_relaxed`, `max_iterations`, `inaccurate`,
-    /// `unconstrained` (the pseudo-inverse baseline) or `singular_leg_hold`.
+    /// `interior_point`, `fallback`, `unconstrained` (the pseudo-inverse baseline) or
+    /// `singular_leg_hold`.
     #[getter]
     fn status(&self) -> &'static str {
         quadbal::report::timeseries::status_name(&self.cmd.status)
     }
 
     /// The status's details: for `solved_relaxed` how much each constraint group was
-    /// violated, for `singular_leg_hold` the leg, det J_L and its ratio to nominal; else None.
+    /// violated, for `singular_leg_hold` the leg, det J_L and its ratio to nominal, for
+    /// `fallback` why (`reason`), the active-set result's KKT residual, Clarabel's status and
+    /// whether the answer is exact; else None.
     #[getter]
     fn status_detail<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
         let d = PyDict::new(py);
@@ -419,6 +422,12 @@ impl PyTick {
                 d.set_item("leg", h.leg.name())?;
                 d.set_item("det", h.det)?;
                 d.set_item("ratio", h.ratio)?;
+            }
+            QpStatus::Fallback(f) => {
+                d.set_item("reason", fallback_reason_name(f.reason))?;
+                d.set_item("active_set_kkt", f.active_set_kkt)?;
+                d.set_item("clarabel", f.clarabel)?;
+                d.set_item("exact", f.exact)?;
             }
             _ => return Ok(None),
         }
@@ -611,4 +620,16 @@ impl PyController {
 #[pyfunction]
 pub fn legs() -> Vec<&'static str> {
     Leg::ALL.iter().map(|l| l.name()).collect()
+}
+
+/// The name of a fallback's reason, as `summary.json` writes it.
+fn fallback_reason_name(r: quadbal::controller::FallbackReason) -> &'static str {
+    use quadbal::controller::FallbackReason;
+    match r {
+        FallbackReason::MaxIterations => "max_iterations",
+        FallbackReason::KktCheck => "kkt_check",
+        FallbackReason::NotPositiveDefinite => "not_positive_definite",
+        FallbackReason::NonFiniteInput => "non_finite_input",
+        FallbackReason::NumericalError => "numerical_error",
+    }
 }

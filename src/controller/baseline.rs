@@ -10,7 +10,7 @@ use crate::controller::forces::min_norm_forces;
 use crate::controller::hold::LastForces;
 use crate::controller::pd::desired_accelerations;
 use crate::controller::polygon::{centre_of_pressure, SupportPolygon};
-use crate::controller::reference::{Command, QpStatus, Reference, SingularHold, State};
+use crate::controller::reference::{Command, QpSolvers, QpStatus, Reference, SingularHold, State};
 use crate::controller::settings::Settings;
 use crate::controller::terms::{check_inputs, Terms};
 use crate::controller::BalanceController;
@@ -128,7 +128,9 @@ impl<D: Dynamics> BalanceController for PseudoInverseController<D> {
             status: QpStatus::Unconstrained,
             polished: false,
             warm_started: false,
+            solvers: QpSolvers::None,
             iterations: 0,
+            active_set_iterations: 0,
             solve_time: Duration::ZERO,
             tick_time: start.elapsed(),
         };

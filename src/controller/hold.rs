@@ -14,7 +14,7 @@ use nalgebra::SVector;
 use crate::controller::error::ControlError;
 use crate::controller::forces::{clear_swing_forces, min_norm_forces, project_on_friction_set};
 use crate::controller::polygon::{centre_of_pressure, SupportPolygon};
-use crate::controller::reference::{Command, QpStatus, SingularHold};
+use crate::controller::reference::{Command, QpSolvers, QpStatus, SingularHold};
 use crate::controller::settings::Settings;
 use crate::controller::terms::Terms;
 use crate::dynamics::{FootPositions, VectorQ};
@@ -81,7 +81,9 @@ impl LastForces {
             status: QpStatus::SingularLegHold(hold),
             polished: false,
             warm_started: false,
+            solvers: QpSolvers::None,
             iterations: 0,
+            active_set_iterations: 0,
             solve_time: std::time::Duration::ZERO,
             tick_time: start.elapsed(),
         })

@@ -28,7 +28,8 @@ pub use polygon::{HalfPlane, SupportPolygon};
 pub use qp::DenseProblem;
 pub use qp_controller::QpController;
 pub use reference::{
-    Command, FootTarget, QpStatus, Reference, Relaxation, SingularHold, State, Torques,
+    Command, Fallback, FallbackReason, FootTarget, QpSolvers, QpStatus, Reference, Relaxation,
+    SingularHold, State, Torques,
 };
 pub use robust::Robust;
 pub use settings::{

@@ -21,9 +21,13 @@ use crate::controller::forces::{clear_swing_forces, min_norm_forces, project_on_
 use crate::controller::hold::LastForces;
 use crate::controller::pd::desired_accelerations;
 use crate::controller::polygon::{centre_of_pressure, cop_coefficient, SupportPolygon};
-use crate::controller::qp::{qp_status, usable, DenseProblem, QpData, QpInstance, Scaling, NX};
+use crate::controller::qp::{
+    qp_status, usable, DenseProblem, ExactOutcome, ExactProblem, ExactQp, QpData, QpInstance,
+    Scaling, NX,
+};
 use crate::controller::reference::{
-    Command, QpStatus, Reference, Relaxation, SingularHold, State, N_JOINTS,
+    Command, Fallback, FallbackReason, QpSolvers, QpStatus, Reference, Relaxation, SingularHold,
+    State, N_JOINTS,
 };
 use crate::controller::settings::{FrictionModel, Settings};
 use crate::controller::terms::{check_inputs, Terms};
@@ -45,6 +49,8 @@ struct Workspace {
     g0: SVector<f64, N_BASE>,
     /// The weight of ||F - F_0||^2 (per N^2) against W in the last tick's cost.
     force_weight: f64,
+    /// The contact set of the last tick, if the active-set solver's solution was its answer.
+    last_exact: Option<ContactSet>,
 }
 
 /// The QP balance controller over dynamics `D`.
@@ -59,6 +65,9 @@ pub struct QpController<D: Dynamics> {
     /// Indexed by `ContactSet::bits()`; `None` for flight (no constraints, no solver).
     primary: Vec<Option<QpInstance>>,
     relaxed: Vec<Option<QpInstance>>,
+    /// The active-set solver of the primary QPs, with the pyramid (and `solver.active_set`);
+    /// `None` with the cone, whose QPs are Clarabel's.
+    exact: Option<ExactQp>,
     ws: Workspace,
     /// The last computed tick's forces, for a singular-leg hold.
     last: LastForces,
@@ -90,6 +99,10 @@ impl<D: Dynamics> QpController<D> {
                 reason: "needs every model torque limit finite and > 0",
             });
         }
+        let exact = match settings.friction_model {
+            FrictionModel::Pyramid if settings.solver.active_set => Some(ExactQp::new(&settings)?),
+            _ => None,
+        };
         let mut controller = QpController {
             total_mass: model.total_mass(),
             gravity: model.gravity,
@@ -100,6 +113,7 @@ impl<D: Dynamics> QpController<D> {
             torque_limits,
             primary: Vec::new(),
             relaxed: Vec::new(),
+            exact,
             ws: Workspace {
                 terms: Terms::default(),
                 desired: VectorQ::zeros(),
@@ -107,6 +121,7 @@ impl<D: Dynamics> QpController<D> {
                 gx: SMatrix::zeros(),
                 g0: SVector::zeros(),
                 force_weight: 0.0,
+                last_exact: None,
             },
             last: LastForces::default(),
         };
@@ -155,16 +170,40 @@ impl<D: Dynamics> QpController<D> {
     }
 
     /// The last primary (`relaxed == false`) or relaxed QP solved for `contacts`, in dense form
-    /// with its solution (for tests and diagnostics; allocates). `None` for flight.
+    /// with its solution (for tests and diagnostics; allocates), in Clarabel's form (the rows
+    /// of [`Layout`](crate::controller::qp::Layout)). When the active-set solver answered the
+    /// last tick, and that tick was of `contacts`, the primary is that tick's QP with the
+    /// active-set solution and multipliers. `None` for flight.
     pub fn last_qp(&self, contacts: ContactSet, relaxed: bool) -> Option<DenseProblem> {
         let v = if relaxed {
             &self.relaxed
         } else {
             &self.primary
         };
-        v[contacts.bits() as usize]
-            .as_ref()
-            .map(QpInstance::dense_problem)
+        let qp = v[contacts.bits() as usize].as_ref()?;
+        match &self.exact {
+            Some(exact) if !relaxed && self.ws.last_exact == Some(contacts) => {
+                let mut y = [0.0; crate::controller::qp::MAX_ROWS];
+                exact.multipliers_in_layout(&qp.layout, &mut y);
+                Some(qp.dense_problem_with(&self.ws.data, exact.x().as_slice(), &y))
+            }
+            _ => Some(qp.dense_problem()),
+        }
+    }
+
+    /// The QP the active-set solver last solved, in its two-sided form, with its contact set;
+    /// `None` with the cone or before any such solve (for tests and benchmarks).
+    pub fn last_active_set_qp(&self) -> Option<(ContactSet, &ExactProblem)> {
+        let exact = self.exact.as_ref()?;
+        Some((exact.contacts()?, exact.problem()))
+    }
+
+    /// Solves the active-set solver's last QP again (no dynamics, no assembly): cold, or from
+    /// its contact set's last certified active set if `warm`. Returns its iterations if it
+    /// certified the optimum; `None` otherwise or without the active-set solver (benchmarks).
+    pub fn resolve_active_set_qp(&mut self, warm: bool) -> Option<u32> {
+        let exact = self.exact.as_mut()?;
+        (exact.solve(warm) == ExactOutcome::Optimal).then(|| exact.iterations())
     }
 
     /// The last tick's cost in physical units is (qdd_ind - qdd_ind^d)^T W (qdd_ind -
@@ -174,9 +213,9 @@ impl<D: Dynamics> QpController<D> {
         self.ws.force_weight
     }
 
-    /// Solves the primary QP of `contacts` again on the data of the last tick (no dynamics, no
-    /// assembly): the QP solve alone, for benchmarks. Returns Clarabel's iterations, `None` for
-    /// flight.
+    /// Solves the primary QP of `contacts` again with Clarabel on the data of the last tick (no
+    /// dynamics, no assembly): Clarabel's solve alone, for benchmarks and its tuning. Returns
+    /// Clarabel's iterations, `None` for flight.
     pub fn resolve_qp(&mut self, contacts: ContactSet) -> Option<u32> {
         let data = &self.ws.data;
         self.primary[contacts.bits() as usize]
@@ -400,6 +439,20 @@ impl<D: Dynamics> QpController<D> {
     }
 }
 
+/// The status's reason for an active-set solve that did not certify.
+fn fallback_reason(status: quadbal_qp::Status) -> FallbackReason {
+    use quadbal_qp::Status;
+    match status {
+        Status::MaxIterations => FallbackReason::MaxIterations,
+        Status::Solved => FallbackReason::KktCheck,
+        Status::NotPositiveDefinite => FallbackReason::NotPositiveDefinite,
+        Status::NonFiniteInput => FallbackReason::NonFiniteInput,
+        Status::NumericalError | Status::Unsolved | Status::Infeasible => {
+            FallbackReason::NumericalError
+        }
+    }
+}
+
 impl<D: Dynamics> BalanceController for QpController<D> {
     /// One control tick. Errors: non-finite state or reference, a singular stance leg, a
     /// singular base block, or both QPs failing. A relaxed or inexact solve is a status, with
@@ -411,6 +464,7 @@ impl<D: Dynamics> BalanceController for QpController<D> {
         contacts: ContactSet,
     ) -> Result<Command, ControlError> {
         let start = Instant::now();
+        self.ws.last_exact = None;
         let support = match self.prepare(state, reference, contacts) {
             Ok(support) => support,
             Err(ControlError::SingularLeg { leg, det, ratio }) if !self.settings.strict => {
@@ -427,57 +481,107 @@ impl<D: Dynamics> BalanceController for QpController<D> {
         let solve_start = Instant::now();
         let mut z = SVector::<f64, NX>::zeros();
         let mut iterations = 0;
-        let mut status;
+        let mut active_set_iterations = 0;
         let mut polished = false;
+        let mut warm = false;
+        let mut ran_active_set = false;
+        let mut ran_clarabel = false;
         let solver = self.settings.solver;
-        let warm = match self.primary[idx].as_mut() {
-            Some(qp) if solver.warm_start => {
-                qp.warm_start(&self.ws.data, solver.polish_tol, &mut z)
+        let status = match (self.primary[idx].as_mut(), self.relaxed[idx].as_mut()) {
+            (Some(primary), Some(relaxed)) => {
+                // The active-set solver first (the pyramid): its certified optimum is the
+                // tick's answer; a proof of infeasibility sends the tick to the relaxed QP, any
+                // other end to Clarabel, with the reason in the status.
+                let mut fallback = None;
+                let mut infeasible = false;
+                let mut exact_status = None;
+                if let Some(exact) = self.exact.as_mut() {
+                    exact.fill(&primary.layout, &self.ws.data);
+                    let outcome = exact.solve(solver.warm_start);
+                    ran_active_set = true;
+                    active_set_iterations = exact.iterations();
+                    match outcome {
+                        ExactOutcome::Optimal => {
+                            z.copy_from(exact.x());
+                            polished = true;
+                            warm = exact.warm_started();
+                            self.ws.last_exact = Some(contacts);
+                            exact_status = Some(QpStatus::Solved);
+                        }
+                        ExactOutcome::Infeasible => infeasible = true,
+                        ExactOutcome::Failed(st, kkt) => {
+                            fallback = Some((fallback_reason(st), kkt));
+                        }
+                    }
+                } else if solver.warm_start {
+                    warm = primary.warm_start(&self.ws.data, solver.polish_tol, &mut z);
+                    if warm {
+                        polished = true;
+                        exact_status = Some(QpStatus::Solved);
+                    }
+                }
+                match exact_status {
+                    Some(st) => st,
+                    None => {
+                        ran_clarabel = true;
+                        let mut st = SolverStatus::PrimalInfeasible;
+                        if !infeasible {
+                            let (s1, it) = primary.solve(&self.ws.data);
+                            iterations += it;
+                            st = s1;
+                        }
+                        if !infeasible && usable(st, primary.x()) {
+                            polished = solver.polish
+                                && matches!(st, SolverStatus::Solved | SolverStatus::AlmostSolved)
+                                && primary.polish(&self.ws.data, solver.polish_tol, &mut z);
+                            if !polished {
+                                z.copy_from_slice(&primary.x()[..NX]);
+                            }
+                            match fallback {
+                                Some((reason, active_set_kkt)) => QpStatus::Fallback(Fallback {
+                                    reason,
+                                    active_set_kkt,
+                                    clarabel: status_name(st),
+                                    exact: polished,
+                                }),
+                                None if polished => QpStatus::Solved,
+                                None => qp_status(st),
+                            }
+                        } else {
+                            let (st2, it2) = relaxed.solve(&self.ws.data);
+                            iterations += it2;
+                            if !usable(st2, relaxed.x()) {
+                                return Err(ControlError::QpFailed {
+                                    status: status_name(st2),
+                                });
+                            }
+                            z.copy_from_slice(&relaxed.x()[..NX]);
+                            QpStatus::SolvedRelaxed(Relaxation::default())
+                        }
+                    }
+                }
             }
-            _ => false,
+            _ => {
+                // Flight: no constraint; the unconstrained minimiser.
+                let h = self.ws.data.hessian;
+                let g = self.ws.data.gradient;
+                z = h
+                    .cholesky()
+                    .map(|c| -c.solve(&g))
+                    .ok_or(ControlError::QpFailed {
+                        status: "flight Hessian not positive definite",
+                    })?;
+                QpStatus::Solved
+            }
         };
-        if warm {
-            status = QpStatus::Solved;
-            polished = true;
-        } else if let Some(qp) = self.primary[idx].as_mut() {
-            let (st, it) = qp.solve(&self.ws.data);
-            iterations += it;
-            status = qp_status(st);
-            if usable(st, qp.x()) {
-                polished = solver.polish
-                    && matches!(st, SolverStatus::Solved | SolverStatus::AlmostSolved)
-                    && qp.polish(&self.ws.data, solver.polish_tol, &mut z);
-                if polished {
-                    status = QpStatus::Solved;
-                } else {
-                    z.copy_from_slice(&qp.x()[..NX]);
-                }
-            } else {
-                let relaxed = self.relaxed[idx].as_mut().ok_or(ControlError::QpFailed {
-                    status: status_name(st),
-                })?;
-                let (st2, it2) = relaxed.solve(&self.ws.data);
-                iterations += it2;
-                if !usable(st2, relaxed.x()) {
-                    return Err(ControlError::QpFailed {
-                        status: status_name(st2),
-                    });
-                }
-                z.copy_from_slice(&relaxed.x()[..NX]);
-                status = QpStatus::SolvedRelaxed(Relaxation::default());
-            }
-        } else {
-            // Flight: no constraint; the unconstrained minimiser.
-            let h = self.ws.data.hessian;
-            let g = self.ws.data.gradient;
-            z = h
-                .cholesky()
-                .map(|c| -c.solve(&g))
-                .ok_or(ControlError::QpFailed {
-                    status: "flight Hessian not positive definite",
-                })?;
-            status = QpStatus::Solved;
-        }
+        let mut status = status;
+        let solvers = match (ran_active_set, ran_clarabel) {
+            (false, false) if warm => QpSolvers::LastActiveSet,
+            (false, false) => QpSolvers::None,
+            (true, false) => QpSolvers::ActiveSet,
+            (false, true) => QpSolvers::Clarabel,
+            (true, true) => QpSolvers::ActiveSetThenClarabel,
+        };
         let solve_time = solve_start.elapsed();
 
         // Unscale, polish, recover the body accelerations from the (polished) forces.
@@ -544,7 +648,9 @@ impl<D: Dynamics> BalanceController for QpController<D> {
             status,
             polished,
             warm_started: warm,
+            solvers,
             iterations,
+            active_set_iterations,
             solve_time,
             tick_time: start.elapsed(),
         };

@@ -76,12 +76,51 @@ pub struct Relaxation {
     pub friction: f64,
 }
 
+/// Why the active-set solver's result was not used (see [`QpStatus::Fallback`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FallbackReason {
+    /// It reached `SolverSettings::active_set_max_iter`.
+    MaxIterations,
+    /// It reported a solution whose KKT residual exceeded `SolverSettings::polish_tol`.
+    KktCheck,
+    /// The QP's Hessian was not numerically positive definite for its Cholesky factor.
+    NotPositiveDefinite,
+    /// The QP's data held a NaN or an infinity.
+    NonFiniteInput,
+    /// Its arithmetic broke down (a non-finite iterate).
+    NumericalError,
+}
+
+/// What a tick whose active-set solve did not give a certified optimum returned instead.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Fallback {
+    /// Why the active-set solution was not used.
+    pub reason: FallbackReason,
+    /// The KKT residual of what the active-set solver returned (scaled units; NaN if it
+    /// returned no point).
+    pub active_set_kkt: f64,
+    /// Clarabel's status of the fallback solve (`Solved`, `AlmostSolved`, `MaxIterations`, ...).
+    pub clarabel: &'static str,
+    /// Whether the tick's solution is nevertheless the QP's optimum: Clarabel's solution
+    /// polished on its active set and verified (primal and dual feasibility to
+    /// `SolverSettings::polish_tol`). False: Clarabel's interior point, to its tolerances.
+    pub exact: bool,
+}
+
 /// How the accelerations and forces of a tick were obtained. Not an error: every status comes
 /// with finite torques.
+///
+/// Only [`QpStatus::Solved`] (and a [`QpStatus::Fallback`] with `exact`) is the QP's optimum to
+/// rounding; every other status says what the tick returned instead, and `summary.json` counts
+/// each.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum QpStatus {
-    /// The QP was solved to the requested tolerances.
+    /// The QP's optimum: the active-set solver's solution with its KKT residual within
+    /// `SolverSettings::polish_tol` (1e-9 in the scaled units), or Clarabel's polished on its
+    /// active set and verified the same way (the cone, or `active_set` off); in flight the
+    /// unconstrained minimiser.
     Solved,
     /// Clarabel reported reduced accuracy ("almost solved"); every constraint still holds after
     /// the force polish, to the reduced tolerance for the COP rows.
@@ -95,6 +134,14 @@ pub enum QpStatus {
     /// Clarabel stopped for another reason (numerical error, insufficient progress) with a
     /// finite iterate, which was used after the polish.
     Inaccurate,
+    /// Clarabel solved the QP to its tolerances (1e-8) but its solution could not be made
+    /// exact: a friction cone is active (the cone model; a cone is not a linear row), or the
+    /// polish on its active set failed its KKT check. The tick used Clarabel's interior point,
+    /// its forces projected onto the friction set.
+    InteriorPoint,
+    /// The active-set solver did not give a certified optimum and Clarabel solved the QP
+    /// instead: why, and what it gave.
+    Fallback(Fallback),
     /// No QP: the pseudo-inverse baseline of eq. (20-21).
     Unconstrained,
     /// A stance leg was singular, so no accelerations could be computed: the controller held,
@@ -103,6 +150,24 @@ pub enum QpStatus {
     /// [`Settings::strict`](crate::controller::Settings::strict); with it the tick is
     /// [`ControlError::SingularLeg`](crate::controller::ControlError::SingularLeg).
     SingularLegHold(SingularHold),
+}
+
+/// Which QP solvers a tick ran.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum QpSolvers {
+    /// None: the pseudo-inverse baseline, a singular-leg hold, or flight.
+    None,
+    /// The dense active-set solver only.
+    ActiveSet,
+    /// On Clarabel's path (the cone, or the active-set solver off): the last tick's active set
+    /// verified by the KKT conditions, without any solver.
+    LastActiveSet,
+    /// Clarabel only (the cone, or the active-set solver off), its relaxed QP included.
+    Clarabel,
+    /// The active-set solver, then Clarabel (a fallback, or the relaxed QP of an infeasible
+    /// tick).
+    ActiveSetThenClarabel,
 }
 
 /// Which stance leg made a tick hold, and how singular it was.
@@ -143,12 +208,20 @@ pub struct Command {
     pub support: SupportPolygon,
     /// How the QP went.
     pub status: QpStatus,
-    /// Whether the QP's solution is the active-set polish of Clarabel's (exact to rounding).
+    /// Whether the QP's solution is exact to rounding: the active-set solver's certified
+    /// solution, or the active-set polish of Clarabel's.
     pub polished: bool,
-    /// Whether the warm-started active set solved the QP (exactly; Clarabel was not called).
+    /// Whether the tick's QP started from the last tick's active set: the active-set solver's
+    /// warm start (however many corrections it then took), or on Clarabel's path that set
+    /// verified as optimal (Clarabel was not called).
     pub warm_started: bool,
-    /// Clarabel's iterations (both solves if the fallback ran; 0 when warm-started).
+    /// Which QP solvers ran.
+    pub solvers: QpSolvers,
+    /// Clarabel's iterations (both solves if the relaxed QP ran; 0 when Clarabel did not run).
     pub iterations: u32,
+    /// The active-set solver's iterations, rows added plus rows dropped (0 when it did not
+    /// run, or when the last tick's active set was already optimal).
+    pub active_set_iterations: u32,
     /// Wall time of the QP solve(s).
     pub solve_time: Duration,
     /// Wall time of the whole tick.

@@ -15,9 +15,19 @@ pub enum FrictionModel {
     Cone,
 }
 
-/// Clarabel's settings that the controller exposes (all others are Clarabel's defaults, except
-/// presolve, zero-dropping and verbosity, which are always off so the sparsity pattern stays
-/// fixed and the data can be updated in place).
+/// The QP solvers' settings that the controller exposes.
+///
+/// Which solver runs is decided by the friction model, not by a setting a user must choose:
+/// with the pyramid (linear rows only) the primary QP is solved by quadbal-qp's dense dual
+/// active-set method (Goldfarb-Idnani; exact, certified by its KKT residual, a few
+/// microseconds), with Clarabel only as its fallback (`active_set`, default true, exists to
+/// compare the two: false solves the pyramid's QP with Clarabel as before issue 22). The exact
+/// cone (a second-order cone is not a linear row) and the relaxed QP of an infeasible tick are
+/// always Clarabel's.
+///
+/// Clarabel's settings: all others are Clarabel's defaults, except presolve, zero-dropping and
+/// verbosity, which are always off so the sparsity pattern stays fixed and the data can be
+/// updated in place.
 ///
 /// The defaults were chosen with `tests/controller/tuning.rs` (an ignored test that prints the
 /// table) against the accuracy tests: at `tol` 1e-8 the interior-point method takes a median of
@@ -54,14 +64,30 @@ pub struct SolverSettings {
     /// rows Clarabel marks active give a feasible, dual-feasible equality-constrained solution,
     /// use it. It makes the result exact (to rounding) at a loose `tol_gap`/`tol_feas`.
     pub polish: bool,
-    /// Primal and dual feasibility tolerance of the polished solution (scaled units).
+    /// Primal and dual feasibility tolerance of the polished solution (scaled units), and the
+    /// KKT residual ([`quadbal_qp::KktResidual::max`], in the same units) an active-set solve
+    /// must reach to count as the QP's optimum. Default 1e-9.
     pub polish_tol: f64,
     /// Before calling Clarabel, try the active set of the previous tick of the same contact set
     /// (the empty set at first): solve the equality-constrained QP on it and, if the KKT
     /// conditions verify (every row satisfied, multipliers nonnegative; sufficient for this
     /// convex QP), take that exact solution and skip the interior-point solve. At 1 kHz the
     /// active set rarely changes between ticks. `Command::iterations` is 0 for such a tick.
+    /// With the active-set solver (`active_set`): start it from the last certified active set
+    /// of the same contact set; without, every solve starts cold (from the unconstrained
+    /// minimiser). Default true.
     pub warm_start: bool,
+    /// Solve the pyramid's primary QP with the dense active-set solver (quadbal-qp), Clarabel
+    /// only when it does not certify an optimum. Default true; false is for comparisons (the
+    /// QP on Clarabel and the polish). Ignored with the cone.
+    pub active_set: bool,
+    /// Iterations (rows added plus rows dropped) of one active-set solve before it gives up
+    /// and the tick falls back to Clarabel ([`QpStatus::Fallback`]). The controller's QPs take
+    /// at most about 20 from cold near the stance (`tests/controller/active_set_vs_clarabel.rs`
+    /// prints the distribution); default 100 bounds the worst-case tick at a few times that.
+    ///
+    /// [`QpStatus::Fallback`]: crate::controller::QpStatus::Fallback
+    pub active_set_max_iter: u32,
 }
 
 impl Default for SolverSettings {
@@ -76,6 +102,8 @@ impl Default for SolverSettings {
             polish: true,
             polish_tol: 1e-9,
             warm_start: true,
+            active_set: true,
+            active_set_max_iter: 100,
         }
     }
 }
@@ -210,7 +238,7 @@ pub struct Settings {
     pub slip_speed: f64,
     /// The factor on a slipping foot's friction bound, in (0, 1]. Default 0.5.
     pub slip_friction_scale: f64,
-    /// Clarabel's settings.
+    /// The QP solvers' settings (which solver runs: see [`SolverSettings`]).
     pub solver: SolverSettings,
 }
 
@@ -387,6 +415,9 @@ impl Settings {
             return bad("solver.max_step_fraction", "must be in (0, 1)");
         }
         positive("solver.polish_tol", self.solver.polish_tol)?;
+        if self.solver.active_set_max_iter == 0 {
+            return bad("solver.active_set_max_iter", "must be >= 1");
+        }
         validate_robust_terms(self)?;
         if self.solver.tol_gap >= 1e-2 {
             return bad("solver.tol_gap", "must be < 1e-2");

@@ -83,7 +83,8 @@ pub struct Sample {
     /// How the controller's tick went; `None` for the state a run stopped at
     /// ([`stop`](Self::stop)) when no command was computed from it.
     pub status: Option<QpStatus>,
-    /// The QP solver's iterations (0 for the pseudo-inverse controller and warm starts).
+    /// The QP solvers' iterations: the active-set solver's and Clarabel's (0 for the
+    /// pseudo-inverse controller, and for a tick whose last active set was optimal).
     pub iterations: u32,
     /// QP solve time (us; the whole tick for the pseudo-inverse controller, which solves no
     /// QP: status [`QpStatus::Unconstrained`]).
@@ -278,7 +279,7 @@ impl Sample {
             tip_acc_des,
             tip_acc_adm,
             status: Some(cmd.status),
-            iterations: cmd.iterations,
+            iterations: cmd.iterations + cmd.active_set_iterations,
             solve_us: solve_time.as_secs_f64() * 1e6,
             tick_us: cmd.tick_time.as_secs_f64() * 1e6,
             stop: false,

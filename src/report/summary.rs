@@ -54,11 +54,10 @@ impl Percentiles {
 }
 
 /// How many ticks ended with each controller status ([`QpStatus`]); the counts add up to the
-/// ticks done.
+/// ticks done (`fallback_inexact` is a part of `fallback`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
 pub struct StatusCounts {
-    /// [`QpStatus::Solved`]: solved to tolerance, or exactly by the warm start or the polish
-    /// (also the ticks in flight).
+    /// [`QpStatus::Solved`]: the QP's optimum, certified (also the ticks in flight).
     pub solved: usize,
     /// [`QpStatus::AlmostSolved`]: Clarabel's reduced accuracy.
     pub almost_solved: usize,
@@ -72,6 +71,15 @@ pub struct StatusCounts {
     pub unconstrained: usize,
     /// [`QpStatus::SingularLegHold`]: a stance leg was singular and the controller held.
     pub singular_leg_hold: usize,
+    /// [`QpStatus::InteriorPoint`]: Clarabel's interior point, not made exact (an active
+    /// friction cone, or a polish that failed its check).
+    pub interior_point: usize,
+    /// [`QpStatus::Fallback`]: the active-set solver did not certify an optimum and Clarabel
+    /// solved the QP.
+    pub fallback: usize,
+    /// Of the `fallback` ticks (counted there too, not again in the sum), those whose answer is
+    /// not the exact optimum either (Clarabel's interior point).
+    pub fallback_inexact: usize,
 }
 
 /// How far past the model's torque limit (a fraction of it) a commanded torque may be and still
@@ -251,6 +259,11 @@ impl Summary {
                 QpStatus::Inaccurate => status.inaccurate += 1,
                 QpStatus::Unconstrained => status.unconstrained += 1,
                 QpStatus::SingularLegHold(_) => status.singular_leg_hold += 1,
+                QpStatus::InteriorPoint => status.interior_point += 1,
+                QpStatus::Fallback(f) => {
+                    status.fallback += 1;
+                    status.fallback_inexact += usize::from(!f.exact);
+                }
             }
         }
         let finished = info.failure.is_none();

@@ -20,7 +20,8 @@
 //! - `foot_<leg>_{x,y,z}`: foot positions; `target_<leg>_{x,y,z}`: swing-foot targets;
 //!   `tip_acc_des_<leg>_*`, `tip_acc_adm_<leg>_*`: desired and admissible swing-foot
 //!   accelerations;
-//! - `qp_status`, `qp_iterations`, `qp_solve_us`.
+//! - `qp_status`, `qp_iterations` (the active-set solver's rows added and dropped plus
+//!   Clarabel's interior-point iterations, of the solvers that ran), `qp_solve_us`.
 //!
 //! Numbers are written in the shortest form that parses back to the same `f64`: Rust's
 //! shortest round-trip digits, as a plain decimal (`0.0322865`) or with an exponent
@@ -61,6 +62,8 @@ pub fn status_name(s: &QpStatus) -> &'static str {
         QpStatus::Inaccurate => "inaccurate",
         QpStatus::Unconstrained => "unconstrained",
         QpStatus::SingularLegHold(_) => "singular_leg_hold",
+        QpStatus::InteriorPoint => "interior_point",
+        QpStatus::Fallback(_) => "fallback",
     }
 }
 

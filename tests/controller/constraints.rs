@@ -6,15 +6,19 @@ use crate::support::*;
 use quadbal::controller::{BalanceController, FrictionModel, QpController, QpStatus, Settings};
 use quadbal::{ContactSet, Dynamics, GeneratedDynamics};
 
-/// With and without the warm start (so that both the warm-started active-set solve and
-/// Clarabel with its polish are checked).
+/// With and without the warm start, and with the pyramid on the active-set solver and on
+/// Clarabel alone (so that the active-set solver cold and warm, the warm-started active set of
+/// Clarabel's path and Clarabel with its polish are all checked).
 fn check(contacts: ContactSet, friction: FrictionModel, seed: u64) {
-    for warm in [true, false] {
-        let mut s = settings();
-        s.friction_model = friction;
-        s.solver.warm_start = warm;
-        let ctrl = QpController::new(dynamics(), s.clone()).unwrap();
-        run(ctrl, &s, contacts, friction, seed);
+    for active_set in [true, false] {
+        for warm in [true, false] {
+            let mut s = settings();
+            s.friction_model = friction;
+            s.solver.warm_start = warm;
+            s.solver.active_set = active_set;
+            let ctrl = QpController::new(dynamics(), s.clone()).unwrap();
+            run(ctrl, &s, contacts, friction, seed);
+        }
     }
 }
 
@@ -33,15 +37,20 @@ fn run<D: Dynamics>(
     let mut rng = rng(seed);
     let mut iters = Vec::new();
     let mut warm = 0;
+    let mut interior_ticks = 0;
     for n in 0..200 {
         let state = random_state(&mut rng);
         let cmd = ctrl.step(&state, &reference, contacts).unwrap();
-        assert!(
-            matches!(cmd.status, QpStatus::Solved),
-            "case {n}: status {:?}",
-            cmd.status
-        );
-        iters.push(cmd.iterations);
+        // The active-set solver solves the pyramid's QP exactly. On Clarabel's path a tick
+        // whose cone is active, or whose polish fails, is Clarabel's interior point, and says
+        // so.
+        let exact = matches!(cmd.status, QpStatus::Solved);
+        let clarabel_path = friction == FrictionModel::Cone || !settings.solver.active_set;
+        let interior = clarabel_path && cmd.status == QpStatus::InteriorPoint;
+        assert!(exact || interior, "case {n}: status {:?}", cmd.status);
+        assert_eq!(cmd.polished, exact, "case {n}");
+        interior_ticks += usize::from(interior);
+        iters.push(cmd.iterations + cmd.active_set_iterations);
         warm += cmd.warm_started as usize;
         let e = eval(&d, contacts, &state);
         let fric = friction_violation(&cmd, mu, friction);
@@ -68,11 +77,13 @@ fn run<D: Dynamics>(
     }
     iters.sort_unstable();
     eprintln!(
-        "{contacts} {friction:?} warm start {}: iterations median {} max {}, {} of 200 without Clarabel",
+        "{contacts} {friction:?} active set {} warm start {}: iterations median {} max {}, {} of 200 warm, {} interior points",
+        settings.solver.active_set,
         settings.solver.warm_start,
         iters[iters.len() / 2],
         iters[iters.len() - 1],
-        warm
+        warm,
+        interior_ticks
     );
 }
 

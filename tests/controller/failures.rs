@@ -4,8 +4,8 @@
 
 use crate::support::*;
 use quadbal::controller::{
-    BalanceController, ControlError, FootTarget, PseudoInverseController, QpController, QpStatus,
-    Reference, Settings, State,
+    BalanceController, ControlError, FallbackReason, FootTarget, PseudoInverseController,
+    QpController, QpSolvers, QpStatus, Reference, Settings, State,
 };
 use quadbal::dynamics::{Dynamics, VectorQ};
 use quadbal::{Leg, NumericDynamics};
@@ -318,9 +318,11 @@ fn infeasible_torque_limits_relax_before_friction() {
 
 #[test]
 fn iteration_limit_gives_a_status_and_finite_polished_forces() {
+    // Clarabel's limit, on Clarabel's path.
     let mut s = settings();
     s.solver.max_iter = 2;
     s.solver.warm_start = false;
+    s.solver.active_set = false;
     let mut qp = QpController::new(dynamics(), s.clone()).unwrap();
     let mut v = VectorQ::zeros();
     v[1] = -0.5;
@@ -331,6 +333,41 @@ fn iteration_limit_gives_a_status_and_finite_polished_forces() {
     assert!(cmd.tau.iter().all(|t| t.is_finite()));
     let fric = friction_violation(&cmd, s.friction_coefficient, s.friction_model);
     assert!(fric <= 1e-9, "the polish keeps friction: {fric:e}");
+}
+
+#[test]
+fn active_set_iteration_limit_falls_back_to_clarabel_and_says_so() {
+    // A push the friction rows bind on: more than one iteration from cold.
+    let mut s = settings();
+    s.solver.active_set_max_iter = 1;
+    s.solver.warm_start = false;
+    let mut qp = QpController::new(dynamics(), s.clone()).unwrap();
+    let mut v = VectorQ::zeros();
+    v[1] = -0.5;
+    let state = State { q: nominal(), v };
+    let cmd = qp.step(&state, &at_rest(), four_feet()).unwrap();
+    let QpStatus::Fallback(f) = cmd.status else {
+        panic!("expected a fallback, got {:?}", cmd.status);
+    };
+    assert_eq!(f.reason, FallbackReason::MaxIterations, "{f:?}");
+    assert_eq!(f.clarabel, "Solved", "{f:?}");
+    assert!(
+        f.exact && cmd.polished,
+        "Clarabel's polish is exact here: {f:?}"
+    );
+    assert!(f.active_set_kkt > 1e-9, "{f:?}");
+    assert_eq!(cmd.solvers, QpSolvers::ActiveSetThenClarabel);
+    assert_eq!(cmd.active_set_iterations, 1);
+    assert!(cmd.iterations > 0);
+    // The same answer as the active-set solver without the limit.
+    let mut full = QpController::new(dynamics(), settings()).unwrap();
+    let exact = full.step(&state, &at_rest(), four_feet()).unwrap();
+    assert_eq!(exact.status, QpStatus::Solved);
+    assert_eq!(exact.solvers, QpSolvers::ActiveSet);
+    let diff = (exact.forces - cmd.forces).abs().max();
+    assert!(diff <= 1e-6, "forces differ by {diff:e} N");
+    let fric = friction_violation(&cmd, s.friction_coefficient, s.friction_model);
+    assert!(fric <= 1e-9, "{fric:e}");
 }
 
 #[test]
@@ -350,6 +387,10 @@ fn invalid_settings_name_the_field() {
         (|s| s.singular_leg_ratio = 1.5, "singular_leg_ratio"),
         (|s| s.slack_weights.cop = 0.0, "slack_weights.cop"),
         (|s| s.solver.max_iter = 0, "solver.max_iter"),
+        (
+            |s| s.solver.active_set_max_iter = 0,
+            "solver.active_set_max_iter",
+        ),
         (|s| s.solver.tol_feas = 1.0, "solver.tol_feas"),
     ];
     for (mutate, name) in cases {

@@ -1,7 +1,8 @@
 //! `step` performs no heap allocation after construction and one warm-up tick: a counting
 //! global allocator over many ticks, for both controllers, four and three feet, pyramid and
-//! cone, with and without the warm start, the optional rows and the relaxed fallback, counted
-//! separately for ticks in which Clarabel solves and those it does not.
+//! cone, with and without the warm start, with the active-set solver and with Clarabel alone,
+//! the optional rows and the relaxed fallback, counted separately for ticks by the solvers that
+//! ran (the active-set solver, Clarabel, both, none).
 //!
 //! Clarabel 0.11.1 as published allocates once per solve in its timers; the vendored copy
 //! (vendor/clarabel/PATCH.md) resets them in place, and this test is what holds it to that.
@@ -9,13 +10,13 @@
 use crate::controller_support::*;
 use crate::counting_alloc::allocations;
 use quadbal::controller::{
-    BalanceController, FrictionModel, PseudoInverseController, QpController, QpStatus, State,
+    BalanceController, FrictionModel, PseudoInverseController, QpController, QpSolvers, QpStatus,
+    State,
 };
 use quadbal::ContactSet;
 
 /// Over the steps on `states` and `sets` after one warm-up step per contact set: the
-/// allocations in ticks where Clarabel did not run (warm-started, or the pseudo-inverse), and
-/// in ticks where it did, with the number of its solves.
+/// allocations and ticks by the solvers that ran.
 fn count<C: BalanceController>(ctrl: &mut C, sets: &[ContactSet], states: &[State]) -> Counts {
     let reference = at_rest();
     for &set in sets {
@@ -26,17 +27,23 @@ fn count<C: BalanceController>(ctrl: &mut C, sets: &[ContactSet], states: &[Stat
         for &set in sets {
             let (allocated, cmd) = allocations(|| ctrl.step(state, &reference, set));
             let n = allocated.count;
-            let solves = match &cmd {
-                Ok(c) if c.status == QpStatus::Unconstrained || c.warm_started => 0,
-                Ok(c) if matches!(c.status, QpStatus::SolvedRelaxed(_)) => 2,
-                _ => 1,
-            };
-            if solves == 0 {
-                counts.without_clarabel += n;
-            } else {
-                counts.with_clarabel += n;
-                counts.bytes += allocated.bytes;
-                counts.solves += solves;
+            counts.allocations += n;
+            counts.bytes += allocated.bytes;
+            match &cmd {
+                Ok(c) => {
+                    match c.solvers {
+                        QpSolvers::None => counts.no_solver += 1,
+                        QpSolvers::ActiveSet => counts.active_set += 1,
+                        QpSolvers::Clarabel | QpSolvers::LastActiveSet => counts.clarabel += 1,
+                        QpSolvers::ActiveSetThenClarabel => counts.both += 1,
+                    }
+                    counts.relaxed += usize::from(matches!(c.status, QpStatus::SolvedRelaxed(_)));
+                    counts.warm += usize::from(c.warm_started);
+                    if n > 0 {
+                        eprintln!("{n} allocations in a tick by {:?}", c.solvers);
+                    }
+                }
+                Err(e) => panic!("tick failed: {e}"),
             }
             std::hint::black_box(&cmd);
         }
@@ -46,21 +53,32 @@ fn count<C: BalanceController>(ctrl: &mut C, sets: &[ContactSet], states: &[Stat
 
 #[derive(Debug, Default)]
 struct Counts {
-    without_clarabel: usize,
-    with_clarabel: usize,
+    allocations: usize,
     bytes: usize,
-    solves: usize,
+    no_solver: usize,
+    active_set: usize,
+    clarabel: usize,
+    both: usize,
+    relaxed: usize,
+    warm: usize,
 }
 
-fn check(name: &str, c: &Counts) {
+/// A path a configuration must take at least once: its name and its count.
+type Path = (&'static str, fn(&Counts) -> usize);
+
+/// No allocation, and the paths `expect` names each ran at least once.
+fn check(name: &str, c: &Counts, expect: &[Path]) {
     eprintln!("{name}: {c:?}");
-    assert!(c.solves > 0, "{name}: Clarabel never ran: {c:?}");
-    assert_eq!(c.without_clarabel, 0, "{name}: {c:?}");
-    assert_eq!(
-        c.with_clarabel, 0,
-        "{name}: allocations inside Clarabel's solve: {c:?}"
-    );
+    for (what, n) in expect {
+        assert!(n(c) > 0, "{name}: {what} never ran: {c:?}");
+    }
+    assert_eq!(c.allocations, 0, "{name}: {c:?}");
 }
+
+const ACTIVE_SET: Path = ("the active-set solver", |c| c.active_set);
+const CLARABEL: Path = ("Clarabel", |c| c.clarabel);
+const RELAXED: Path = ("the relaxed QP", |c| c.relaxed);
+const WARM: Path = ("a warm start", |c| c.warm);
 
 // One test function: the counter is global and the test harness runs tests in threads.
 #[test]
@@ -69,15 +87,29 @@ fn step_does_not_allocate() {
     let states: Vec<State> = (0..200).map(|_| random_state(&mut rng)).collect();
     let sets = [four_feet(), three_feet()];
     for friction in [FrictionModel::Pyramid, FrictionModel::Cone] {
-        for warm in [true, false] {
-            let mut s = settings();
-            s.friction_model = friction;
-            s.solver.warm_start = warm;
-            let mut qp = QpController::new(dynamics(), s).unwrap();
-            check(
-                &format!("QpController ({friction:?}, warm start {warm})"),
-                &count(&mut qp, &sets, &states),
-            );
+        for active_set in [true, false] {
+            for warm in [true, false] {
+                let mut s = settings();
+                s.friction_model = friction;
+                s.solver.warm_start = warm;
+                s.solver.active_set = active_set;
+                let mut qp = QpController::new(dynamics(), s).unwrap();
+                let mut expect = vec![if friction == FrictionModel::Pyramid && active_set {
+                    ACTIVE_SET
+                } else {
+                    CLARABEL
+                }];
+                if warm {
+                    expect.push(WARM);
+                }
+                check(
+                    &format!(
+                        "QpController ({friction:?}, active set {active_set}, warm start {warm})"
+                    ),
+                    &count(&mut qp, &sets, &states),
+                    &expect,
+                );
+            }
         }
     }
     let mut s = settings();
@@ -87,6 +119,19 @@ fn step_does_not_allocate() {
     check(
         "QpController (torque limits, f_min)",
         &count(&mut qp, &sets, &states),
+        &[ACTIVE_SET, WARM],
+    );
+    // The active-set solver stopped after one iteration: every tick that needs more falls back
+    // to Clarabel.
+    let mut s = settings();
+    s.torque_limits = true;
+    s.solver.active_set_max_iter = 1;
+    s.solver.warm_start = false;
+    let mut qp = QpController::new(dynamics(), s).unwrap();
+    check(
+        "QpController (active-set iteration limit: the fallback)",
+        &count(&mut qp, &sets, &states),
+        &[("the fallback", |c| c.both)],
     );
     // The real-robot defaults: the integral and the velocity filter (the Robust wrapper) and
     // the slip reaction (random states move the feet, so some ticks have slipping feet).
@@ -98,20 +143,25 @@ fn step_does_not_allocate() {
     check(
         "Robust<QpController> (integral, filter, slip reaction)",
         &count(&mut robust, &sets, &states),
+        &[ACTIVE_SET],
     );
-    // The relaxed fallback every tick.
-    let mut s = settings();
-    s.margin_four_feet = 0.3;
-    s.margin_three_feet = 0.3;
-    s.min_normal_force = 20.0;
-    let mut qp = QpController::new(dynamics(), s).unwrap();
-    check("QpController (relaxed)", &count(&mut qp, &sets, &states));
+    // The relaxed fallback every tick: the active-set solver proves the QP infeasible, then
+    // Clarabel solves the relaxed QP; and with Clarabel alone.
+    for active_set in [true, false] {
+        let mut s = settings();
+        s.margin_four_feet = 0.3;
+        s.margin_three_feet = 0.3;
+        s.min_normal_force = 20.0;
+        s.solver.active_set = active_set;
+        let mut qp = QpController::new(dynamics(), s).unwrap();
+        check(
+            &format!("QpController (relaxed, active set {active_set})"),
+            &count(&mut qp, &sets, &states),
+            &[RELAXED],
+        );
+    }
 
     let mut pinv = PseudoInverseController::new(dynamics(), settings()).unwrap();
     let c = count(&mut pinv, &sets, &states);
-    assert_eq!(
-        c.without_clarabel + c.with_clarabel,
-        0,
-        "PseudoInverseController: {c:?}"
-    );
+    assert_eq!(c.allocations, 0, "PseudoInverseController: {c:?}");
 }

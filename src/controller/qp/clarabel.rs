@@ -120,10 +120,12 @@ impl QpInstance {
     }
 }
 
-/// The controller's status of a primary QP from Clarabel's.
+/// The controller's status of a primary QP from Clarabel's, when its solution could not be
+/// polished to the exact one (a polished solve is [`QpStatus::Solved`]): Clarabel's `Solved` is
+/// then its interior point, at its tolerances.
 pub(in crate::controller) fn qp_status(status: SolverStatus) -> QpStatus {
     match status {
-        SolverStatus::Solved => QpStatus::Solved,
+        SolverStatus::Solved => QpStatus::InteriorPoint,
         SolverStatus::AlmostSolved => QpStatus::AlmostSolved,
         SolverStatus::MaxIterations | SolverStatus::MaxTime => QpStatus::MaxIterations,
         _ => QpStatus::Inaccurate,

@@ -1,5 +1,6 @@
 //! A dense copy of a QP's last data and solution, for tests and diagnostics.
 
+use super::assembly::QpData;
 use super::clarabel::QpInstance;
 
 /// A QP in dense form with its last solution; see [`QpInstance::dense_problem`].
@@ -25,23 +26,35 @@ impl QpInstance {
     /// Dense copies of the last data, for tests and diagnostics (allocates): P (full,
     /// symmetric), q, A, b, and the number of nonnegative rows (the rest are 3-dim SOCs).
     pub fn dense_problem(&self) -> DenseProblem {
+        self.dense_of(&self.buf, self.x(), self.z())
+    }
+
+    /// Dense copies of `data` written as this QP, with the solution `x` and multipliers `z`
+    /// (in this QP's row order) given: the QP of a tick that Clarabel did not solve.
+    pub fn dense_problem_with(&self, data: &QpData, x: &[f64], z: &[f64]) -> DenseProblem {
+        let mut buf = self.buf.clone();
+        buf.fill(data);
+        self.dense_of(&buf, x, z)
+    }
+
+    fn dense_of(&self, buf: &super::assembly::Buffers, x: &[f64], z: &[f64]) -> DenseProblem {
         let (n, m) = (self.layout.n, self.layout.m);
         let mut p = nalgebra::DMatrix::zeros(n, n);
         for j in 0..n {
             for i in 0..=j {
-                p[(i, j)] = self.buf.p.val[i + n * j];
-                p[(j, i)] = self.buf.p.val[i + n * j];
+                p[(i, j)] = buf.p.val[i + n * j];
+                p[(j, i)] = buf.p.val[i + n * j];
             }
         }
-        let a = nalgebra::DMatrix::from_column_slice(m, n, &self.buf.a.val);
+        let a = nalgebra::DMatrix::from_column_slice(m, n, &buf.a.val);
         DenseProblem {
             p,
-            q: nalgebra::DVector::from_column_slice(&self.buf.q),
+            q: nalgebra::DVector::from_column_slice(&buf.q),
             a,
-            b: nalgebra::DVector::from_column_slice(&self.buf.b),
+            b: nalgebra::DVector::from_column_slice(&buf.b),
             n_nonneg: self.layout.n_nonneg,
-            x: nalgebra::DVector::from_column_slice(self.x()),
-            z: nalgebra::DVector::from_column_slice(self.z()),
+            x: nalgebra::DVector::from_column_slice(&x[..n]),
+            z: nalgebra::DVector::from_column_slice(&z[..m]),
         }
     }
 }

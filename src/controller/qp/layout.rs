@@ -12,8 +12,8 @@ use crate::{ContactSet, N_LEGS};
 pub const NX: usize = 3 * N_LEGS;
 /// Number of joint-torque rows when torque limits are on (both signs of 12 joints).
 pub const TORQUE_ROWS: usize = 2 * NX;
-/// Most rows of a primary QP: F_z rows, COP rows, torque rows, pyramid rows.
-pub(super) const MAX_ROWS: usize = N_LEGS + N_LEGS + TORQUE_ROWS + 4 * N_LEGS;
+/// Most rows of a primary QP in Clarabel's form: F_z rows, COP rows, torque rows, pyramid rows.
+pub const MAX_ROWS: usize = N_LEGS + N_LEGS + TORQUE_ROWS + 4 * N_LEGS;
 
 /// Columns of the slack variables of the relaxed QP.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]

@@ -1,5 +1,6 @@
-//! The QP of one contact set on Clarabel, with its fixed sparsity pattern, built once and then
-//! only updated (SPEC section 4, eq. 36-37, after the analytic elimination of the dynamics rows).
+//! The QP of one contact set on the dense active-set solver (the pyramid) and on Clarabel (the
+//! cone, the relaxed QP, the fallback), Clarabel's with its fixed sparsity pattern, built once
+//! and then only updated (SPEC section 4, eq. 36-37, after the analytic elimination of the dynamics rows).
 //!
 //! [`QpController`](crate::controller::QpController) eliminates the dynamics rows and writes
 //! each tick's data into a [`QpData`]: dense, fixed-size, in scaled units. This module turns it
@@ -21,6 +22,10 @@
 //!   solution (which stops at a tolerance) to the exact one; before it, started from the last
 //!   tick's active set, it replaces Clarabel whenever that set, or one a few corrections away,
 //!   passes the check.
+//! - `exact.rs`: [`ExactQp`], the primary QP of the pyramid in the two-sided form of
+//!   quadbal-qp's dense dual active-set solver (Goldfarb-Idnani), which solves it exactly in
+//!   microseconds, cold or from the last tick's active set, certified by its KKT residual;
+//!   Clarabel is then only its fallback, and stays the solver of the cone and of the relaxed QP.
 //! - `dense.rs`: [`DenseProblem`], a dense copy of the last problem and its solution, for tests
 //!   and diagnostics.
 
@@ -28,11 +33,13 @@ mod active_set;
 mod assembly;
 mod clarabel;
 mod dense;
+mod exact;
 mod layout;
 
 pub use assembly::QpData;
 pub use clarabel::{clarabel_settings, status_name, QpInstance};
 pub(in crate::controller) use clarabel::{qp_status, usable};
 pub use dense::DenseProblem;
+pub use exact::{ExactOutcome, ExactProblem, ExactQp, MAX_EXACT_ROWS};
 pub(in crate::controller) use layout::Scaling;
-pub use layout::{Layout, NX, TORQUE_ROWS};
+pub use layout::{Layout, MAX_ROWS, NX, TORQUE_ROWS};
