@@ -51,6 +51,8 @@ struct Workspace {
     force_weight: f64,
     /// The contact set of the last tick, if the active-set solver's solution was its answer.
     last_exact: Option<ContactSet>,
+    /// The contact set whose QP data `data` holds.
+    last_contacts: Option<ContactSet>,
 }
 
 /// The QP balance controller over dynamics `D`.
@@ -122,6 +124,7 @@ impl<D: Dynamics> QpController<D> {
                 g0: SVector::zeros(),
                 force_weight: 0.0,
                 last_exact: None,
+                last_contacts: None,
             },
             last: LastForces::default(),
         };
@@ -181,11 +184,16 @@ impl<D: Dynamics> QpController<D> {
             &self.primary
         };
         let qp = v[contacts.bits() as usize].as_ref()?;
+        let this_tick = self.ws.last_contacts == Some(contacts);
         match &self.exact {
-            Some(exact) if !relaxed && self.ws.last_exact == Some(contacts) => {
+            Some(exact) if !relaxed && this_tick && self.ws.last_exact == Some(contacts) => {
                 let mut y = [0.0; crate::controller::qp::MAX_ROWS];
                 exact.multipliers_in_layout(&qp.layout, &mut y);
                 Some(qp.dense_problem_with(&self.ws.data, exact.x().as_slice(), &y))
+            }
+            // The tick's data; the solution is Clarabel's last (this tick's after a fallback).
+            Some(_) if !relaxed && this_tick => {
+                Some(qp.dense_problem_with(&self.ws.data, qp.x(), qp.z()))
             }
             _ => Some(qp.dense_problem()),
         }
@@ -465,6 +473,7 @@ impl<D: Dynamics> BalanceController for QpController<D> {
     ) -> Result<Command, ControlError> {
         let start = Instant::now();
         self.ws.last_exact = None;
+        self.ws.last_contacts = None;
         let support = match self.prepare(state, reference, contacts) {
             Ok(support) => support,
             Err(ControlError::SingularLeg { leg, det, ratio }) if !self.settings.strict => {
@@ -474,6 +483,7 @@ impl<D: Dynamics> BalanceController for QpController<D> {
             }
             Err(e) => return Err(e),
         };
+        self.ws.last_contacts = Some(contacts);
         let s = contacts.n_swing();
         let sc = Scaling::new(contacts, self.total_mass, self.gravity);
         let idx = contacts.bits() as usize;

@@ -4,6 +4,7 @@
 //! One test binary per area (each links the library and Clarabel once); one module per
 //! behaviour.
 
+mod active_set_vs_clarabel;
 mod admissible;
 mod baseline;
 mod constraints;

@@ -250,3 +250,35 @@ pub fn shifted_stance(dx: f64, dy: f64) -> VectorQ {
     assert!((feet - feet0).norm() < 1e-12, "shifted stance IK");
     q
 }
+
+/// A state the robot can be in with `contacts` on the ground, near the stance `q0`: the pose
+/// and the base and swing-leg velocities as [`random_state_near`], the stance legs' joint
+/// velocities from the base velocity through the foot Jacobians (J_L v_L = -J_b v_b), so that
+/// the stance feet stand still and the slip reaction does not trigger.
+pub fn consistent_state_near<D: Dynamics>(
+    dynamics: &D,
+    q0: &VectorQ,
+    contacts: ContactSet,
+    rng: &mut ChaCha8Rng,
+) -> State {
+    let mut state = random_state_near(q0, rng);
+    let mut jac = FootJacobians::zeros();
+    dynamics.foot_jacobians(&state.q, &mut jac);
+    let vb = state.v.fixed_rows::<6>(0).into_owned();
+    for leg in contacts.stance_legs() {
+        let j = leg.index();
+        let jb = jac.fixed_view::<3, 6>(3 * j, 0);
+        let jl = jac
+            .fixed_view::<3, 3>(3 * j, leg.first_coordinate())
+            .into_owned();
+        let vl = jl
+            .lu()
+            .solve(&(-(jb * vb)))
+            .expect("a stance leg near the stance is regular");
+        state
+            .v
+            .fixed_rows_mut::<3>(leg.first_coordinate())
+            .copy_from(&vl);
+    }
+    state
+}
