@@ -10,8 +10,8 @@
 
 use serde::Serialize;
 
-use crate::report::Summary;
 use crate::controller::SettingsOverlay;
+use crate::report::Summary;
 use crate::scenario::{self, PlantKind, RunError, Scenario};
 
 /// The pushes every probe must survive: the paper's three scenarios.

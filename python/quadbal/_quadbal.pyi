@@ -118,6 +118,8 @@ class _Solver(SettingsGroup):
     polish: bool
     polish_tol: float
     warm_start: bool
+    active_set: bool
+    active_set_max_iter: int
 
 class Settings:
     """The controller's settings: the Rust Settings' fields by the same names (groups as

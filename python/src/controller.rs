@@ -122,7 +122,9 @@ fn to_python(py: Python<'_>, value: &toml::Value) -> PyResult<Py<PyAny>> {
 pub fn to_toml(obj: &Bound<'_, PyAny>) -> Result<toml::Value, String> {
     use pyo3::types::{PyBool, PyFloat, PyInt, PyString};
     if obj.is_instance_of::<PyBool>() {
-        return Ok(toml::Value::Boolean(obj.extract().map_err(|e: PyErr| e.to_string())?));
+        return Ok(toml::Value::Boolean(
+            obj.extract().map_err(|e: PyErr| e.to_string())?,
+        ));
     }
     if obj.is_instance_of::<PyInt>() {
         return obj
@@ -131,15 +133,21 @@ pub fn to_toml(obj: &Bound<'_, PyAny>) -> Result<toml::Value, String> {
             .map_err(|e| e.to_string());
     }
     if obj.is_instance_of::<PyFloat>() {
-        return Ok(toml::Value::Float(obj.extract().map_err(|e: PyErr| e.to_string())?));
+        return Ok(toml::Value::Float(
+            obj.extract().map_err(|e: PyErr| e.to_string())?,
+        ));
     }
     if obj.is_instance_of::<PyString>() {
-        return Ok(toml::Value::String(obj.extract().map_err(|e: PyErr| e.to_string())?));
+        return Ok(toml::Value::String(
+            obj.extract().map_err(|e: PyErr| e.to_string())?,
+        ));
     }
     if let Ok(d) = obj.cast::<PyDict>() {
         let mut t = toml::Table::new();
         for (k, v) in d.iter() {
-            let k: String = k.extract().map_err(|_| "a group's keys are strings".to_owned())?;
+            let k: String = k
+                .extract()
+                .map_err(|_| "a group's keys are strings".to_owned())?;
             t.insert(k, to_toml(&v)?);
         }
         return Ok(toml::Value::Table(t));
@@ -201,8 +209,8 @@ impl PySettings {
 
     /// Every field, as nested dicts (the groups as dicts).
     fn to_dict(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
-        let value = toml::Value::try_from(&self.inner)
-            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let value =
+            toml::Value::try_from(&self.inner).map_err(|e| PyValueError::new_err(e.to_string()))?;
         to_python(py, &value)
     }
 
@@ -232,8 +240,16 @@ impl PySettings {
             .collect();
         names.dedup();
         names.extend(
-            ["for_model", "paper", "fields", "update", "to_dict", "friction_bound", "validate"]
-                .map(String::from),
+            [
+                "for_model",
+                "paper",
+                "fields",
+                "update",
+                "to_dict",
+                "friction_bound",
+                "validate",
+            ]
+            .map(String::from),
         );
         names
     }
@@ -282,7 +298,11 @@ impl PySettingsGroup {
 
     fn __repr__(&self, py: Python<'_>) -> String {
         let value = self.parent.borrow(py).inner.field(&self.path);
-        format!("SettingsGroup({}: {})", self.path, value.map(|v| v.to_string()).unwrap_or_default())
+        format!(
+            "SettingsGroup({}: {})",
+            self.path,
+            value.map(|v| v.to_string()).unwrap_or_default()
+        )
     }
 }
 
@@ -437,14 +457,17 @@ impl PyTick {
     }
 
     /// `solved`, `almost_solved`, `solved_relaxed`, `max_iterations`, `inaccurate`,
-    /// `unconstrained` (the pseudo-inverse baseline) or `singular_leg_hold`.
+    /// `interior_point`, `fallback`, `unconstrained` (the pseudo-inverse baseline) or
+    /// `singular_leg_hold`.
     #[getter]
     fn status(&self) -> &'static str {
         quadbal::report::timeseries::status_name(&self.cmd.status)
     }
 
     /// The status's details: for `solved_relaxed` how much each constraint group was
-    /// violated, for `singular_leg_hold` the leg, det J_L and its ratio to nominal; else None.
+    /// violated, for `singular_leg_hold` the leg, det J_L and its ratio to nominal, for
+    /// `fallback` why (`reason`), the active-set result's KKT residual, Clarabel's status and
+    /// whether the answer is exact; else None.
     #[getter]
     fn status_detail<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
         let d = PyDict::new(py);
@@ -459,6 +482,12 @@ impl PyTick {
                 d.set_item("leg", h.leg.name())?;
                 d.set_item("det", h.det)?;
                 d.set_item("ratio", h.ratio)?;
+            }
+            QpStatus::Fallback(f) => {
+                d.set_item("reason", fallback_reason_name(f.reason))?;
+                d.set_item("active_set_kkt", f.active_set_kkt)?;
+                d.set_item("clarabel", f.clarabel)?;
+                d.set_item("exact", f.exact)?;
             }
             _ => return Ok(None),
         }
@@ -651,4 +680,16 @@ impl PyController {
 #[pyfunction]
 pub fn legs() -> Vec<&'static str> {
     Leg::ALL.iter().map(|l| l.name()).collect()
+}
+
+/// The name of a fallback's reason, as `summary.json` writes it.
+fn fallback_reason_name(r: quadbal::controller::FallbackReason) -> &'static str {
+    use quadbal::controller::FallbackReason;
+    match r {
+        FallbackReason::MaxIterations => "max_iterations",
+        FallbackReason::KktCheck => "kkt_check",
+        FallbackReason::NotPositiveDefinite => "not_positive_definite",
+        FallbackReason::NonFiniteInput => "non_finite_input",
+        FallbackReason::NumericalError => "numerical_error",
+    }
 }

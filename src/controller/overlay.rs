@@ -201,7 +201,10 @@ fn unknown(shape: &toml::Table, path: &str) -> OverlayError {
     let message = match fields {
         Some(t) => {
             let names: Vec<String> = t.keys().map(|k| format!("`{k}`")).collect();
-            format!("unknown field `{key}`, expected one of {}", names.join(", "))
+            format!(
+                "unknown field `{key}`, expected one of {}",
+                names.join(", ")
+            )
         }
         None => format!("unknown field `{key}`"),
     };

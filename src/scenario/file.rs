@@ -833,8 +833,7 @@ impl Validator<'_> {
         let controller_settings =
             SettingsOverlay::from_table(&raw.controller_settings.unwrap_or_default())
                 .map_err(|e| self.fail(format!("controller_settings.{}", e.field), e.message))?;
-        check_settings(&controller_settings, &model)
-            .map_err(|(field, m)| self.fail(field, m))?;
+        check_settings(&controller_settings, &model).map_err(|(field, m)| self.fail(field, m))?;
         let ground = raw.ground.unwrap_or_default();
         let (k_lo, k_hi) = bounds::GROUND_STIFFNESS;
         for (field, value, lo, hi) in [

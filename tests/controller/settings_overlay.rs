@@ -10,7 +10,12 @@ fn every_field_is_a_key_and_round_trips_bit_for_bit() {
     let base = Settings::for_model(&model());
     let paths = Settings::field_paths();
     assert!(paths.len() >= 40, "{paths:?}");
-    for group in ["integral.gain", "slip.speed", "solver.max_iter", "slack_weights.cop"] {
+    for group in [
+        "integral.gain",
+        "slip.speed",
+        "solver.max_iter",
+        "slack_weights.cop",
+    ] {
         assert!(paths.iter().any(|p| p == group), "{group}: {paths:?}");
     }
     // Each field set to another value of its type changes that field only.
@@ -62,13 +67,38 @@ fn a_table_with_groups_and_integers_applies() {
 #[test]
 fn bad_keys_and_types_name_the_key() {
     let cases: [(&str, toml::Value, &str, &str); 7] = [
-        ("ki", 1.0.into(), "ki", "unknown field `ki`, expected one of"),
-        ("integral.gian", 1.0.into(), "integral.gian", "expected one of `band`, `gain`"),
+        (
+            "ki",
+            1.0.into(),
+            "ki",
+            "unknown field `ki`, expected one of",
+        ),
+        (
+            "integral.gian",
+            1.0.into(),
+            "integral.gian",
+            "expected one of `band`, `gain`",
+        ),
         ("kp_body", 1.0.into(), "kp_body", "expected array"),
-        ("kp_body", vec![1.0; 5].into(), "kp_body", "expected 6 values, found 5"),
+        (
+            "kp_body",
+            vec![1.0; 5].into(),
+            "kp_body",
+            "expected 6 values, found 5",
+        ),
         ("strict", 1.0.into(), "strict", "expected boolean"),
-        ("friction_model", "cube".into(), "friction_model", "unknown variant `cube`"),
-        ("solver.max_iter", (-1).into(), "solver.max_iter", "expected u32"),
+        (
+            "friction_model",
+            "cube".into(),
+            "friction_model",
+            "unknown variant `cube`",
+        ),
+        (
+            "solver.max_iter",
+            (-1).into(),
+            "solver.max_iter",
+            "expected u32",
+        ),
     ];
     for (path, value, field, message) in cases {
         let e = SettingsOverlay::new().set(path, value).unwrap_err();
@@ -89,11 +119,18 @@ fn bounds_are_the_validators() {
     let base = Settings::for_model(&model());
     for (path, value, field) in [
         ("kp_body", toml::Value::from(vec![1e300; 6]), "kp_body[0]"),
-        ("integral.band", vec![0.0, 0.0, 0.0, 0.0, 2.0, 0.0].into(), "integral.band[4]"),
+        (
+            "integral.band",
+            vec![0.0, 0.0, 0.0, 0.0, 2.0, 0.0].into(),
+            "integral.band[4]",
+        ),
         ("slip.speed", (-1.0).into(), "slip.speed"),
         ("min_normal_force", 1e9.into(), "min_normal_force"),
     ] {
-        let s = SettingsOverlay::new().set(path, value).unwrap().apply(&base);
+        let s = SettingsOverlay::new()
+            .set(path, value)
+            .unwrap()
+            .apply(&base);
         match s.validate() {
             Err(quadbal::controller::ControlError::InvalidSettings { field: f, .. }) => {
                 assert_eq!(f, field, "{path}")

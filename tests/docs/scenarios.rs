@@ -121,7 +121,10 @@ fn every_key_the_parser_accepts_is_documented_and_no_other() {
                 .iter()
                 .map(|k| k.split('.').next().unwrap().to_owned())
                 .collect();
-            assert_eq!(tops, groups, "the keys the parser names are the fields' first parts");
+            assert_eq!(
+                tops, groups,
+                "the keys the parser names are the fields' first parts"
+            );
         }
         if table == "top" {
             // The tables themselves have sections of their own.

@@ -13,7 +13,9 @@ fn oblique(controller_mu: Option<f64>) -> (Run, Summary) {
     s.plant = PlantKind::Compliant;
     s.controller = ControllerKind::Qp;
     if let Some(mu) = controller_mu {
-        s.controller_settings.set("friction_coefficient", mu).unwrap();
+        s.controller_settings
+            .set("friction_coefficient", mu)
+            .unwrap();
     }
     s.controller_settings.set("friction_margin", 0.0).unwrap();
     let r = run(&s).unwrap();

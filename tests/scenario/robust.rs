@@ -99,7 +99,9 @@ fn the_walking_push_recovers_on_perturbed_plants() {
 fn without_the_integral_a_payload_leaves_a_steady_sag() {
     let p = cases()[0].1;
     let mut s = perturbed("standing-push", p);
-    s.controller_settings.set("integral.gain", vec![0.0; 6]).unwrap();
+    s.controller_settings
+        .set("integral.gain", vec![0.0; 6])
+        .unwrap();
     let r = run(&s).unwrap();
     let last = r.samples.last().unwrap();
     // dm g / (m kp) = 10 g / (50 100) = 20 mm.
@@ -143,7 +145,10 @@ fn without_error_the_integral_and_the_slip_reaction_change_little() {
         let mut plain = Scenario::resolve(name).unwrap();
         plain.plant = PlantKind::Compliant;
         let with = summary(&plain);
-        plain.controller_settings.set("integral.gain", vec![0.0; 6]).unwrap();
+        plain
+            .controller_settings
+            .set("integral.gain", vec![0.0; 6])
+            .unwrap();
         plain.controller_settings.set("slip.speed", 0.0).unwrap();
         let without = summary(&plain);
         assert!(with.recovered && without.recovered, "{name}");
