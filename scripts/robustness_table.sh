@@ -20,7 +20,7 @@ for f in scenarios/robust/*.toml; do
       grep -q '^\[controller_settings\]' "$f" && continue
       file=$out/$n-before.toml
       cp "$f" "$file"
-      printf '\n[controller_settings]\nintegral_gain = [0, 0, 0, 0, 0, 0]\nmin_normal_force = 0.0\nslip_speed = 0.0\nvelocity_filter = 0.0\n' >>"$file"
+      printf '\n[controller_settings]\nintegral.gain = [0, 0, 0, 0, 0, 0]\nmin_normal_force = 0.0\nslip.speed = 0.0\nvelocity_filter = 0.0\n' >>"$file"
     fi
     "$bin" simulate "$file" --out "$out/$n-$variant" --no-plots >/dev/null 2>&1 || true
     python3 - "$out/$n-$variant" "$n" "$variant" <<'PY'

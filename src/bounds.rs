@@ -79,9 +79,9 @@ pub const MAX_STIFFNESS_GAIN: f64 = 1e6;
 /// [`MAX_STIFFNESS_GAIN`].
 pub const MAX_DAMPING_GAIN: f64 = 4e3;
 /// Largest COP margin of the controller (m): larger than any support polygon of the robot.
-/// Also the largest `integral_band` (m or rad).
+/// Also the largest `integral.band` (m or rad).
 pub const MAX_MARGIN: f64 = 1.0;
-/// Largest `integral_limit` of the controller (m/s^2, rad/s^2): ten g.
+/// Largest `integral.limit` of the controller (m/s^2, rad/s^2): ten g.
 pub const MAX_INTEGRAL: f64 = 100.0;
 
 // ---------------------------------------------------------------- scenario: perturbed plant

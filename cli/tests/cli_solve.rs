@@ -163,7 +163,7 @@ fn friction_and_its_margin_are_options() {
         "0",
     ]));
     // The pyramid's corners touch the cone: per component mu / sqrt(2), the ratio at most mu.
-    // The feet move with the body at 2 m/s, so the slip reaction (`slip_speed`, 0.1 m/s by
+    // The feet move with the body at 2 m/s, so the slip reaction (`slip.speed`, 0.1 m/s by
     // default) halves every foot's bound.
     let slip = 0.5;
     assert!(

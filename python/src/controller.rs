@@ -519,13 +519,21 @@ impl PyTick {
         numpy::ndarray::Array2::from_shape_fn((v.len(), 2), |(i, c)| v[i][c]).into_pyarray(py)
     }
 
-    /// Clarabel's iterations (0 when the warm start solved the QP).
+    /// Clarabel's iterations (0 when Clarabel did not run: the active-set solver answered).
     #[getter]
     fn iterations(&self) -> u32 {
         self.cmd.iterations
     }
 
-    /// Whether the warm-started active set solved the QP exactly.
+    /// The active-set solver's iterations, rows added plus rows dropped (0 when it did not
+    /// run, or when the last tick's active set was already optimal).
+    #[getter]
+    fn active_set_iterations(&self) -> u32 {
+        self.cmd.active_set_iterations
+    }
+
+    /// Whether the QP started from the last tick's active set (the active-set solver's warm
+    /// start, however many corrections it then took).
     #[getter]
     fn warm_started(&self) -> bool {
         self.cmd.warm_started

@@ -98,20 +98,22 @@ def test_the_controller_keeps_its_warm_start_between_steps():
     model = quadbal.Model.builtin("starleth")
     c = quadbal.Controller(model)
     q, v = model.nominal_q, np.zeros(18)
-    # A fast body: the friction rows are active, unlike in the nominal solve the controller
-    # was built with, so the first tick needs Clarabel.
+    # A fast body: the friction rows are active. The first tick has no previous active set and
+    # starts cold, from the unconstrained minimiser; the active-set solver answers, not Clarabel.
     v[0], v[1] = 1.0, 0.5
     first = c.step(q, v)
     again = c.step(q, v)
-    assert not first.warm_started and first.iterations > 0
-    # The same data again: the previous tick's active set solves it, Clarabel is not called.
-    assert again.warm_started and again.iterations == 0
+    assert not first.warm_started and first.active_set_iterations > 0 and first.iterations == 0
+    # The same data again: the previous tick's active set is the optimum's, no correction.
+    assert again.warm_started and again.active_set_iterations == 0 and again.iterations == 0
     np.testing.assert_allclose(again.tau, first.tau, rtol=0, atol=1e-9)
     s = quadbal.Settings.for_model(model)
     s.solver.warm_start = False
     cold = quadbal.Controller(model, s)
     cold.step(q, v)
-    assert cold.step(q, v).iterations > 0
+    tick = cold.step(q, v)
+    assert not tick.warm_started and tick.active_set_iterations > 0
+    np.testing.assert_allclose(tick.tau, first.tau, rtol=0, atol=1e-9)
 
 
 def test_a_singular_stance_leg_holds_unless_strict():
@@ -181,9 +183,8 @@ def test_errors_are_quadbal_exceptions_with_the_rust_message(tmp_path):
     with pytest.raises(quadbal.ControlError, match="friction_margin"):
         quadbal.Controller(quadbal.Model.builtin("go1"), s)
     s.friction_margin = 0.1
-    s.friction_model = "elliptic"
-    with pytest.raises(ValueError, match="friction_model: `elliptic`"):
-        s.validate()
+    with pytest.raises(ValueError, match="friction_model: unknown variant `elliptic`"):
+        s.friction_model = "elliptic"
     for e in (quadbal.ModelError, quadbal.ControlError, quadbal.ScenarioError, quadbal.SimulationError):
         assert issubclass(e, quadbal.QuadbalError)
 
