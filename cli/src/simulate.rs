@@ -104,8 +104,24 @@ pub fn run(args: &SimulateArgs) -> Result<String, SimulateError> {
     if args.no_torque_limits {
         scenario.controller_settings = scenario.controller_settings.with("torque_limits", false);
     }
-    // The flags' values within the settings' bounds, on the run's robot.
-    scenario.check()?;
+    // The flag's value within the settings' bounds, named as the flag.
+    if let Err(e) = scenario.check() {
+        return Err(match &e {
+            scenario::ScenarioError::Invalid { field, message, .. }
+                if args.friction_margin.is_some()
+                    && field == "controller_settings.friction_margin" =>
+            {
+                SimulateError::Flag {
+                    flag: "friction-margin",
+                    message: message
+                        .strip_prefix("`friction_margin` ")
+                        .unwrap_or(message)
+                        .to_owned(),
+                }
+            }
+            _ => e.into(),
+        });
+    }
     let outputs = Outputs {
         plots: !args.no_plots,
         replay: !args.no_replay,

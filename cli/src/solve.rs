@@ -148,13 +148,19 @@ pub fn run(args: &SolveArgs) -> Result<String, SolveCliError> {
     settings.strict = args.strict;
     // Checked here so that a bad value names its flag (the controller would name the field).
     settings.validate().map_err(|e| match e {
-        ControlError::InvalidSettings { field, reason } => ArgError {
-            flag: match field.as_str() {
-                "friction_coefficient" => "friction",
-                "friction_margin" => "friction-margin",
-                _ => "settings",
+        ControlError::InvalidSettings { field, reason } => match field.as_str() {
+            "friction_coefficient" => ArgError {
+                flag: "friction",
+                message: reason,
             },
-            message: format!("`{field}` {reason}"),
+            "friction_margin" => ArgError {
+                flag: "friction-margin",
+                message: reason,
+            },
+            _ => ArgError {
+                flag: "settings",
+                message: format!("`{field}` {reason}"),
+            },
         },
         other => ArgError {
             flag: "settings",

@@ -139,7 +139,7 @@ fn friction_margin_and_torque_limits_are_flags_of_simulate() {
     assert!(!bad.status.success());
     let err = String::from_utf8_lossy(&bad.stderr);
     assert!(
-        err.contains("field `friction_margin` must be in [0, 1)"),
+        err.contains("--friction-margin: must be in [0, 1) (is 1.5)"),
         "{err}"
     );
     let _ = std::fs::remove_dir_all(&dir);
