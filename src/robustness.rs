@@ -1,6 +1,6 @@
 //! The robustness map beside the capability map: for each kind of model error or sensor
 //! imperfection, the largest one under which the paper's three pushes (standing, oblique,
-//! walking) all still recover by the SPEC criteria on the compliant plant, found by bisection
+//! walking) all still recover by the recovery criteria (docs/method.md, section 6) on the compliant plant, found by bisection
 //! like the sweep's, for the controller with and without the terms issue 14 added (the
 //! integral action, the minimum normal force, the slip reaction, the velocity filter).
 //!

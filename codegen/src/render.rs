@@ -398,8 +398,8 @@ const PER_SET: [Kind; 4] = [Kind::Chi, Kind::ChidotV, Kind::Chidot, Kind::Contac
 /// `quadbal-generated-types`): no robot may take it, its crate would have the same package name.
 pub const TYPES_CRATE: &str = "types";
 
-/// Renders one robot's crate `quadbal-generated-<robot>` (`Cargo.toml`, `src/lib.rs`,
-/// `src/dynamics.rs`, `src/kinematics.rs`, `src/contact/`, and `model.toml`, the copy of the
+/// Renders one robot's crate `quadbal-generated-<robot>` (`Cargo.toml`; in its `src/`:
+/// `lib.rs`, `dynamics.rs`, `kinematics.rs`, `contact/`; and `model.toml`, the copy of the
 /// model file `model`, which must be the very file the IR was derived from); also returns the
 /// per-function cost report. [`crate::index`] writes what ties the robots' crates together.
 pub fn render(

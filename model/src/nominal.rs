@@ -1,4 +1,4 @@
-//! The nominal standing pose (SPEC section 1 and 7): body frame at (0, 0, base_height), level,
+//! The nominal standing pose (docs/method.md section 1, and docs/robots.md for imported robots): body frame at (0, 0, base_height), level,
 //! each leg at the joint angles that put its foot's contact point (the bottom of the foot
 //! sphere) on the ground (z = 0) where the file's `nominal_angles` put it horizontally.
 //!

@@ -575,7 +575,7 @@ enum AnyController {
 
 /// The balance controller of one model, with its state between ticks.
 ///
-/// `kind="qp"` (default): the QP of SPEC section 4 (Clarabel, one solver per contact set
+/// `kind="qp"` (default): the QP of docs/method.md section 4 (Clarabel, one solver per contact set
 /// built here, warm-started from tick to tick); `kind="pseudo-inverse"`: the paper's baseline.
 /// `dynamics="generated"` (default, built-in robots) or `"numeric"` (any model). `dt` is the
 /// control period (s) that the integral action and the velocity filter of the settings

@@ -1,5 +1,5 @@
-"""The controller in the loop of MuJoCo: the standing and oblique pushes recover by the SPEC
-criteria with the QP controller, the pseudo-inverse baseline does not, the walking push is
+"""The controller in the loop of MuJoCo: the standing and oblique pushes recover by the recovery
+criteria (docs/method.md, section 6) with the QP controller, the pseudo-inverse baseline does not, the walking push is
 reported, no tick commands more than the model's torque limits, and the outputs are those of
 `quadbal simulate` (the same CSV columns and summary fields, the figures)."""
 

@@ -11,7 +11,7 @@ pub enum ControlError {
     NonFiniteState {
         /// `q` or `v` of the [`State`](crate::controller::State).
         which: &'static str,
-        /// The first offending coordinate (0-based, SPEC section 2 order).
+        /// The first offending coordinate (0-based, docs/method.md section 2 order).
         index: usize,
         /// Its value: NaN or an infinity.
         value: f64,

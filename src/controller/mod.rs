@@ -1,4 +1,4 @@
-//! The whole-body balance controller of SPEC section 4 and the paper's pseudo-inverse baseline.
+//! The whole-body balance controller of docs/method.md section 4 and the paper's pseudo-inverse baseline.
 //!
 //! Both implement [`BalanceController`]: one `step` per control tick, from the measured
 //! [`State`], a [`Reference`] and the [`ContactSet`] to a [`Command`] (torques, accelerations,

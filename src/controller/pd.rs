@@ -1,4 +1,4 @@
-//! The PD law on the independent coordinates (SPEC eq. 22), with an optional Cartesian PD for
+//! The PD law on the independent coordinates (the paper's eq. 22, docs/method.md section 4), with an optional Cartesian PD for
 //! swing feet mapped through the leg Jacobian.
 
 use std::f64::consts::PI;

@@ -1,5 +1,5 @@
 //! The support polygon of the stance feet, shrunk by the stability margin, and the centre of
-//! pressure (SPEC section 4, eq. 23-27).
+//! pressure (docs/method.md section 4; the paper's eq. 23-27).
 
 use nalgebra::Vector2;
 

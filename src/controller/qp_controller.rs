@@ -1,4 +1,4 @@
-//! The balance controller of SPEC section 4: PD law, the QP of eq. (36-37) with the dynamics
+//! The balance controller of docs/method.md section 4: PD law, the QP of eq. (36-37) with the dynamics
 //! rows eliminated analytically, and inverse-dynamics torques.
 //!
 //! # Elimination of the dynamics rows

@@ -14,7 +14,7 @@ pub const N_JOINTS: usize = 12;
 /// Joint torques, in the order of q_L (LF, RF, LH, RH; HAA, HFE, KFE).
 pub type Torques = SVector<f64, N_JOINTS>;
 
-/// The measured state: q = [x, y, z, yaw, pitch, roll, q_L] and v = dq/dt (SPEC section 2).
+/// The measured state: q = [x, y, z, yaw, pitch, roll, q_L] and v = dq/dt (docs/method.md section 2).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct State {
     /// Configuration: the body frame's origin (m, world frame), its Z-Y-X Euler angles yaw,

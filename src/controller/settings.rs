@@ -1,4 +1,4 @@
-//! Controller settings: a plain struct with documented defaults (SPEC section 4) and a
+//! Controller settings: a plain struct with documented defaults (docs/method.md section 4) and a
 //! `validate()` that names the offending field.
 
 use crate::controller::error::ControlError;
@@ -206,9 +206,9 @@ impl Default for SlipSettings {
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Settings {
-    /// Proportional gains of the body PD law (eq. 22), x, y, z, yaw, pitch, roll. SPEC: 100.
+    /// Proportional gains of the body PD law (eq. 22), x, y, z, yaw, pitch, roll. The paper: 100.
     pub kp_body: [f64; 6],
-    /// Derivative gains of the body PD law. SPEC: 10.
+    /// Derivative gains of the body PD law. The paper: 10.
     pub kv_body: [f64; 6],
     /// Proportional gain of the joint-space PD law of the swing legs' joints. Default 100.
     pub kp_swing: f64,
@@ -219,7 +219,7 @@ pub struct Settings {
     pub kp_foot: f64,
     /// Derivative gain of the Cartesian swing-foot PD law. Default 20 (1/s), critically damped.
     pub kv_foot: f64,
-    /// Diagonal of the cost weight W on the body accelerations. SPEC: identity.
+    /// Diagonal of the cost weight W on the body accelerations. The paper: identity.
     pub weight_body: [f64; 6],
     /// Diagonal of W on each swing leg's joint accelerations (HAA, HFE, KFE). Default 1.
     pub weight_swing: [f64; 3],
@@ -249,9 +249,9 @@ pub struct Settings {
     /// F_z >= 0); [`Settings::for_model`]: [`min_normal_force`] of the model, a tenth of a
     /// foot's share of the weight (12.3 N on the paper's robot).
     pub min_normal_force: f64,
-    /// Stability margin (m) by which the support polygon is shrunk with four feet. SPEC: 0.02.
+    /// Stability margin (m) by which the support polygon is shrunk with four feet. The paper: 0.02.
     pub margin_four_feet: f64,
-    /// Margin with three feet (support triangle). SPEC: 0.03.
+    /// Margin with three feet (support triangle). The paper: 0.03.
     pub margin_three_feet: f64,
     /// Margin with two feet: the COP is kept on the segment between them, this far from its
     /// ends (the COP of two point feet is always on the segment). Default 0.03.
@@ -285,8 +285,8 @@ pub struct Settings {
     pub solver: SolverSettings,
 }
 
-/// Half the nominal distance between the left and right feet of the paper's robot (m, SPEC
-/// section 1): the stance size the SPEC's COP margins are given for.
+/// Half the nominal distance between the left and right feet of the paper's robot (m, docs/method.md
+/// section 1): the stance size the paper's COP margins are given for.
 pub const PAPER_STANCE_HALF_WIDTH: f64 = 0.185;
 
 /// Half of the smaller extent (along x or y) of the nominal stance's feet (m): the size of the
@@ -316,13 +316,13 @@ pub fn min_normal_force(model: &Model) -> f64 {
 }
 
 impl Settings {
-    /// The defaults of SPEC section 4 for `model`, as a user would run a real robot: mu and the
+    /// The defaults of docs/method.md section 4 for `model`, as a user would run a real robot: mu and the
     /// torque limits from the model (the limits on), a friction margin of 0.1, the COP margins
     /// scaled from the paper's robot to this one's stance.
     ///
     /// What is robot-independent stays so: the PD gains act on accelerations (Kp 100, Kv 10
     /// bring any robot back in the same time), the cost weights and the regularisation are
-    /// normalised by the robot's weight inside the QP. The margins are lengths: the SPEC's
+    /// normalised by the robot's weight inside the QP. The margins are lengths: the paper's
     /// 0.02 m (four feet) and 0.03 m (three, two) are for the paper's stance, whose feet are
     /// [`PAPER_STANCE_HALF_WIDTH`] from its centre sideways, and scale with the stance's half
     /// width (rounded to 0.1 mm, so the paper's robot keeps them exactly).
@@ -476,7 +476,7 @@ impl Settings {
 }
 
 impl Default for Settings {
-    /// SPEC section 4 with mu = 0.25 (prefer [`Settings::for_model`], which takes mu from the
+    /// The paper's QP (docs/method.md section 4) with mu = 0.25 (prefer [`Settings::for_model`], which takes mu from the
     /// model).
     fn default() -> Self {
         Settings {

@@ -2,7 +2,7 @@
 //! implementations: the generated code ([`GeneratedDynamics`](crate::GeneratedDynamics)) and the
 //! hand-written numeric reference ([`NumericDynamics`](crate::NumericDynamics)).
 //!
-//! Coordinates are those of SPEC section 2: q = [x, y, z, yaw, pitch, roll, q_LF, q_RF, q_LH,
+//! Coordinates are those of docs/method.md section 2: q = [x, y, z, yaw, pitch, roll, q_LF, q_RF, q_LH,
 //! q_RH], v = dq/dt. Every Jacobian is in the world frame (rows: world-frame foot-tip velocity).
 
 pub mod generated;
@@ -14,7 +14,7 @@ use nalgebra::{SMatrix, SVector};
 use crate::{ContactSet, Model, JOINTS_PER_LEG, NV, N_BASE, N_LEGS};
 
 /// A vector over the 18 coordinates of q (and v, qdd, generalized forces), in the order of
-/// SPEC section 2.
+/// docs/method.md section 2.
 pub type VectorQ = SVector<f64, NV>;
 /// An 18 x 18 matrix over the coordinates: M(q), chi.
 pub type MatrixV = SMatrix<f64, NV, NV>;

@@ -98,7 +98,7 @@ impl ScenarioError {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, serde::Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum ControllerKind {
-    /// The QP controller of SPEC section 4.
+    /// The QP controller of docs/method.md section 4.
     Qp,
     /// The paper's pseudo-inverse baseline, eq. (20-21).
     PseudoInverse,

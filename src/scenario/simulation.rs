@@ -244,7 +244,7 @@ impl Simulation {
         let q0 = initial_configuration(scenario, &model);
         let mut feet0 = FootPositions::zeros();
         dynamics.foot_positions(&q0, &mut feet0);
-        // The body reference is the body's centre of mass (SPEC section 7), not the base link's
+        // The body reference is the body's centre of mass (docs/robots.md: the body frame is the URDF's base link), not the base link's
         // origin; on the paper's robot the two are the same point.
         let com = model.body.inertial.com;
         let gait =

@@ -253,7 +253,7 @@ impl<D: Dynamics> CompliantPlant<D> {
 }
 
 /// Where foot `leg`'s sphere touches a level ground: its centre (the foot point of `p`) a
-/// radius down. Rolling is neglected (SPEC section 7): the point does not move with the shank's
+/// radius down. Rolling is neglected (docs/method.md, section 5: the compliant plant): the point does not move with the shank's
 /// rotation, so its velocity and Jacobian are the centre's.
 fn sphere_bottom(p: &FootPositions, leg: Leg, radii: &[f64; N_LEGS]) -> Vector3<f64> {
     let mut bottom: Vector3<f64> = p.column(leg.index()).into_owned();

@@ -23,7 +23,7 @@ pub enum SimError {
     NonFiniteInitial {
         /// `q` or `v`.
         which: &'static str,
-        /// The first offending coordinate (0-based, SPEC section 2 order).
+        /// The first offending coordinate (0-based, docs/method.md section 2 order).
         coordinate: usize,
         /// Its value: NaN or an infinity.
         value: f64,

@@ -53,7 +53,7 @@ impl NoiseRng {
 }
 
 /// Standard deviations of the white, normal noise on each measured quantity (zero: exact).
-/// Every value is per coordinate, in the units of q and v (SPEC section 2).
+/// Every value is per coordinate, in the units of q and v (docs/method.md section 2).
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
 pub struct NoiseLevels {
     /// Base position x, y, z (m).

@@ -122,7 +122,7 @@ impl StepReport {
     }
 }
 
-/// A simulated robot: the state q = [x, y, z, yaw, pitch, roll, q_L], v = dq/dt (SPEC
+/// A simulated robot: the state q = [x, y, z, yaw, pitch, roll, q_L], v = dq/dt (docs/method.md
 /// section 2), the time, and one step of the dynamics under joint torques and a push.
 ///
 /// Steps never allocate. A failed step leaves the state as it was.

@@ -45,7 +45,7 @@ pub const RIGID_SUBSTEP: f64 = 1e-3;
 pub const PROJECTION_TOLERANCE: f64 = 1e-12;
 const PROJECTION_ITERATIONS: usize = 10;
 
-/// The rigid plant of SPEC section 5: stance feet held fixed.
+/// The rigid plant of docs/method.md section 5: stance feet held fixed.
 #[derive(Debug, Clone)]
 pub struct RigidPlant<D: Dynamics> {
     dynamics: D,

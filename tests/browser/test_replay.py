@@ -6,7 +6,7 @@ time on, and the WebGL canvas is really drawn (a screenshot of many colours).
 Run by `make test-replay`, which builds the CLI first. Chromium is Debian's (`apt-get install
 chromium`; .ci/run installs it): a missing browser fails the test, it is not skipped. Set
 REPLAY_SCREENSHOTS=DIR to keep the screenshots there as small palette PNGs
-(`scripts/replay_screenshots.sh` writes the README's into docs/figures/).
+(`make replay-screenshots` writes the README's into docs/figures/).
 """
 
 import os

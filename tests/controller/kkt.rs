@@ -1,5 +1,5 @@
 //! When the desired accelerations are not admissible (a large velocity error), the QP's answer
-//! is checked for optimality independently: the problem of SPEC eq. (36-37) is rebuilt from the
+//! is checked for optimality independently: the problem of the paper's eq. (36-37) (docs/method.md, section 4) is rebuilt from the
 //! numeric dynamics in its original variables T = [qdd_ind; F_leg] (the 6 dynamics equalities
 //! kept, no scaling, the COP rows from a separate hull computation), and the KKT conditions are
 //! verified at the returned T: stationarity with multipliers from a least-squares fit over the

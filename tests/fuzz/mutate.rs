@@ -1,5 +1,5 @@
 //! Seeded mutation fuzzing of TOML input text, shared by the fuzz tests of the library
-//! (`tests/fuzz_scenario.rs`), the model crate (`model/tests/fuzz_model.rs`) and the CLI
+//! (`tests/fuzz/scenario.rs`, `tests/fuzz/model.rs`) and the CLI
 //! (`cli/tests/fuzz_cli.rs`): proptest generates a few mutations (a number replaced by an
 //! extreme one or scaled, a line dropped or doubled, a key renamed, a byte changed) and applies
 //! them to a shipped file.

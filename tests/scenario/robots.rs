@@ -1,6 +1,6 @@
 //! Every shipped robot balances (issue 10): the paper's three scenarios, their pushes scaled by
 //! each robot's weight (0.41 m g for 0.1 s) and the crawl by its standing height, recover on
-//! both plants by the SPEC criteria (back within 5 mm and 0.01 rad within 2 s, no foot slipping
+//! both plants by the recovery criteria (docs/method.md, section 6) (back within 5 mm and 0.01 rad within 2 s, no foot slipping
 //! more than 1 mm, no lift-off, no force outside the friction cone), with the controller's
 //! defaults for a real robot (the model's torque limits, a 0.1 friction margin), and no tick
 //! commands a torque above the model's limits.

@@ -1,4 +1,4 @@
-//! Issue 14: the paper's three pushes recover by the SPEC criteria on the compliant plant when
+//! Issue 14: the paper's three pushes recover by the recovery criteria (docs/method.md, section 6) on the compliant plant when
 //! the plant differs from the controller's model (a +10 kg payload, the COM 2 cm off along x
 //! and along y, the body 20 % lighter or heavier, the ground 10 % more slippery than the
 //! controller assumes), with the controller's real-robot defaults (`Settings::for_model`: the

@@ -20,7 +20,7 @@ from pathlib import Path
 JSON_FORMAT = "quadbal-model"
 JSON_VERSION = 2
 
-#: Leg names in coordinate order (SPEC section 1).
+#: Leg names in coordinate order (docs/method.md section 1).
 LEG_NAMES = ("LF", "RF", "LH", "RH")
 LEG_DOCS = ("left front", "right front", "left hind", "right hind")
 #: Joint names per leg, from the body outwards.

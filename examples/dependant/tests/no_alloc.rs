@@ -1,5 +1,5 @@
 //! A dependant's control tick does not allocate: the same check as the library's own
-//! `tests/controller_no_alloc.rs`, but from a crate outside the quadbal workspace, where a
+//! `tests/no_alloc/controller.rs`, but from a crate outside the quadbal workspace, where a
 //! `[patch]` of the library's workspace would not apply. Ticks are counted separately where
 //! Clarabel solved (the case that allocated with stock Clarabel 0.11.1) and where the previous
 //! active set was reused.

@@ -29,7 +29,7 @@ Contact (the part that differs from the project's plants, by design):
 - Coulomb friction with MuJoCo's elliptic cone (condim 3: no torsional or rolling friction),
   mu from the scenario's ground, and `noslip_iterations` so that a foot inside the cone does
   not creep (MuJoCo's soft contacts otherwise let stance feet drift by millimetres, which the
-  SPEC's 1 mm slip criterion would count);
+  recovery criteria's 1 mm of slip (docs/method.md, section 6) would count);
 - `solref` (time constant 5 ms, critically damped) and the default `solimp`: a stiff ground
   that still needs only the 0.5 ms step;
 - the integrator is `implicitfast` with a 0.5 ms timestep (the compliant plant's substep).

@@ -1,6 +1,6 @@
 //! The QP of one contact set on the dense active-set solver (the pyramid) and on Clarabel (the
 //! cone, the relaxed QP, the fallback), Clarabel's with its fixed sparsity pattern, built once
-//! and then only updated (SPEC section 4, eq. 36-37, after the analytic elimination of the dynamics rows).
+//! and then only updated (docs/method.md section 4; the paper's eq. 36-37, after the analytic elimination of the dynamics rows).
 //!
 //! [`QpController`](crate::controller::QpController) eliminates the dynamics rows and writes
 //! each tick's data into a [`QpData`]: dense, fixed-size, in scaled units. This module turns it

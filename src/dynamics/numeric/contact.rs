@@ -1,4 +1,4 @@
-//! Constraint elimination for a contact set (SPEC section 3, eq. 8-13), computed numerically
+//! Constraint elimination for a contact set (docs/method.md section 3; the paper's eq. 8-13), computed numerically
 //! from the foot Jacobians: qd = chi qd_ind and qdd = chi qdd_ind + chidot qd_ind.
 //!
 //! Rows of chi: the body rows are the identity on the 6 body columns; the 3 rows of a stance leg

@@ -1,5 +1,5 @@
 //! The independent numeric reference implementation of the rigid-body terms: Featherstone's
-//! spatial algebra, RNEA and CRBA on the kinematic tree of SPEC section 2, geometric foot
+//! spatial algebra, RNEA and CRBA on the kinematic tree of docs/method.md section 2, geometric foot
 //! Jacobians, and the contact elimination chi of section 3 computed from those Jacobians.
 //!
 //! It shares nothing with the code generator but the model file, so that the generated dynamics
