@@ -7,8 +7,8 @@ use serde::Serialize;
 
 use crate::args::{configuration, velocity, ArgError};
 use quadbal::controller::{
-    BalanceController, Command, ControlError, PseudoInverseController, QpController, QpStatus,
-    Reference, Settings, State,
+    BalanceController, Command, ControlError, PseudoInverseController, QpController, Reference,
+    Settings, State, TickStatus,
 };
 use quadbal::dynamics::VectorQ;
 use quadbal::scenario::ControllerKind;
@@ -90,7 +90,7 @@ pub struct SolveReport {
     /// Vertices of the support polygon (world x, y), and its margin (m).
     pub support_polygon: Vec<[f64; 2]>,
     pub margin_m: f64,
-    pub status: QpStatus,
+    pub status: TickStatus,
     pub iterations: u32,
     pub solve_time_us: f64,
     pub tick_time_us: f64,

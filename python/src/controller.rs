@@ -8,7 +8,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use quadbal::controller::{
     BalanceController, Command, FootTarget, FrictionModel, OverlayError, PseudoInverseController,
-    QpController, QpStatus, Reference, Robust, Settings, SettingsOverlay, State,
+    QpController, Reference, Robust, Settings, SettingsOverlay, State, TickStatus,
 };
 use quadbal::{Leg, VectorQ};
 
@@ -472,18 +472,18 @@ impl PyTick {
     fn status_detail<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
         let d = PyDict::new(py);
         match self.cmd.status {
-            QpStatus::SolvedRelaxed(r) => {
+            TickStatus::SolvedRelaxed(r) => {
                 d.set_item("normal_force", r.normal_force)?;
                 d.set_item("cop", r.cop)?;
                 d.set_item("torque", r.torque)?;
                 d.set_item("friction", r.friction)?;
             }
-            QpStatus::SingularLegHold(h) => {
+            TickStatus::SingularLegHold(h) => {
                 d.set_item("leg", h.leg.name())?;
                 d.set_item("det", h.det)?;
                 d.set_item("ratio", h.ratio)?;
             }
-            QpStatus::Fallback(f) => {
+            TickStatus::Fallback(f) => {
                 d.set_item("reason", fallback_reason_name(f.reason))?;
                 d.set_item("active_set_kkt", f.active_set_kkt)?;
                 d.set_item("clarabel", f.clarabel)?;

@@ -1,7 +1,7 @@
 //! The paper's baseline (eq. 20-21): the PD accelerations applied as they are, the contact
 //! forces from the Moore-Penrose inverse of the unactuated rows, no constraint at all.
 
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use nalgebra::SVector;
 
@@ -10,7 +10,9 @@ use crate::controller::forces::min_norm_forces;
 use crate::controller::hold::LastForces;
 use crate::controller::pd::desired_accelerations;
 use crate::controller::polygon::{centre_of_pressure, SupportPolygon};
-use crate::controller::reference::{Command, QpSolvers, QpStatus, Reference, SingularHold, State};
+use crate::controller::reference::{
+    Command, Motion, QpRun, Reference, SingularHold, State, TickStatus,
+};
 use crate::controller::settings::Settings;
 use crate::controller::terms::{check_inputs, Terms};
 use crate::controller::BalanceController;
@@ -115,25 +117,17 @@ impl<D: Dynamics> BalanceController for PseudoInverseController<D> {
             &t.all.foot_positions,
             self.settings.margin(contacts.n_stance()),
         );
-        let command = Command {
+        let motion = Motion {
             tau,
             contacts,
-            n_ind: contacts.n_ind(),
             qdd_ind_desired: self.desired,
             qdd_ind,
             qdd,
             forces,
             cop: centre_of_pressure(contacts, &t.all.foot_positions, &forces, 0.0),
             support,
-            status: QpStatus::Unconstrained,
-            polished: false,
-            warm_started: false,
-            solvers: QpSolvers::None,
-            iterations: 0,
-            active_set_iterations: 0,
-            solve_time: Duration::ZERO,
-            tick_time: start.elapsed(),
         };
+        let command = Command::new(motion, TickStatus::Unconstrained, QpRun::NONE, start);
         self.last.record(&command);
         Ok(command)
     }

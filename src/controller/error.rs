@@ -3,7 +3,7 @@
 use crate::Leg;
 
 /// A control tick that produced no command. A tick that succeeds with reduced quality (a relaxed
-/// or inexact QP) is not an error: see [`QpStatus`](crate::controller::QpStatus).
+/// or inexact QP) is not an error: see [`TickStatus`](crate::controller::TickStatus).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ControlError {
     /// An element of q or v is NaN or infinite.
@@ -71,13 +71,9 @@ pub enum ControlError {
         /// Clarabel's error.
         message: String,
     },
-    /// Both the QP and its relaxed fallback failed to give finite forces.
-    #[error("the QP and its relaxed fallback failed (Clarabel status {status})")]
-    QpFailed {
-        /// Clarabel's status of the last solve tried, or what else went wrong
-        /// (`non-finite torques`, `flight Hessian not positive definite`).
-        status: &'static str,
-    },
+    /// The tick's QP gave no finite forces and torques, its relaxed fallback included.
+    #[error("the QP failed: {0}")]
+    QpFailed(QpFailure),
     /// The dynamics produced a non-finite term (a bug in a `Dynamics` implementation, or a
     /// state far outside the model's range).
     #[error("non-finite dynamics term: {0}")]
@@ -86,4 +82,22 @@ pub enum ControlError {
         /// `Jdot v`, or `torques` (pseudo-inverse controller, singular-leg hold).
         &'static str,
     ),
+}
+
+/// What made a tick's QP fail ([`ControlError::QpFailed`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+pub enum QpFailure {
+    /// The relaxed QP, the last resort of an infeasible tick, gave no finite forces.
+    #[error("its relaxed fallback gave no finite forces (Clarabel status {clarabel})")]
+    Relaxed {
+        /// Clarabel's status of the relaxed solve (`NumericalError`, `MaxIterations`, ...).
+        clarabel: &'static str,
+    },
+    /// With no foot on the ground the cost's Hessian was not positive definite, so the
+    /// unconstrained minimiser does not exist.
+    #[error("flight Hessian not positive definite")]
+    FlightHessian,
+    /// The QP's forces gave non-finite torques or accelerations.
+    #[error("non-finite torques")]
+    NonFiniteTorques,
 }

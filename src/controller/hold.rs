@@ -6,7 +6,7 @@
 //! inverse dynamics of that hold, tau = (M 0 + h - J^T F)_a: only J_a^T appears, which exists
 //! at any singularity, so they are finite wherever the state is.
 //!
-//! The tick's status says so ([`QpStatus::SingularLegHold`]), naming the leg. A caller that
+//! The tick's status says so ([`TickStatus::SingularLegHold`]), naming the leg. A caller that
 //! prefers the error sets [`Settings::strict`](crate::controller::Settings::strict).
 
 use nalgebra::SVector;
@@ -14,7 +14,7 @@ use nalgebra::SVector;
 use crate::controller::error::ControlError;
 use crate::controller::forces::{clear_swing_forces, min_norm_forces, project_on_friction_set};
 use crate::controller::polygon::{centre_of_pressure, SupportPolygon};
-use crate::controller::reference::{Command, QpSolvers, QpStatus, SingularHold};
+use crate::controller::reference::{Command, Motion, QpRun, SingularHold, TickStatus};
 use crate::controller::settings::Settings;
 use crate::controller::terms::Terms;
 use crate::dynamics::{FootPositions, VectorQ};
@@ -68,24 +68,20 @@ impl LastForces {
             settings.margin(contacts.n_stance()),
         );
         let cop = centre_of_pressure(contacts, &all.foot_positions, &forces, 1e-6 * weight);
-        Ok(Command {
-            tau,
-            contacts,
-            n_ind: contacts.n_ind(),
-            qdd_ind_desired: VectorQ::zeros(),
-            qdd_ind: VectorQ::zeros(),
-            qdd,
-            forces,
-            cop,
-            support,
-            status: QpStatus::SingularLegHold(hold),
-            polished: false,
-            warm_started: false,
-            solvers: QpSolvers::None,
-            iterations: 0,
-            active_set_iterations: 0,
-            solve_time: std::time::Duration::ZERO,
-            tick_time: start.elapsed(),
-        })
+        Ok(Command::new(
+            Motion {
+                tau,
+                contacts,
+                qdd_ind_desired: VectorQ::zeros(),
+                qdd_ind: VectorQ::zeros(),
+                qdd,
+                forces,
+                cop,
+                support,
+            },
+            TickStatus::SingularLegHold(hold),
+            QpRun::NONE,
+            start,
+        ))
     }
 }

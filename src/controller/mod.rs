@@ -23,15 +23,15 @@ pub mod terms;
 pub mod velocity_filter;
 
 pub use baseline::PseudoInverseController;
-pub use error::ControlError;
+pub use error::{ControlError, QpFailure};
 pub use integral::BodyIntegral;
 pub use overlay::{OverlayError, SettingsOverlay};
 pub use polygon::{HalfPlane, SupportPolygon};
 pub use qp::DenseProblem;
 pub use qp_controller::QpController;
 pub use reference::{
-    Command, Fallback, FallbackReason, FootTarget, QpSolvers, QpStatus, Reference, Relaxation,
-    SingularHold, State, Torques,
+    Command, Fallback, FallbackReason, FootTarget, QpSolvers, Reference, Relaxation, SingularHold,
+    State, TickStatus, Torques,
 };
 pub use robust::Robust;
 pub use settings::{

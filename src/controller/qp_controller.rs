@@ -16,7 +16,7 @@ use std::time::Instant;
 use clarabel::solver::SolverStatus;
 use nalgebra::{SMatrix, SVector};
 
-use crate::controller::error::ControlError;
+use crate::controller::error::{ControlError, QpFailure};
 use crate::controller::forces::{clear_swing_forces, min_norm_forces, project_on_friction_set};
 use crate::controller::hold::LastForces;
 use crate::controller::pd::desired_accelerations;
@@ -26,8 +26,8 @@ use crate::controller::qp::{
     Scaling, NX,
 };
 use crate::controller::reference::{
-    Command, Fallback, FallbackReason, QpSolvers, QpStatus, Reference, Relaxation, SingularHold,
-    State, N_JOINTS,
+    Command, Fallback, FallbackReason, Motion, QpRun, QpSolvers, Reference, Relaxation,
+    SingularHold, State, TickStatus, N_JOINTS,
 };
 use crate::controller::settings::{FrictionModel, Settings};
 use crate::controller::terms::{check_inputs, Terms};
@@ -516,7 +516,7 @@ impl<D: Dynamics> BalanceController for QpController<D> {
                             polished = true;
                             warm = exact.warm_started();
                             self.ws.last_exact = Some(contacts);
-                            exact_status = Some(QpStatus::Solved);
+                            exact_status = Some(TickStatus::Solved);
                         }
                         ExactOutcome::Infeasible => infeasible = true,
                         ExactOutcome::Failed(st, kkt) => {
@@ -527,7 +527,7 @@ impl<D: Dynamics> BalanceController for QpController<D> {
                     warm = primary.warm_start(&self.ws.data, solver.polish_tol, &mut z);
                     if warm {
                         polished = true;
-                        exact_status = Some(QpStatus::Solved);
+                        exact_status = Some(TickStatus::Solved);
                     }
                 }
                 match exact_status {
@@ -548,25 +548,25 @@ impl<D: Dynamics> BalanceController for QpController<D> {
                                 z.copy_from_slice(&primary.x()[..NX]);
                             }
                             match fallback {
-                                Some((reason, active_set_kkt)) => QpStatus::Fallback(Fallback {
+                                Some((reason, active_set_kkt)) => TickStatus::Fallback(Fallback {
                                     reason,
                                     active_set_kkt,
                                     clarabel: status_name(st),
                                     exact: polished,
                                 }),
-                                None if polished => QpStatus::Solved,
+                                None if polished => TickStatus::Solved,
                                 None => qp_status(st),
                             }
                         } else {
                             let (st2, it2) = relaxed.solve(&self.ws.data);
                             iterations += it2;
                             if !usable(st2, relaxed.x()) {
-                                return Err(ControlError::QpFailed {
-                                    status: status_name(st2),
-                                });
+                                return Err(ControlError::QpFailed(QpFailure::Relaxed {
+                                    clarabel: status_name(st2),
+                                }));
                             }
                             z.copy_from_slice(&relaxed.x()[..NX]);
-                            QpStatus::SolvedRelaxed(Relaxation::default())
+                            TickStatus::SolvedRelaxed(Relaxation::default())
                         }
                     }
                 }
@@ -578,10 +578,8 @@ impl<D: Dynamics> BalanceController for QpController<D> {
                 z = h
                     .cholesky()
                     .map(|c| -c.solve(&g))
-                    .ok_or(ControlError::QpFailed {
-                        status: "flight Hessian not positive definite",
-                    })?;
-                QpStatus::Solved
+                    .ok_or(ControlError::QpFailed(QpFailure::FlightHessian))?;
+                TickStatus::Solved
             }
         };
         let mut status = status;
@@ -606,7 +604,7 @@ impl<D: Dynamics> BalanceController for QpController<D> {
             }
         }
         clear_swing_forces(contacts, &mut forces);
-        let relaxed = matches!(status, QpStatus::SolvedRelaxed(_));
+        let relaxed = matches!(status, TickStatus::SolvedRelaxed(_));
         if !relaxed {
             self.polish(contacts, &mut forces);
             for (i, leg) in contacts.stance_legs().enumerate() {
@@ -632,7 +630,7 @@ impl<D: Dynamics> BalanceController for QpController<D> {
             1e-6 * self.total_mass * self.gravity,
         );
         if relaxed {
-            status = QpStatus::SolvedRelaxed(self.measure(
+            status = TickStatus::SolvedRelaxed(self.measure(
                 contacts,
                 &forces,
                 &support,
@@ -641,29 +639,27 @@ impl<D: Dynamics> BalanceController for QpController<D> {
             ));
         }
         if !(tau.iter().all(|v| v.is_finite()) && qdd.iter().all(|v| v.is_finite())) {
-            return Err(ControlError::QpFailed {
-                status: "non-finite torques",
-            });
+            return Err(ControlError::QpFailed(QpFailure::NonFiniteTorques));
         }
-        let command = Command {
+        let motion = Motion {
             tau,
             contacts,
-            n_ind: contacts.n_ind(),
             qdd_ind_desired: self.ws.desired,
             qdd_ind,
             qdd,
             forces,
             cop,
             support,
-            status,
+        };
+        let qp = QpRun {
             polished,
             warm_started: warm,
             solvers,
             iterations,
             active_set_iterations,
             solve_time,
-            tick_time: start.elapsed(),
         };
+        let command = Command::new(motion, status, qp, start);
         self.last.record(&command);
         Ok(command)
     }

@@ -76,7 +76,7 @@ pub struct Relaxation {
     pub friction: f64,
 }
 
-/// Why the active-set solver's result was not used (see [`QpStatus::Fallback`]).
+/// Why the active-set solver's result was not used (see [`TickStatus::Fallback`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum FallbackReason {
@@ -108,15 +108,16 @@ pub struct Fallback {
     pub exact: bool,
 }
 
-/// How the accelerations and forces of a tick were obtained. Not an error: every status comes
-/// with finite torques.
+/// How the accelerations and forces of a tick were obtained: by the QP (solved, relaxed, by
+/// a fallback, to an interior point) or without one (the pseudo-inverse baseline, a
+/// singular-leg hold). Not an error: every status comes with finite torques.
 ///
-/// Only [`QpStatus::Solved`] (and a [`QpStatus::Fallback`] with `exact`) is the QP's optimum to
+/// Only [`TickStatus::Solved`] (and a [`TickStatus::Fallback`] with `exact`) is the QP's optimum to
 /// rounding; every other status says what the tick returned instead, and `summary.json` counts
 /// each.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
-pub enum QpStatus {
+pub enum TickStatus {
     /// The QP's optimum: the active-set solver's solution with its KKT residual within
     /// `SolverSettings::polish_tol` (1e-9 in the scaled units), or Clarabel's polished on its
     /// active set and verified the same way (the cone, or `active_set` off); in flight the
@@ -207,7 +208,7 @@ pub struct Command {
     /// The support polygon and its edges shrunk by the margin.
     pub support: SupportPolygon,
     /// How the QP went.
-    pub status: QpStatus,
+    pub status: TickStatus,
     /// Whether the QP's solution is exact to rounding: the active-set solver's certified
     /// solution, or the active-set polish of Clarabel's.
     pub polished: bool,
@@ -228,7 +229,72 @@ pub struct Command {
     pub tick_time: Duration,
 }
 
+/// What every tick computes, with or without a QP: the torques and the motion and forces
+/// behind them ([`Command::new`] adds how they were obtained).
+pub(crate) struct Motion {
+    pub tau: Torques,
+    pub contacts: ContactSet,
+    pub qdd_ind_desired: VectorQ,
+    pub qdd_ind: VectorQ,
+    pub qdd: VectorQ,
+    pub forces: FootPositions,
+    pub cop: Option<Vector2<f64>>,
+    pub support: SupportPolygon,
+}
+
+/// How a tick's QP was solved; [`QpRun::NONE`] for a tick without one.
+#[derive(Clone, Copy)]
+pub(crate) struct QpRun {
+    pub polished: bool,
+    pub warm_started: bool,
+    pub solvers: QpSolvers,
+    pub iterations: u32,
+    pub active_set_iterations: u32,
+    pub solve_time: Duration,
+}
+
+impl QpRun {
+    /// No QP ran (the pseudo-inverse baseline, a singular-leg hold).
+    pub const NONE: QpRun = QpRun {
+        polished: false,
+        warm_started: false,
+        solvers: QpSolvers::None,
+        iterations: 0,
+        active_set_iterations: 0,
+        solve_time: Duration::ZERO,
+    };
+}
+
 impl Command {
+    /// The one place a tick's command is assembled, for every controller; `start` is when the
+    /// tick began (its wall time ends here).
+    pub(crate) fn new(
+        motion: Motion,
+        status: TickStatus,
+        qp: QpRun,
+        start: std::time::Instant,
+    ) -> Command {
+        Command {
+            tau: motion.tau,
+            contacts: motion.contacts,
+            n_ind: motion.contacts.n_ind(),
+            qdd_ind_desired: motion.qdd_ind_desired,
+            qdd_ind: motion.qdd_ind,
+            qdd: motion.qdd,
+            forces: motion.forces,
+            cop: motion.cop,
+            support: motion.support,
+            status,
+            polished: qp.polished,
+            warm_started: qp.warm_started,
+            solvers: qp.solvers,
+            iterations: qp.iterations,
+            active_set_iterations: qp.active_set_iterations,
+            solve_time: qp.solve_time,
+            tick_time: start.elapsed(),
+        }
+    }
+
     /// The contact force on `leg`'s foot, `None` if it swings.
     pub fn force(&self, leg: Leg) -> Option<Vector3<f64>> {
         self.contacts

@@ -83,11 +83,11 @@ pub struct SolverSettings {
     /// QP on Clarabel and the polish). Ignored with the cone.
     pub active_set: bool,
     /// Iterations (rows added plus rows dropped) of one active-set solve before it gives up
-    /// and the tick falls back to Clarabel ([`QpStatus::Fallback`]). The controller's QPs take
+    /// and the tick falls back to Clarabel ([`TickStatus::Fallback`]). The controller's QPs take
     /// at most about 20 from cold near the stance (`tests/controller/active_set_vs_clarabel.rs`
     /// prints the distribution); default 100 bounds the worst-case tick at a few times that.
     ///
-    /// [`QpStatus::Fallback`]: crate::controller::QpStatus::Fallback
+    /// [`TickStatus::Fallback`]: crate::controller::TickStatus::Fallback
     pub active_set_max_iter: u32,
 }
 
@@ -110,7 +110,7 @@ impl Default for SolverSettings {
 }
 
 /// Weights of the slack variables of the relaxed QP, the fallback used when the QP is
-/// infeasible (see [`QpStatus::SolvedRelaxed`](crate::controller::QpStatus)). Each group of rows
+/// infeasible (see [`TickStatus::SolvedRelaxed`](crate::controller::TickStatus)). Each group of rows
 /// shares one nonnegative slack `s` that enters the (normalised) cost as `w s + s^2 / 2`, an exact
 /// penalty: a group is only relaxed when the others cannot make the problem feasible, and the
 /// groups with the smaller weights are relaxed first.
@@ -263,12 +263,12 @@ pub struct Settings {
     /// singular. Default 0.05.
     pub singular_leg_ratio: f64,
     /// A singular stance leg makes the tick an error ([`ControlError::SingularLeg`], no
-    /// torques) instead of a hold ([`QpStatus::SingularLegHold`]: zero accelerations under the
+    /// torques) instead of a hold ([`TickStatus::SingularLegHold`]: zero accelerations under the
     /// previous forces, finite torques). Default false: an external loop always has torques to
     /// send, and the status says when they are a hold.
     ///
     /// [`ControlError::SingularLeg`]: crate::controller::ControlError::SingularLeg
-    /// [`QpStatus::SingularLegHold`]: crate::controller::QpStatus::SingularLegHold
+    /// [`TickStatus::SingularLegHold`]: crate::controller::TickStatus::SingularLegHold
     pub strict: bool,
     /// Slack weights of the relaxed fallback QP.
     pub slack_weights: SlackWeights,

@@ -13,7 +13,7 @@ use std::convert::Infallible;
 
 use nalgebra::{Vector2, Vector3};
 
-use crate::controller::{Command, QpStatus, Reference, State, SupportPolygon, Torques};
+use crate::controller::{Command, Reference, State, SupportPolygon, TickStatus, Torques};
 use crate::dynamics::{Dynamics, FootJacobians, FootPositions, FootVector, VectorQ};
 use crate::sim::{FootReport, StepReport};
 use crate::{ContactSet, Leg, N_BASE, N_LEGS};
@@ -82,12 +82,12 @@ pub struct Sample {
     pub tip_acc_adm: [Vector3<f64>; N_LEGS],
     /// How the controller's tick went; `None` for the state a run stopped at
     /// ([`stop`](Self::stop)) when no command was computed from it.
-    pub status: Option<QpStatus>,
+    pub status: Option<TickStatus>,
     /// The QP solvers' iterations: the active-set solver's and Clarabel's (0 for the
     /// pseudo-inverse controller, and for a tick whose last active set was optimal).
     pub iterations: u32,
     /// QP solve time (us; the whole tick for the pseudo-inverse controller, which solves no
-    /// QP: status [`QpStatus::Unconstrained`]).
+    /// QP: status [`TickStatus::Unconstrained`]).
     pub solve_us: f64,
     /// Wall time of the controller's tick (us).
     pub tick_us: f64,
@@ -250,7 +250,7 @@ impl Sample {
                 + bias;
         }
         let solve_time = match cmd.status {
-            QpStatus::Unconstrained => cmd.tick_time,
+            TickStatus::Unconstrained => cmd.tick_time,
             _ => cmd.solve_time,
         };
         Sample {

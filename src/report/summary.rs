@@ -21,7 +21,7 @@ use serde::Serialize;
 
 use super::record::{RunInfo, Sample};
 use crate::controller::pd::wrap_angle;
-use crate::controller::QpStatus;
+use crate::controller::TickStatus;
 use crate::Leg;
 
 /// Median, 99th percentile and maximum of a sample, by nearest rank (the sorted element at
@@ -53,28 +53,28 @@ impl Percentiles {
     }
 }
 
-/// How many ticks ended with each controller status ([`QpStatus`]); the counts add up to the
+/// How many ticks ended with each controller status ([`TickStatus`]); the counts add up to the
 /// ticks done (`fallback_inexact` is a part of `fallback`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
 pub struct StatusCounts {
-    /// [`QpStatus::Solved`]: the QP's optimum, certified (also the ticks in flight).
+    /// [`TickStatus::Solved`]: the QP's optimum, certified (also the ticks in flight).
     pub solved: usize,
-    /// [`QpStatus::AlmostSolved`]: Clarabel's reduced accuracy.
+    /// [`TickStatus::AlmostSolved`]: Clarabel's reduced accuracy.
     pub almost_solved: usize,
-    /// [`QpStatus::SolvedRelaxed`]: the QP was infeasible and a constraint group was relaxed.
+    /// [`TickStatus::SolvedRelaxed`]: the QP was infeasible and a constraint group was relaxed.
     pub solved_relaxed: usize,
-    /// [`QpStatus::MaxIterations`]: Clarabel's last iterate at its iteration limit.
+    /// [`TickStatus::MaxIterations`]: Clarabel's last iterate at its iteration limit.
     pub max_iterations: usize,
-    /// [`QpStatus::Inaccurate`]: Clarabel stopped early for another reason.
+    /// [`TickStatus::Inaccurate`]: Clarabel stopped early for another reason.
     pub inaccurate: usize,
-    /// [`QpStatus::Unconstrained`]: ticks of the pseudo-inverse baseline (no QP).
+    /// [`TickStatus::Unconstrained`]: ticks of the pseudo-inverse baseline (no QP).
     pub unconstrained: usize,
-    /// [`QpStatus::SingularLegHold`]: a stance leg was singular and the controller held.
+    /// [`TickStatus::SingularLegHold`]: a stance leg was singular and the controller held.
     pub singular_leg_hold: usize,
-    /// [`QpStatus::InteriorPoint`]: Clarabel's interior point, not made exact (an active
+    /// [`TickStatus::InteriorPoint`]: Clarabel's interior point, not made exact (an active
     /// friction cone, or a polish that failed its check).
     pub interior_point: usize,
-    /// [`QpStatus::Fallback`]: the active-set solver did not certify an optimum and Clarabel
+    /// [`TickStatus::Fallback`]: the active-set solver did not certify an optimum and Clarabel
     /// solved the QP.
     pub fallback: usize,
     /// Of the `fallback` ticks (counted there too, not again in the sum), those whose answer is
@@ -252,15 +252,15 @@ impl Summary {
                 min_margin = min_margin.min(s.cop_margin);
             }
             match tick_status {
-                QpStatus::Solved => status.solved += 1,
-                QpStatus::AlmostSolved => status.almost_solved += 1,
-                QpStatus::SolvedRelaxed(_) => status.solved_relaxed += 1,
-                QpStatus::MaxIterations => status.max_iterations += 1,
-                QpStatus::Inaccurate => status.inaccurate += 1,
-                QpStatus::Unconstrained => status.unconstrained += 1,
-                QpStatus::SingularLegHold(_) => status.singular_leg_hold += 1,
-                QpStatus::InteriorPoint => status.interior_point += 1,
-                QpStatus::Fallback(f) => {
+                TickStatus::Solved => status.solved += 1,
+                TickStatus::AlmostSolved => status.almost_solved += 1,
+                TickStatus::SolvedRelaxed(_) => status.solved_relaxed += 1,
+                TickStatus::MaxIterations => status.max_iterations += 1,
+                TickStatus::Inaccurate => status.inaccurate += 1,
+                TickStatus::Unconstrained => status.unconstrained += 1,
+                TickStatus::SingularLegHold(_) => status.singular_leg_hold += 1,
+                TickStatus::InteriorPoint => status.interior_point += 1,
+                TickStatus::Fallback(f) => {
                     status.fallback += 1;
                     status.fallback_inexact += usize::from(!f.exact);
                 }

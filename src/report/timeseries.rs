@@ -35,7 +35,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use super::record::Sample;
-use crate::controller::QpStatus;
+use crate::controller::TickStatus;
 use crate::{Joint, Leg};
 
 /// The names of the 18 coordinates.
@@ -53,17 +53,17 @@ pub fn coordinate_names() -> Vec<String> {
 }
 
 /// The status name written in `qp_status`.
-pub fn status_name(s: &QpStatus) -> &'static str {
+pub fn status_name(s: &TickStatus) -> &'static str {
     match s {
-        QpStatus::Solved => "solved",
-        QpStatus::AlmostSolved => "almost_solved",
-        QpStatus::SolvedRelaxed(_) => "solved_relaxed",
-        QpStatus::MaxIterations => "max_iterations",
-        QpStatus::Inaccurate => "inaccurate",
-        QpStatus::Unconstrained => "unconstrained",
-        QpStatus::SingularLegHold(_) => "singular_leg_hold",
-        QpStatus::InteriorPoint => "interior_point",
-        QpStatus::Fallback(_) => "fallback",
+        TickStatus::Solved => "solved",
+        TickStatus::AlmostSolved => "almost_solved",
+        TickStatus::SolvedRelaxed(_) => "solved_relaxed",
+        TickStatus::MaxIterations => "max_iterations",
+        TickStatus::Inaccurate => "inaccurate",
+        TickStatus::Unconstrained => "unconstrained",
+        TickStatus::SingularLegHold(_) => "singular_leg_hold",
+        TickStatus::InteriorPoint => "interior_point",
+        TickStatus::Fallback(_) => "fallback",
     }
 }
 

@@ -15,7 +15,7 @@ use clarabel::solver::{
     DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT::NonnegativeConeT,
 };
 use quadbal::controller::{
-    BalanceController, DenseProblem, QpController, QpSolvers, QpStatus, Reference, Settings,
+    BalanceController, DenseProblem, QpController, QpSolvers, Reference, Settings, TickStatus,
 };
 use quadbal::{ContactSet, Leg, NumericDynamics};
 
@@ -111,7 +111,7 @@ fn the_active_set_solver_finds_clarabels_optimum_on_the_controllers_qps() {
                     let cmd = ctrl.step(&state, &reference, contacts).unwrap();
                     let d = ctrl.last_qp(contacts, false).unwrap();
                     let (status, obj) = clarabel(&d);
-                    if let QpStatus::SolvedRelaxed(_) = cmd.status {
+                    if let TickStatus::SolvedRelaxed(_) = cmd.status {
                         assert_eq!(cmd.solvers, QpSolvers::ActiveSetThenClarabel, "{tag}");
                         assert!(
                             matches!(
@@ -124,7 +124,7 @@ fn the_active_set_solver_finds_clarabels_optimum_on_the_controllers_qps() {
                         infeasible += 1;
                         continue;
                     }
-                    assert_eq!(cmd.status, QpStatus::Solved, "{tag}");
+                    assert_eq!(cmd.status, TickStatus::Solved, "{tag}");
                     assert_eq!(cmd.solvers, QpSolvers::ActiveSet, "{tag}");
                     if warm_start {
                         iterations_warm.push(cmd.active_set_iterations);

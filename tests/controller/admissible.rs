@@ -3,7 +3,7 @@
 //! regularisation.
 
 use crate::support::*;
-use quadbal::controller::{BalanceController, QpController, QpStatus, Reference, State};
+use quadbal::controller::{BalanceController, QpController, Reference, State, TickStatus};
 use quadbal::dynamics::VectorQ;
 use quadbal::ContactSet;
 use rand::Rng;
@@ -23,7 +23,7 @@ fn check(contacts: ContactSet, q_ref: VectorQ, seed: u64) {
         }
         let state = State { q, v };
         let cmd = ctrl.step(&state, &reference, contacts).unwrap();
-        assert_eq!(cmd.status, QpStatus::Solved, "case {n}");
+        assert_eq!(cmd.status, TickStatus::Solved, "case {n}");
         let d = cmd.qdd_ind_desired;
         let err = (cmd.qdd_ind - d).amax();
         let scale = d.amax().max(1.0);

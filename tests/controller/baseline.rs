@@ -4,7 +4,7 @@
 
 use crate::support::*;
 use quadbal::controller::{
-    BalanceController, FrictionModel, PseudoInverseController, QpController, QpStatus, State,
+    BalanceController, FrictionModel, PseudoInverseController, QpController, State, TickStatus,
 };
 use quadbal::dynamics::VectorQ;
 
@@ -24,7 +24,7 @@ fn pseudo_inverse_slips_where_the_qp_does_not() {
         let state = State { q: nominal(), v };
         let a = pinv.step(&state, &reference, set).unwrap();
         let b = qp.step(&state, &reference, set).unwrap();
-        assert_eq!(a.status, QpStatus::Unconstrained);
+        assert_eq!(a.status, TickStatus::Unconstrained);
         assert_eq!(
             a.qdd_ind, a.qdd_ind_desired,
             "the baseline applies the PD law as is"

@@ -3,7 +3,7 @@
 //! margin row, the dynamics equality (35) to 1e-8, and the torques consistent with the plant.
 
 use crate::support::*;
-use quadbal::controller::{BalanceController, FrictionModel, QpController, QpStatus, Settings};
+use quadbal::controller::{BalanceController, FrictionModel, QpController, Settings, TickStatus};
 use quadbal::{ContactSet, Dynamics, GeneratedDynamics};
 
 /// With and without the warm start, and with the pyramid on the active-set solver and on
@@ -44,9 +44,9 @@ fn run<D: Dynamics>(
         // The active-set solver solves the pyramid's QP exactly. On Clarabel's path a tick
         // whose cone is active, or whose polish fails, is Clarabel's interior point, and says
         // so.
-        let exact = matches!(cmd.status, QpStatus::Solved);
+        let exact = matches!(cmd.status, TickStatus::Solved);
         let clarabel_path = friction == FrictionModel::Cone || !settings.solver.active_set;
-        let interior = clarabel_path && cmd.status == QpStatus::InteriorPoint;
+        let interior = clarabel_path && cmd.status == TickStatus::InteriorPoint;
         assert!(exact || interior, "case {n}: status {:?}", cmd.status);
         assert_eq!(cmd.polished, exact, "case {n}");
         interior_ticks += usize::from(interior);

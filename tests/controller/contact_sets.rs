@@ -4,7 +4,7 @@
 use crate::support::*;
 use nalgebra::Vector3;
 use quadbal::controller::{
-    BalanceController, FootTarget, PseudoInverseController, QpController, QpStatus, Reference,
+    BalanceController, FootTarget, PseudoInverseController, QpController, Reference, TickStatus,
 };
 use quadbal::dynamics::{Dynamics, FootVector};
 use quadbal::{ContactSet, Leg};
@@ -30,8 +30,8 @@ fn every_contact_set_gives_a_consistent_command() {
                     assert!(cmd.force(leg).is_none());
                     assert_eq!(cmd.forces.column(leg.index()).norm(), 0.0);
                 }
-                if cmd.status != QpStatus::Unconstrained {
-                    assert_eq!(cmd.status, QpStatus::Solved, "{set}");
+                if cmd.status != TickStatus::Unconstrained {
+                    assert_eq!(cmd.status, TickStatus::Solved, "{set}");
                     assert!(dynamics_residual(&e, set, &cmd) <= 1e-8, "{set}");
                     let fric = friction_violation(&cmd, 0.25, settings().friction_model);
                     assert!(set.n_stance() == 0 || fric <= 1e-7, "{set}: {fric}");
@@ -39,7 +39,7 @@ fn every_contact_set_gives_a_consistent_command() {
                 // The baseline applies the desired accelerations whatever the forces can do: with
                 // fewer than three feet (two point feet exert no moment about the line through
                 // them) its least-squares forces cannot realise them.
-                if cmd.status == QpStatus::Unconstrained && set.n_stance() < 3 {
+                if cmd.status == TickStatus::Unconstrained && set.n_stance() < 3 {
                     continue;
                 }
                 let qdd = plant_acceleration(&e, &cmd);

@@ -5,7 +5,7 @@
 use crate::support::*;
 use quadbal::controller::{
     BalanceController, ControlError, FallbackReason, FootTarget, PseudoInverseController,
-    QpController, QpSolvers, QpStatus, Reference, Settings, State,
+    QpController, QpSolvers, Reference, Settings, State, TickStatus,
 };
 use quadbal::dynamics::{Dynamics, VectorQ};
 use quadbal::{Leg, NumericDynamics};
@@ -199,7 +199,7 @@ fn singular_stance_leg_holds_with_finite_torques_and_a_status() {
     ] {
         // No previous tick: the least-norm forces that carry the body at rest.
         let cmd = ctrl.step(&singular, &at_rest(), four_feet()).unwrap();
-        let QpStatus::SingularLegHold(hold) = cmd.status else {
+        let TickStatus::SingularLegHold(hold) = cmd.status else {
             panic!("{name}: expected a hold, got {:?}", cmd.status);
         };
         assert_eq!(hold.leg, Leg::RF, "{name}");
@@ -224,9 +224,12 @@ fn singular_stance_leg_holds_with_finite_torques_and_a_status() {
             v: VectorQ::from_fn(|i, _| if i == 0 { 0.3 } else { 0.0 }),
         };
         let before = ctrl.step(&pushed, &at_rest(), four_feet()).unwrap();
-        assert!(!matches!(before.status, QpStatus::SingularLegHold(_)));
+        assert!(!matches!(before.status, TickStatus::SingularLegHold(_)));
         let cmd = ctrl.step(&singular, &at_rest(), four_feet()).unwrap();
-        assert!(matches!(cmd.status, QpStatus::SingularLegHold(_)), "{name}");
+        assert!(
+            matches!(cmd.status, TickStatus::SingularLegHold(_)),
+            "{name}"
+        );
         let mut kept = before.forces;
         for j in 0..4 {
             let bound = settings().friction_bound() * kept[(2, j)];
@@ -240,7 +243,7 @@ fn singular_stance_leg_holds_with_finite_torques_and_a_status() {
         assert_eq!(again.forces, kept, "{name}");
         let back = ctrl.step(&rest(), &at_rest(), four_feet()).unwrap();
         assert!(
-            !matches!(back.status, QpStatus::SingularLegHold(_)),
+            !matches!(back.status, TickStatus::SingularLegHold(_)),
             "{name}"
         );
     }
@@ -256,7 +259,7 @@ fn infeasible_qp_falls_back_to_relaxed_cop_rows() {
     s.min_normal_force = 20.0;
     let mut qp = QpController::new(dynamics(), s.clone()).unwrap();
     let cmd = qp.step(&rest(), &at_rest(), four_feet()).unwrap();
-    let QpStatus::SolvedRelaxed(r) = cmd.status else {
+    let TickStatus::SolvedRelaxed(r) = cmd.status else {
         panic!("expected a relaxed solve, got {:?}", cmd.status);
     };
     eprintln!("relaxed: {r:?}");
@@ -272,7 +275,7 @@ fn infeasible_qp_falls_back_to_relaxed_cop_rows() {
     s2.slack_weights.normal_force = 1e4;
     let mut qp = QpController::new(dynamics(), s2).unwrap();
     let cmd = qp.step(&rest(), &at_rest(), four_feet()).unwrap();
-    let QpStatus::SolvedRelaxed(r) = cmd.status else {
+    let TickStatus::SolvedRelaxed(r) = cmd.status else {
         panic!("expected a relaxed solve, got {:?}", cmd.status);
     };
     eprintln!("relaxed: {r:?}");
@@ -286,7 +289,7 @@ fn infeasible_qp_falls_back_to_relaxed_cop_rows() {
     s.margin_four_feet = 0.3;
     let mut qp = QpController::new(dynamics(), s).unwrap();
     let cmd = qp.step(&rest(), &at_rest(), four_feet()).unwrap();
-    assert_eq!(cmd.status, QpStatus::Solved);
+    assert_eq!(cmd.status, TickStatus::Solved);
     assert!(
         cmd.forces.iter().all(|f| f.abs() < 1e-3),
         "{:?}",
@@ -305,7 +308,7 @@ fn infeasible_torque_limits_relax_before_friction() {
     s.slack_weights.normal_force = 1e6; // keep the normal-force rows: relax the torques
     let mut qp = QpController::new(dynamics(), s).unwrap();
     let cmd = qp.step(&rest(), &at_rest(), four_feet()).unwrap();
-    let QpStatus::SolvedRelaxed(r) = cmd.status else {
+    let TickStatus::SolvedRelaxed(r) = cmd.status else {
         panic!("expected a relaxed solve, got {:?}", cmd.status);
     };
     eprintln!("relaxed: {r:?}, tau {:?}", cmd.tau.as_slice());
@@ -328,7 +331,7 @@ fn iteration_limit_gives_a_status_and_finite_polished_forces() {
     v[1] = -0.5;
     let state = State { q: nominal(), v };
     let cmd = qp.step(&state, &at_rest(), four_feet()).unwrap();
-    assert_eq!(cmd.status, QpStatus::MaxIterations);
+    assert_eq!(cmd.status, TickStatus::MaxIterations);
     assert_eq!(cmd.iterations, 2);
     assert!(cmd.tau.iter().all(|t| t.is_finite()));
     let fric = friction_violation(&cmd, s.friction_coefficient, s.friction_model);
@@ -346,7 +349,7 @@ fn active_set_iteration_limit_falls_back_to_clarabel_and_says_so() {
     v[1] = -0.5;
     let state = State { q: nominal(), v };
     let cmd = qp.step(&state, &at_rest(), four_feet()).unwrap();
-    let QpStatus::Fallback(f) = cmd.status else {
+    let TickStatus::Fallback(f) = cmd.status else {
         panic!("expected a fallback, got {:?}", cmd.status);
     };
     assert_eq!(f.reason, FallbackReason::MaxIterations, "{f:?}");
@@ -362,7 +365,7 @@ fn active_set_iteration_limit_falls_back_to_clarabel_and_says_so() {
     // The same answer as the active-set solver without the limit.
     let mut full = QpController::new(dynamics(), settings()).unwrap();
     let exact = full.step(&state, &at_rest(), four_feet()).unwrap();
-    assert_eq!(exact.status, QpStatus::Solved);
+    assert_eq!(exact.status, TickStatus::Solved);
     assert_eq!(exact.solvers, QpSolvers::ActiveSet);
     let diff = (exact.forces - cmd.forces).abs().max();
     assert!(diff <= 1e-6, "forces differ by {diff:e} N");

@@ -1,7 +1,7 @@
 //! A minimum normal force: every stance foot keeps at least f_min, the other rows still hold.
 
 use crate::support::*;
-use quadbal::controller::{BalanceController, QpController, QpStatus};
+use quadbal::controller::{BalanceController, QpController, TickStatus};
 
 #[test]
 fn every_stance_foot_keeps_the_minimum_normal_force() {
@@ -15,7 +15,7 @@ fn every_stance_foot_keeps_the_minimum_normal_force() {
         state.v *= 3.0;
         for set in [four_feet(), three_feet()] {
             let cmd = ctrl.step(&state, &at_rest(), set).unwrap();
-            assert_eq!(cmd.status, QpStatus::Solved, "case {n} {set}");
+            assert_eq!(cmd.status, TickStatus::Solved, "case {n} {set}");
             for (leg, f) in cmd.stance_forces() {
                 assert!(f.z >= 40.0 - 1e-7, "case {n} {set} {leg}: F_z = {}", f.z);
             }

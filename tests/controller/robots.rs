@@ -6,7 +6,7 @@
 //! accelerations, all checked against that robot's numeric dynamics.
 
 use crate::support::*;
-use quadbal::controller::{BalanceController, QpController, QpStatus, Reference, Settings};
+use quadbal::controller::{BalanceController, QpController, Reference, Settings, TickStatus};
 use quadbal::{ContactSet, Leg, NumericDynamics};
 
 #[test]
@@ -28,7 +28,7 @@ fn the_qp_keeps_its_constraints_on_every_robot() {
                 let tag = format!("{robot}, {contacts}, case {n}");
                 let cmd = ctrl.step(&state, &reference, contacts).unwrap();
                 assert!(
-                    matches!(cmd.status, QpStatus::Solved),
+                    matches!(cmd.status, TickStatus::Solved),
                     "{tag}: {:?}",
                     cmd.status
                 );

@@ -3,7 +3,7 @@
 //! still hold.
 
 use crate::support::*;
-use quadbal::controller::{BalanceController, QpController, QpStatus};
+use quadbal::controller::{BalanceController, QpController, TickStatus};
 use quadbal::{Model, NumericDynamics};
 
 #[test]
@@ -29,7 +29,7 @@ fn torques_stay_within_tight_limits() {
             if free.tau.amax() > 12.0 {
                 binding += 1;
             }
-            assert_eq!(cmd.status, QpStatus::Solved, "case {n} {set}");
+            assert_eq!(cmd.status, TickStatus::Solved, "case {n} {set}");
             let worst = cmd.tau.amax();
             assert!(worst <= 12.0 + 1e-6, "case {n} {set}: |tau| = {worst}");
             let e = eval(&d, set, &state);

@@ -10,8 +10,8 @@
 use crate::controller_support::*;
 use crate::counting_alloc::allocations;
 use quadbal::controller::{
-    BalanceController, FrictionModel, PseudoInverseController, QpController, QpSolvers, QpStatus,
-    State,
+    BalanceController, FrictionModel, PseudoInverseController, QpController, QpSolvers, State,
+    TickStatus,
 };
 use quadbal::ContactSet;
 
@@ -37,7 +37,7 @@ fn count<C: BalanceController>(ctrl: &mut C, sets: &[ContactSet], states: &[Stat
                         QpSolvers::Clarabel | QpSolvers::LastActiveSet => counts.clarabel += 1,
                         QpSolvers::ActiveSetThenClarabel => counts.both += 1,
                     }
-                    counts.relaxed += usize::from(matches!(c.status, QpStatus::SolvedRelaxed(_)));
+                    counts.relaxed += usize::from(matches!(c.status, TickStatus::SolvedRelaxed(_)));
                     counts.warm += usize::from(c.warm_started);
                     if n > 0 {
                         eprintln!("{n} allocations in a tick by {:?}", c.solvers);

@@ -7,7 +7,7 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
-use quadbal::controller::{BalanceController, QpController, QpStatus, Reference, Settings, State};
+use quadbal::controller::{BalanceController, QpController, TickStatus, Reference, Settings, State};
 use quadbal::{ContactSet, Dynamics, Leg, VectorQ};
 
 struct Counting;
@@ -69,7 +69,7 @@ fn control_ticks_do_not_allocate_in_a_dependant() {
             let n = COUNT.load(Ordering::Relaxed);
             let command = command.unwrap();
             assert!(command.tau.iter().all(|t| t.is_finite()));
-            if command.warm_started || command.status == QpStatus::Unconstrained {
+            if command.warm_started || command.status == TickStatus::Unconstrained {
                 reused += 1;
                 allocations_reused += n;
             } else {

@@ -7,7 +7,7 @@ use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus};
 use super::assembly::{Buffers, QpData};
 use super::layout::{Layout, MAX_ROWS, NX};
 use crate::controller::error::ControlError;
-use crate::controller::reference::QpStatus;
+use crate::controller::reference::TickStatus;
 use crate::controller::settings::Settings;
 use crate::ContactSet;
 
@@ -121,14 +121,14 @@ impl QpInstance {
 }
 
 /// The controller's status of a primary QP from Clarabel's, when its solution could not be
-/// polished to the exact one (a polished solve is [`QpStatus::Solved`]): Clarabel's `Solved` is
+/// polished to the exact one (a polished solve is [`TickStatus::Solved`]): Clarabel's `Solved` is
 /// then its interior point, at its tolerances.
-pub(in crate::controller) fn qp_status(status: SolverStatus) -> QpStatus {
+pub(in crate::controller) fn qp_status(status: SolverStatus) -> TickStatus {
     match status {
-        SolverStatus::Solved => QpStatus::InteriorPoint,
-        SolverStatus::AlmostSolved => QpStatus::AlmostSolved,
-        SolverStatus::MaxIterations | SolverStatus::MaxTime => QpStatus::MaxIterations,
-        _ => QpStatus::Inaccurate,
+        SolverStatus::Solved => TickStatus::InteriorPoint,
+        SolverStatus::AlmostSolved => TickStatus::AlmostSolved,
+        SolverStatus::MaxIterations | SolverStatus::MaxTime => TickStatus::MaxIterations,
+        _ => TickStatus::Inaccurate,
     }
 }
 
