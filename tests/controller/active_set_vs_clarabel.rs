@@ -81,9 +81,19 @@ fn kkt(d: &DenseProblem) -> f64 {
     worst
 }
 
+/// States per robot and contact set: 40 in `cargo test`; `QUADBAL_QP_STATES` for a longer run
+/// (`QUADBAL_QP_STATES=2000 cargo test --release --test controller active_set_vs_clarabel --
+/// --nocapture` compares 220,000 QPs in a few minutes).
+fn states_per_set() -> usize {
+    std::env::var("QUADBAL_QP_STATES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(40)
+}
+
 #[test]
 fn the_active_set_solver_finds_clarabels_optimum_on_the_controllers_qps() {
-    let states_per_set = 40;
+    let states_per_set = states_per_set();
     let mut iterations_cold = Vec::new();
     let mut iterations_warm = Vec::new();
     let (mut compared, mut infeasible, mut clarabel_short) = (0, 0, 0);
