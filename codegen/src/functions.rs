@@ -3,7 +3,8 @@
 //! dispatch over the robots, from the same entries.
 
 /// The generated functions every robot has, in the order of `RobotFunctions`' fields: (what it
-/// computes, its name, its parameters, the arguments passed on).
+/// computes, its name, its parameters, the arguments passed on). The `chidot` matrices are not
+/// among them: only `derive --with-chidot` derives them, and nothing calls them.
 pub(crate) const DISPATCH: [(&str, &str, &[&str], &str); 12] = [
     (
         "M(q) (NV x NV, column-major).",
@@ -87,17 +88,6 @@ pub(crate) const DISPATCH: [(&str, &str, &[&str], &str); 12] = [
         "set, q, v_ind, chidot_v",
     ),
     (
-        "chidot(q, chi v_ind) of the contact set (NV x n_ind, the rest zeroed).",
-        "chidot",
-        &[
-            "set: ContactSet",
-            "q: &[f64; NQ]",
-            "v_ind: &[f64; NV]",
-            "chidot: &mut [f64; NV * NV]",
-        ],
-        "set, q, v_ind, chidot",
-    ),
-    (
         "chi and chidot v_ind of the contact set in one call.",
         "contact_terms",
         &[
@@ -109,6 +99,23 @@ pub(crate) const DISPATCH: [(&str, &str, &[&str], &str); 12] = [
         ],
         "set, q, v_ind, chi, chidot_v",
     ),
+    (
+        "What a control tick needs, in one call: all_terms, and the contact set's chi and chidot v_ind with v_ind taken from v.",
+        "tick_terms",
+        &[
+            "set: ContactSet",
+            "q: &[f64; NQ]",
+            "v: &[f64; NV]",
+            "m: &mut [f64; NV * NV]",
+            "h: &mut [f64; NV]",
+            "p: &mut [f64; 3 * N_LEGS]",
+            "j: &mut [f64; 3 * N_LEGS * NV]",
+            "det: &mut [f64; N_LEGS]",
+            "chi: &mut [f64; NV * NV]",
+            "chidot_v: &mut [f64; NV]",
+        ],
+        "set, q, v, m, h, p, j, det, chi, chidot_v",
+    ),
 ];
 
 /// Where a robot's crate has the function `name`: at its root (re-exported from `dynamics` or
@@ -119,6 +126,7 @@ pub(crate) fn function_path(name: &str) -> &str {
         "chidot_v" => "contact::chidot_v",
         "chidot" => "contact::chidot",
         "contact_terms" => "contact::contact_terms",
+        "tick_terms" => "contact::tick_terms",
         other => other,
     }
 }

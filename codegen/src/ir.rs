@@ -13,7 +13,7 @@ pub type Shapes = Vec<(usize, usize)>;
 /// The IR format this emitter reads.
 pub const FORMAT: &str = "quadbal-ir";
 /// The IR version this emitter reads.
-pub const VERSION: u32 = 2;
+pub const VERSION: u32 = 3;
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -74,6 +74,9 @@ pub enum Kind {
     Chidot,
     /// chi and chidot_v of one contact set in one function.
     ContactTerms,
+    /// `all_terms` and `contact_terms` of one contact set in one function, from (q, v): what a
+    /// control tick needs.
+    TickTerms,
 }
 
 impl Kind {
@@ -87,7 +90,9 @@ impl Kind {
             | Kind::FootJacobians
             | Kind::FootJdotV
             | Kind::LegJacobianDeterminants => "kinematics",
-            Kind::Chi | Kind::ChidotV | Kind::Chidot | Kind::ContactTerms => "contact",
+            Kind::Chi | Kind::ChidotV | Kind::Chidot | Kind::ContactTerms | Kind::TickTerms => {
+                "contact"
+            }
         }
     }
 
@@ -234,6 +239,18 @@ impl Ir {
                 vec![(nv, nv), (nv, 1), (3, nl), (3 * nl, nv), (nl, 1)],
             ),
             Kind::ContactTerms => (vec![(nq, 1), (ni, 1)], vec![(nv, ni), (nv, 1)]),
+            Kind::TickTerms => (
+                vec![(nq, 1), (nv, 1)],
+                vec![
+                    (nv, nv),
+                    (nv, 1),
+                    (3, nl),
+                    (3 * nl, nv),
+                    (nl, 1),
+                    (nv, ni),
+                    (nv, 1),
+                ],
+            ),
         }
     }
 

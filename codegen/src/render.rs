@@ -88,6 +88,8 @@ struct DispatchView {
 #[template(path = "contact.rs", escape = "none")]
 struct ContactTemplate<'a> {
     banner: &'a str,
+    /// `use crate::{ContactSet, ...};` with the constants the dispatch's array lengths name.
+    imports: String,
     modules: Vec<String>,
     dispatch: Vec<DispatchView>,
 }
@@ -119,6 +121,19 @@ fn signature(kind: Kind) -> Signature {
         Kind::ChidotV => ("chidot_v", &["NQ", "N_IND"], &["NV"]),
         Kind::Chidot => ("chidot", &["NQ", "N_IND"], &["NV * N_IND"]),
         Kind::ContactTerms => ("contact_terms", &["NQ", "N_IND"], &["NV * N_IND", "NV"]),
+        Kind::TickTerms => (
+            "tick_terms",
+            &["NQ", "NV"],
+            &[
+                "NV * NV",
+                "NV",
+                "3 * N_LEGS",
+                "3 * N_LEGS * NV",
+                "N_LEGS",
+                "NV * N_IND",
+                "NV",
+            ],
+        ),
     };
     Signature {
         name,
@@ -133,6 +148,7 @@ fn dispatch_doc(kind: Kind) -> &'static str {
         Kind::Chi => "chi(q) (NV x n_ind) into the first NV * n_ind entries of `chi` and zeroes the rest",
         Kind::Chidot => "chidot(q, chi v_ind) (NV x n_ind) into the first NV * n_ind entries and zeroes the rest",
         Kind::ContactTerms => "chi(q) (NV x n_ind) into the first NV * n_ind entries of `chi`, zeroing the rest, and\nchidot(q, chi v_ind) v_ind into `chidot_v`, in one call that shares their common work",
+        Kind::TickTerms => "M(q), h(q, v), the foot positions and Jacobians and det J_L (as `all_terms`), chi(q)\n(NV x n_ind) into the first NV * n_ind entries of `chi`, zeroing the rest, and\nchidot(q, chi v_ind) v_ind into `chidot_v` with v_ind taken from v (as `contact_terms`),\nin one call that shares their common work",
         _ => "chidot(q, chi v_ind) v_ind into `chidot_v`",
     }
 }
@@ -164,6 +180,22 @@ fn imports(lengths: &[&str]) -> String {
             "use crate::{{{}}};",
             used.into_iter().collect::<Vec<_>>().join(", ")
         ),
+    }
+}
+
+/// The contact module's import: `ContactSet` and the constants its dispatch functions' array
+/// lengths name (in the order rustfmt keeps them, `ContactSet` first).
+fn contact_imports(lengths: &[&str]) -> String {
+    let consts = imports(lengths);
+    let names = consts
+        .trim_start_matches("use crate::")
+        .trim_end_matches(';')
+        .trim_start_matches('{')
+        .trim_end_matches('}');
+    if names.is_empty() {
+        "use crate::ContactSet;".to_owned()
+    } else {
+        format!("use crate::{{ContactSet, {names}}};")
     }
 }
 
@@ -392,7 +424,13 @@ const TOP_MODULES: [(&str, &str); 2] = [
     ),
 ];
 
-const PER_SET: [Kind; 4] = [Kind::Chi, Kind::ChidotV, Kind::Chidot, Kind::ContactTerms];
+const PER_SET: [Kind; 5] = [
+    Kind::Chi,
+    Kind::ChidotV,
+    Kind::Chidot,
+    Kind::ContactTerms,
+    Kind::TickTerms,
+];
 
 /// The name of the shared crate of the generated tree (`generated/types/`,
 /// `quadbal-generated-types`): no robot may take it, its crate would have the same package name.
@@ -531,7 +569,10 @@ pub fn render(
         modules.push(module);
     }
     let mut dispatch = Vec::new();
+    let mut dispatch_lengths = Vec::new();
     for kind in &kinds {
+        let sig = signature(*kind);
+        dispatch_lengths.extend(sig.inputs.iter().chain(sig.outputs).copied());
         // Port names agree across the sets (checked by `Ir::parse`): take the first set's.
         let f = ir
             .functions
@@ -547,6 +588,7 @@ pub fn render(
         "contact.rs",
         &ContactTemplate {
             banner: &b,
+            imports: contact_imports(&dispatch_lengths),
             modules,
             dispatch,
         },

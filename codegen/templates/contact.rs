@@ -5,7 +5,7 @@
 pub mod {{ m }};
 {%- endfor %}
 
-use crate::{ContactSet, NQ, NV};
+{{ imports }}
 {%- for d in dispatch %}
 
 {%- for line in d.doc %}

@@ -308,7 +308,7 @@ fn toy_ir(name: &str, path: &str, sha256: &str) -> String {
     let dense = |n: usize| serde_json::json!({"name": "q", "nrow": n, "ncol": 1, "colind": [0, n], "row": (0..n).collect::<Vec<_>>()});
     serde_json::json!({
         "format": "quadbal-ir",
-        "version": 2,
+        "version": 3,
         "model": {"name": name, "path": path, "sha256": sha256},
         "generator": {"casadi": "3.8.2"},
         "dims": {"nq": 18, "nv": 18, "n_base": 6, "n_legs": 4, "joints_per_leg": 3},

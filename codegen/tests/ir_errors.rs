@@ -10,7 +10,7 @@ fn ir() -> Value {
     let dense = |n: usize| json!({"name": "x", "nrow": n, "ncol": 1, "colind": [0, n], "row": (0..n).collect::<Vec<_>>()});
     json!({
         "format": "quadbal-ir",
-        "version": 2,
+        "version": 3,
         "model": {"name": "toy", "path": "models/toy.toml", "sha256": "00"},
         "generator": {"casadi": "3.8.2"},
         "dims": {"nq": 18, "nv": 18, "n_base": 6, "n_legs": 4, "joints_per_leg": 3},
@@ -267,7 +267,7 @@ fn non_finite_constant_is_rejected() {
 
 #[test]
 fn other_ir_versions_are_rejected() {
-    for version in [1, 3] {
+    for version in [1, 2, 4] {
         let mut v = ir();
         v["version"] = json!(version);
         assert!(matches!(parse(&v), Err(EmitError::Version { .. })));

@@ -389,28 +389,6 @@ impl Robot {
         }
     }
 
-    /// chidot(q, chi v_ind) of the contact set (NV x n_ind, the rest zeroed).
-    pub fn chidot(
-        self,
-        set: ContactSet,
-        q: &[f64; NQ],
-        v_ind: &[f64; NV],
-        chidot: &mut [f64; NV * NV],
-    ) {
-        match self {
-            #[cfg(feature = "anymal_c")]
-            Robot::AnymalC => anymal_c::contact::chidot(set, q, v_ind, chidot),
-            #[cfg(feature = "go1")]
-            Robot::Go1 => go1::contact::chidot(set, q, v_ind, chidot),
-            #[cfg(feature = "hyq")]
-            Robot::Hyq => hyq::contact::chidot(set, q, v_ind, chidot),
-            #[cfg(feature = "solo12")]
-            Robot::Solo12 => solo12::contact::chidot(set, q, v_ind, chidot),
-            #[cfg(feature = "starleth")]
-            Robot::Starleth => starleth::contact::chidot(set, q, v_ind, chidot),
-        }
-    }
-
     /// chi and chidot v_ind of the contact set in one call.
     pub fn contact_terms(
         self,
@@ -431,6 +409,38 @@ impl Robot {
             Robot::Solo12 => solo12::contact::contact_terms(set, q, v_ind, chi, chidot_v),
             #[cfg(feature = "starleth")]
             Robot::Starleth => starleth::contact::contact_terms(set, q, v_ind, chi, chidot_v),
+        }
+    }
+
+    /// What a control tick needs, in one call: all_terms, and the contact set's chi and chidot v_ind with v_ind taken from v.
+    pub fn tick_terms(
+        self,
+        set: ContactSet,
+        q: &[f64; NQ],
+        v: &[f64; NV],
+        m: &mut [f64; NV * NV],
+        h: &mut [f64; NV],
+        p: &mut [f64; 3 * N_LEGS],
+        j: &mut [f64; 3 * N_LEGS * NV],
+        det: &mut [f64; N_LEGS],
+        chi: &mut [f64; NV * NV],
+        chidot_v: &mut [f64; NV],
+    ) {
+        match self {
+            #[cfg(feature = "anymal_c")]
+            Robot::AnymalC => {
+                anymal_c::contact::tick_terms(set, q, v, m, h, p, j, det, chi, chidot_v)
+            }
+            #[cfg(feature = "go1")]
+            Robot::Go1 => go1::contact::tick_terms(set, q, v, m, h, p, j, det, chi, chidot_v),
+            #[cfg(feature = "hyq")]
+            Robot::Hyq => hyq::contact::tick_terms(set, q, v, m, h, p, j, det, chi, chidot_v),
+            #[cfg(feature = "solo12")]
+            Robot::Solo12 => solo12::contact::tick_terms(set, q, v, m, h, p, j, det, chi, chidot_v),
+            #[cfg(feature = "starleth")]
+            Robot::Starleth => {
+                starleth::contact::tick_terms(set, q, v, m, h, p, j, det, chi, chidot_v)
+            }
         }
     }
 }

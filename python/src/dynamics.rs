@@ -76,6 +76,17 @@ impl Dynamics for AnyDynamics {
     ) {
         forward!(self, d => d.contact_terms(set, q, v_ind, chi, chidot_v))
     }
+    fn tick_terms(
+        &self,
+        set: ContactSet,
+        q: &VectorQ,
+        v: &VectorQ,
+        all: &mut AllTerms,
+        chi: &mut MatrixV,
+        chidot_v: &mut VectorQ,
+    ) {
+        forward!(self, d => d.tick_terms(set, q, v, all, chi, chidot_v))
+    }
 }
 
 impl AnyDynamics {

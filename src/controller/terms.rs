@@ -116,7 +116,17 @@ impl Terms {
         ratio: f64,
     ) -> Result<(), ControlError> {
         let q = &state.q;
-        dynamics.all_terms(q, &state.v, &mut self.all);
+        // One call for the whole set, so that the generated code shares the work of M, h, the
+        // foot Jacobians and chi. A stance leg that the check below finds singular may leave
+        // chi's rows non-finite; the check returns before anything reads them.
+        dynamics.tick_terms(
+            contacts,
+            q,
+            &state.v,
+            &mut self.all,
+            &mut self.chi,
+            &mut self.chidot_v,
+        );
         for leg in contacts.stance_legs() {
             let det = self.all.leg_jacobian_determinants[leg.index()];
             let r = (det / nominal_det[leg.index()]).abs();
@@ -135,7 +145,6 @@ impl Terms {
                 }
             }
         }
-        dynamics.contact_terms(contacts, q, &self.v_ind, &mut self.chi, &mut self.chidot_v);
         let swing_targets = contacts
             .swing_legs()
             .any(|leg| reference.swing_feet[leg.index()].is_some());

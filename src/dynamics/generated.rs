@@ -164,4 +164,29 @@ impl Dynamics for GeneratedDynamics {
             &mut chidot_v.data.0[0],
         );
     }
+
+    /// One generated function per contact set (`tick_terms`): `all_terms` and `contact_terms`
+    /// on one expression graph, v_ind taken from v inside it.
+    fn tick_terms(
+        &self,
+        set: ContactSet,
+        q: &VectorQ,
+        v: &VectorQ,
+        all: &mut AllTerms,
+        chi: &mut MatrixV,
+        chidot_v: &mut VectorQ,
+    ) {
+        (self.code.tick_terms)(
+            gen_set(set),
+            &q.data.0[0],
+            &v.data.0[0],
+            flat_mut(&mut all.mass_matrix.data.0),
+            &mut all.nonlinear_effects.data.0[0],
+            flat_mut(&mut all.foot_positions.data.0),
+            flat_mut(&mut all.foot_jacobians.data.0),
+            &mut all.leg_jacobian_determinants,
+            flat_mut(&mut chi.data.0),
+            &mut chidot_v.data.0[0],
+        );
+    }
 }

@@ -104,6 +104,27 @@ pub trait Dynamics {
         self.chi(set, q, chi);
         self.chidot_v(set, q, v_ind, chidot_v);
     }
+
+    /// Everything one control tick needs for `set` at (q, v), in one call: the terms of
+    /// [`Dynamics::all_terms`] into `all`, and chi and chidot(q, chi v_ind) v_ind of
+    /// [`Dynamics::contact_terms`] with v_ind = [`independent_velocity`]`(set, v)`. Equal to those
+    /// two calls, which is what this default does; the generated code does it in one function,
+    /// so that what the two share (the joints' sines and cosines, the rotations, the legs'
+    /// Jacobians) is computed once. A singular stance leg (see `all.leg_jacobian_determinants`)
+    /// leaves chi and chidot v non-finite on its rows; the caller checks the determinants.
+    fn tick_terms(
+        &self,
+        set: ContactSet,
+        q: &VectorQ,
+        v: &VectorQ,
+        all: &mut AllTerms,
+        chi: &mut MatrixV,
+        chidot_v: &mut VectorQ,
+    ) {
+        self.all_terms(q, v, all);
+        let v_ind = independent_velocity(set, v);
+        self.contact_terms(set, q, &v_ind, chi, chidot_v);
+    }
 }
 
 /// |det J_L,j| (m^3) below which a stance leg counts as singular and chi is not formed. A leg of

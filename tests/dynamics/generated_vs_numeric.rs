@@ -1,7 +1,7 @@
 //! The generated code against the hand-written numeric RNEA/CRBA, term by term, on 1,000 seeded
 //! random states, and chi/chidot for all 16 contact sets; the fused calls (`all_terms`,
-//! `contact_terms`: one generated function each, the numeric side the trait's default of
-//! separate calls) likewise.
+//! `contact_terms` and per contact set `tick_terms`: one generated function each, the numeric
+//! side the trait's default of separate calls) likewise.
 
 use crate::support::{models, random_state, rel_err, rng};
 use quadbal::dynamics::{
@@ -145,6 +145,26 @@ fn generated_fused_terms_equal_numeric_for(model: &Model) {
                     e < TOL,
                     "{robot}: contact_terms of {set}: chidot v_ind {e:e}"
                 );
+                // The fused tick function against the numeric reference's (the trait's
+                // default: all_terms, then contact_terms with v_ind from v).
+                let (mut ta, mut tb) = (AllTerms::default(), AllTerms::default());
+                gen.tick_terms(set, &q, &v, &mut ta, &mut chi_a, &mut cv_a);
+                num.tick_terms(set, &q, &v, &mut tb, &mut chi_b, &mut cv_b);
+                let errors = [
+                    ("M", rel_err(&ta.mass_matrix, &tb.mass_matrix)),
+                    ("h", rel_err(&ta.nonlinear_effects, &tb.nonlinear_effects)),
+                    (
+                        "foot positions",
+                        rel_err(&ta.foot_positions, &tb.foot_positions),
+                    ),
+                    ("J", rel_err(&ta.foot_jacobians, &tb.foot_jacobians)),
+                    ("det J_L", rel_err(&det(&ta), &det(&tb))),
+                    ("chi", rel_err(&chi_a, &chi_b)),
+                    ("chidot v_ind", rel_err(&cv_a, &cv_b)),
+                ];
+                for (name, e) in errors {
+                    assert!(e < TOL, "{robot}: tick_terms of {set}: {name} {e:e}");
+                }
             }
         }
     }

@@ -47,7 +47,7 @@ def derive_command(args) -> int:
     from .derive import derive
     from .ir import build_ir, write_ir
 
-    derivation = derive(model, use_cse=not args.no_cse, with_chidot=not args.no_chidot)
+    derivation = derive(model, use_cse=not args.no_cse, with_chidot=args.with_chidot)
     t1 = time.perf_counter()
     # The model file's path as the Rust validator was given it, e.g. models/starleth.toml.
     ir = build_ir(model, model.path, derivation.specs)
@@ -148,7 +148,9 @@ def main(argv: list[str] | None = None) -> int:
     )
     d.add_argument("--out", required=True, help="IR file to write, e.g. target/codegen/ir.json")
     d.add_argument("--no-cse", action="store_true", help="skip CasADi's common subexpression elimination")
-    d.add_argument("--no-chidot", action="store_true", help="leave out the chidot_<set> matrices")
+    d.add_argument("--with-chidot", action="store_true",
+                   help="also derive the chidot_<set> matrices (18 x n_ind), which nothing in "
+                   "quadbal calls and the default build leaves out")
     d.set_defaults(run=derive_command)
     add_import_parser(sub)
     args = parser.parse_args(argv)

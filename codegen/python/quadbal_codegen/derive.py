@@ -574,7 +574,7 @@ class Derivation:
     kept formulation of each function they fuse (``fusions``: fused name -> parts).
     """
 
-    def __init__(self, model: Model, use_cse: bool = True, with_chidot: bool = True):
+    def __init__(self, model: Model, use_cse: bool = True, with_chidot: bool = False):
         self.model = model
         self.tree = build_tree(model)
         self.use_cse = use_cse
@@ -926,6 +926,38 @@ class Derivation:
             + ": equal to `chi` and `chidot_v`, whose formulations (leg frames) it reuses.",
             "contact_terms", [f"chi_{name}", f"chidot_v_{name}"], contact_set=bits)
 
+    def tick_terms(self, bits):
+        """Everything one control tick asks of the dynamics for a contact set, from (q, v): the
+        outputs of ``all_terms`` and of ``contact_terms_<set>`` on one expression graph, with
+        v_ind taken from v (the body rates, then the swing legs' joint rates, as the controller
+        takes it). What the two share (each joint's sine and cosine, the body rotation, the leg
+        rotations and levers that both the world-frame foot Jacobians and the stance legs'
+        Jacobian inverses are built from) is then computed once instead of once per call."""
+        name = contact_set_name(bits)
+        n_ind = len(self.independent(bits))
+        ind = self.independent(bits)
+        parts = ["all_terms", f"contact_terms_{name}"]
+        whole = [self.built[p].candidates[self.built[p].kept] for p in self.fusions["all_terms"]]
+        contact = [self.built[p].candidates[self.built[p].kept]
+                   for p in self.fusions[f"contact_terms_{name}"]]
+
+        def fused(a):
+            outputs = [out for term in whole for out in term(a)]
+            # The contact terms read v_ind: the same SX elements of v, so the graph is shared.
+            sub = Args(a.q, a.kin, ca.vertcat(*[a.v[i] for i in ind]), "v_ind")
+            outputs += [out for term in contact for out in term(sub)]
+            return outputs
+
+        self.fusions[f"tick_terms_{name}"] = parts
+        return self._add(
+            f"tick_terms_{name}", "contact",
+            f"M(q), h(q, v), the world foot positions, the world-frame foot Jacobians, det J_L,j, "
+            f"chi(q) (18 x {n_ind}) and chidot(q, chi v_ind) v_ind for {contact_set_label(bits)}, "
+            "with v_ind = [v_body; the swing legs' joint rates] taken from v: everything a "
+            "control tick needs, in one function that computes what they share once; equal to "
+            f"`all_terms(q, v)` and `contact_terms(q, v_ind)`, whose formulations it reuses.",
+            "tick_terms", {"fused": fused}, ("v", NV), contact_set=bits)
+
     # ---- all
     def build(self) -> list[FunctionSpec]:
         """Derive everything. The contact functions' layouts (frames) are chosen on the full
@@ -965,7 +997,11 @@ class Derivation:
         for bits in range(full + 1):
             self.contact_terms(bits)
         self.timings["contact_terms"] = time.perf_counter() - t0
-        kind_order = {"chi": 0, "chidot_v": 1, "chidot": 2, "contact_terms": 3}
+        t0 = time.perf_counter()
+        for bits in range(full + 1):
+            self.tick_terms(bits)
+        self.timings["tick_terms"] = time.perf_counter() - t0
+        kind_order = {"chi": 0, "chidot_v": 1, "chidot": 2, "contact_terms": 3, "tick_terms": 4}
         self.specs.sort(key=lambda s: (s.contact_set is not None, s.contact_set or 0,
                                        kind_order.get(s.kind, 0)))
         return self.specs
@@ -975,8 +1011,12 @@ class Derivation:
 LAYOUTS = tuple((f, f) for f in LEG_FRAMES)
 
 
-def derive(model: Model, use_cse: bool = True, with_chidot: bool = True) -> Derivation:
-    """Derive every function of the IR; returns the Derivation (``.specs``, ``.choices``)."""
+def derive(model: Model, use_cse: bool = True, with_chidot: bool = False) -> Derivation:
+    """Derive every function of the IR; returns the Derivation (``.specs``, ``.choices``).
+
+    ``with_chidot``: also the ``chidot_<set>`` matrices. Nothing in quadbal calls them (the
+    controller needs chidot v_ind only), and they were about 28 % of the generated lines, so the
+    default build leaves them out (``derive --with-chidot`` puts them in)."""
     d = Derivation(model, use_cse=use_cse, with_chidot=with_chidot)
     d.build()
     return d

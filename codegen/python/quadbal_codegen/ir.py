@@ -14,7 +14,7 @@ from .derive import N_BASE, N_LEGS, NQ, NV, FunctionSpec
 from .model import JOINT_DOCS, JOINT_NAMES, JOINTS_PER_LEG, LEG_DOCS, LEG_NAMES, Model
 
 FORMAT = "quadbal-ir"
-VERSION = 2
+VERSION = 3
 
 
 def op_names() -> dict[int, str]:

@@ -1,4 +1,5 @@
-"""The contact maps: chi, chidot v_ind and chidot for all 16 contact sets (SPEC section 3, 6)."""
+"""The contact maps: chi, chidot v_ind and chidot for all 16 contact sets (SPEC section 3, 6),
+and the fused functions against the separate ones."""
 
 import numpy as np
 import pytest
@@ -129,6 +130,36 @@ def test_all_terms_equal_the_separate_functions(functions, perturbed, states):
             assert close(P, fns["foot_positions"](q))
             assert close(J, fns["foot_jacobians"](q))
             assert close(det, fns["leg_jacobian_determinants"](q))
+
+
+@pytest.mark.parametrize("bits", SETS)
+def test_tick_terms_equal_all_terms_and_contact_terms(bits, functions, perturbed, states):
+    """The controller's one call per tick against the two it replaces, v_ind taken from v."""
+    name = contact_set_name(bits)
+    for fns in (functions, perturbed[1]):
+        for q, v in states:
+            out = fns[f"tick_terms_{name}"](q, v)
+            v_ind = np.asarray(v).ravel()[independent(bits)]
+            ref = list(fns["all_terms"](q, v)) + list(fns[f"contact_terms_{name}"](q, v_ind))
+            assert len(out) == len(ref) == 7
+            for a, b in zip(out, ref):
+                assert close(a, b)
+
+
+@pytest.fixture(scope="module")
+def with_chidot(model):
+    """``derive --with-chidot``: the chidot_<set> matrices the default build leaves out."""
+    from quadbal_codegen.derive import derive
+
+    return {s.name: s.function for s in derive(model, with_chidot=True).specs}
+
+
+def test_chidot_matrices_only_with_the_option(functions, with_chidot, states):
+    assert not any(n.startswith("chidot_stance") or n == "chidot_flight" for n in functions)
+    for bits in SETS:
+        assert f"chidot_{contact_set_name(bits)}" in with_chidot
+    for bits in (1, 6, 11, 15):
+        test_chidot_v_is_the_derivative_of_chi_along_qd(bits, with_chidot, states)
 
 
 def test_chi_matches_a_dense_solve(functions, states):

@@ -16,12 +16,16 @@ MODULES = {"mass_matrix": "dynamics", "nonlinear_effects": "dynamics", "gravity"
            "all_terms": "dynamics", "foot_positions": "kinematics",
            "foot_jacobians": "kinematics", "foot_jdot_v": "kinematics",
            "leg_jacobian_determinants": "kinematics", "chi": "contact", "chidot_v": "contact",
-           "chidot": "contact", "contact_terms": "contact"}
+           "chidot": "contact", "contact_terms": "contact", "tick_terms": "contact"}
 KINDS = set(MODULES)
 #: The fused kinds and the functions whose outputs they have, in order.
 FUSED = {"all_terms": ["mass_matrix", "nonlinear_effects", "foot_positions", "foot_jacobians",
                        "leg_jacobian_determinants"],
-         "contact_terms": ["chi", "chidot_v"]}
+         "contact_terms": ["chi", "chidot_v"],
+         "tick_terms": ["all_terms", "contact_terms"]}
+#: Parts of a per-set fused function that are one function for all sets (`tick_terms_<set>`
+#: has the outputs of `all_terms` and of `contact_terms_<set>`).
+WHOLE = {"all_terms"}
 RUST_KEYWORDS = {"as", "break", "const", "continue", "crate", "else", "enum", "extern", "false",
                  "fn", "for", "if", "impl", "in", "let", "loop", "match", "mod", "move", "mut",
                  "pub", "ref", "return", "self", "static", "struct", "super", "trait", "true",
@@ -36,7 +40,7 @@ def ir(model, specs, tmp_path_factory):
 
 
 def test_header(ir, model):
-    assert ir["format"] == "quadbal-ir" and ir["version"] == 2
+    assert ir["format"] == "quadbal-ir" and ir["version"] == 3
     assert ir["model"] == {"name": "starleth", "path": "models/starleth.toml", "sha256": model.sha256}
     assert ir["generator"]["casadi"] == ca.__version__
     assert ir["dims"] == {"nq": 18, "nv": 18, "n_base": 6, "n_legs": 4, "joints_per_leg": 3}
@@ -55,7 +59,8 @@ def test_functions_and_order(ir):
     assert sets == sorted(sets) and set(sets) == set(range(1 << N_LEGS))
     for bits in range(1 << N_LEGS):
         kinds = [f["kind"] for f in ir["functions"] if f["contact_set"] == bits]
-        assert kinds == ["chi", "chidot_v", "chidot", "contact_terms"]
+        # no chidot: the default build leaves it out (derive --with-chidot)
+        assert kinds == ["chi", "chidot_v", "contact_terms", "tick_terms"]
     assert "chi_flight" in names and "chidot_v_stance_lf_rf_lh_rh" in names
     assert "contact_terms_flight" in names and "contact_terms_stance_lf_rf_lh_rh" in names
     assert len(set(names)) == len(names)
@@ -69,16 +74,17 @@ def test_functions_and_order(ir):
 def test_fused_functions_have_their_parts_ports_and_fewer_instructions(ir):
     by_name = {f["name"]: f for f in ir["functions"]}
     fused = [f for f in ir["functions"] if f["kind"] in FUSED]
-    assert len(fused) == 1 + (1 << N_LEGS)
+    assert len(fused) == 1 + 2 * (1 << N_LEGS)
     for f in fused:
         suffix = f["name"][len(f["kind"]):]  # "" or "_<set>"
-        parts = [by_name[p + suffix] for p in FUSED[f["kind"]]]
+        parts = [by_name[p + ("" if p in WHOLE else suffix)] for p in FUSED[f["kind"]]]
         assert f["outputs"] == [o for p in parts for o in p["outputs"]]
         widest = max(parts, key=lambda p: len(p["inputs"]))
         assert f["inputs"] == widest["inputs"]
         separate = sum(p["n_instructions"] for p in parts)
         assert f["n_instructions"] <= separate
-        if f["kind"] == "all_terms" or f["contact_set"]:
+        # tick_terms saves less (M and h share little with chi): at most what it saves
+        if f["kind"] != "tick_terms" and (f["kind"] == "all_terms" or f["contact_set"]):
             assert f["n_instructions"] < 0.9 * separate, (f["name"], f["n_instructions"], separate)
 
 

@@ -4,7 +4,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from quadbal_codegen.derive import N_BASE, NQ, leg_coordinates
+from quadbal_codegen.derive import N_BASE, NQ, contact_set_name, leg_coordinates
 
 N_STATES = 60
 TOL = 1e-9
@@ -133,7 +133,57 @@ def compare(model, functions, pin_model, n_states):
             Jp = pin.getFrameJacobian(pm, data, fid, pin.LOCAL_WORLD_ALIGNED)[:3]
             check("all_terms: foot Jacobians", Jf[3 * l:3 * l + 3], Jp)
             check("all_terms: det J_L", detf[l], np.linalg.det(Jp[:, leg_coordinates(l)]))
+
+        # the fused tick functions, against Pinocchio: M, h and the feet as above; chi's stance
+        # rows -J_L^-1 J_b; chidot v's stance rows -J_L^-1 a_foot, a_foot the classical foot
+        # acceleration at qd = chi v_ind, qdd = 0 (the stance feet must not accelerate)
+        Jp = [pin.getFrameJacobian(pm, data, fid, pin.LOCAL_WORLD_ALIGNED)[:3] for fid in feet]
+        for bits in TICK_SETS:
+            name = contact_set_name(bits)
+            Mt, ht, Pt, Jt, dett, chi, cdv = (np.array(x) for x in
+                                               functions[f"tick_terms_{name}"](q, v))
+            check("tick_terms: M", Mt, Mp)
+            check("tick_terms: h", ht.ravel(), pin.rnea(pm, data, q, v, np.zeros(NQ)))
+            ind = independent_coordinates(bits)
+            v_ind = v[ind]
+            qd = np.zeros(NQ)
+            qd[ind] = v_ind
+            stance = [l for l in range(len(feet)) if bits >> l & 1]
+            for l in stance:
+                JL, Jb = Jp[l][:, leg_coordinates(l)], Jp[l][:, :N_BASE]
+                check("tick_terms: chi", chi[leg_coordinates(l), :N_BASE], -np.linalg.solve(JL, Jb))
+                qd[leg_coordinates(l)] = chi[leg_coordinates(l)] @ v_ind
+            pin.forwardKinematics(pm, data, q, qd, np.zeros(NQ))
+            pin.updateFramePlacements(pm, data)
+            for l, fid in enumerate(feet):
+                check("tick_terms: foot positions", Pt[:, l], data.oMf[fid].translation)
+                check("tick_terms: foot Jacobians", Jt[3 * l:3 * l + 3], Jp[l])
+                check("tick_terms: det J_L", dett.ravel()[l],
+                      np.linalg.det(Jp[l][:, leg_coordinates(l)]))
+                rows = leg_coordinates(l)
+                if l in stance:
+                    a = pin.getFrameClassicalAcceleration(pm, data, fid,
+                                                          pin.LOCAL_WORLD_ALIGNED).linear
+                    check("tick_terms: chidot v", cdv.ravel()[rows],
+                          -np.linalg.solve(Jp[l][:, rows], a))
+                else:
+                    assert not np.any(cdv.ravel()[rows])
+            assert not np.any(cdv.ravel()[:N_BASE])
     print({k: f"{e:.1e}" for k, e in worst.items()})
+
+
+#: The contact sets whose tick function ``compare`` checks: four, three, two diagonal feet,
+#: one foot and none (the other sets are the same code with other legs).
+TICK_SETS = (15, 7, 9, 2, 0)
+
+
+def independent_coordinates(bits):
+    """The body coordinates, then the swing legs' joints: v_ind's entries in v."""
+    cols = list(range(N_BASE))
+    for l in range(4):
+        if not bits >> l & 1:
+            cols.extend(leg_coordinates(l))
+    return cols
 
 
 def test_foot_jacobian_matches_computeFrameJacobian(model, functions, pin_model):

@@ -298,8 +298,19 @@ pub struct RobotFunctions {
     pub chi: fn(ContactSet, &[f64; NQ], &mut [f64; NV * NV]),
     /// chidot(q, chi v_ind) v_ind of the contact set.
     pub chidot_v: fn(ContactSet, &[f64; NQ], &[f64; NV], &mut [f64; NV]),
-    /// chidot(q, chi v_ind) of the contact set (NV x n_ind, the rest zeroed).
-    pub chidot: fn(ContactSet, &[f64; NQ], &[f64; NV], &mut [f64; NV * NV]),
     /// chi and chidot v_ind of the contact set in one call.
     pub contact_terms: fn(ContactSet, &[f64; NQ], &[f64; NV], &mut [f64; NV * NV], &mut [f64; NV]),
+    /// What a control tick needs, in one call: all_terms, and the contact set's chi and chidot v_ind with v_ind taken from v.
+    pub tick_terms: fn(
+        ContactSet,
+        &[f64; NQ],
+        &[f64; NV],
+        &mut [f64; NV * NV],
+        &mut [f64; NV],
+        &mut [f64; 3 * N_LEGS],
+        &mut [f64; 3 * N_LEGS * NV],
+        &mut [f64; N_LEGS],
+        &mut [f64; NV * NV],
+        &mut [f64; NV],
+    ),
 }

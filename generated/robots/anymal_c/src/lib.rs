@@ -24,68 +24,68 @@
 //! | `kinematics::leg_jacobian_determinants` | 114 | 92 |
 //! | `contact::flight::chi` | 19 | 0 |
 //! | `contact::flight::chidot_v` | 0 | 0 |
-//! | `contact::flight::chidot` | 0 | 0 |
 //! | `contact::flight::contact_terms` | 19 | 0 |
+//! | `contact::flight::tick_terms` | 4889 | 4299 |
 //! | `contact::stance_lf::chi` | 252 | 203 |
 //! | `contact::stance_lf::chidot_v` | 492 | 465 |
-//! | `contact::stance_lf::chidot` | 622 | 583 |
 //! | `contact::stance_lf::contact_terms` | 531 | 470 |
+//! | `contact::stance_lf::tick_terms` | 5236 | 4626 |
 //! | `contact::stance_rf::chi` | 252 | 203 |
 //! | `contact::stance_rf::chidot_v` | 492 | 465 |
-//! | `contact::stance_rf::chidot` | 622 | 583 |
 //! | `contact::stance_rf::contact_terms` | 531 | 470 |
+//! | `contact::stance_rf::tick_terms` | 5236 | 4626 |
 //! | `contact::stance_lf_rf::chi` | 449 | 380 |
 //! | `contact::stance_lf_rf::chidot_v` | 883 | 845 |
-//! | `contact::stance_lf_rf::chidot` | 1149 | 1087 |
 //! | `contact::stance_lf_rf::contact_terms` | 942 | 855 |
+//! | `contact::stance_lf_rf::tick_terms` | 5573 | 4944 |
 //! | `contact::stance_lh::chi` | 252 | 203 |
 //! | `contact::stance_lh::chidot_v` | 492 | 465 |
-//! | `contact::stance_lh::chidot` | 622 | 583 |
 //! | `contact::stance_lh::contact_terms` | 531 | 470 |
+//! | `contact::stance_lh::tick_terms` | 5236 | 4626 |
 //! | `contact::stance_lf_lh::chi` | 453 | 380 |
 //! | `contact::stance_lf_lh::chidot_v` | 886 | 845 |
-//! | `contact::stance_lf_lh::chidot` | 1153 | 1087 |
 //! | `contact::stance_lf_lh::contact_terms` | 945 | 855 |
+//! | `contact::stance_lf_lh::tick_terms` | 5573 | 4944 |
 //! | `contact::stance_rf_lh::chi` | 454 | 380 |
 //! | `contact::stance_rf_lh::chidot_v` | 894 | 851 |
-//! | `contact::stance_rf_lh::chidot` | 1154 | 1087 |
 //! | `contact::stance_rf_lh::contact_terms` | 953 | 861 |
+//! | `contact::stance_rf_lh::tick_terms` | 5574 | 4945 |
 //! | `contact::stance_lf_rf_lh::chi` | 650 | 557 |
 //! | `contact::stance_lf_rf_lh::chidot_v` | 1277 | 1225 |
-//! | `contact::stance_lf_rf_lh::chidot` | 1680 | 1591 |
 //! | `contact::stance_lf_rf_lh::contact_terms` | 1356 | 1240 |
+//! | `contact::stance_lf_rf_lh::tick_terms` | 5910 | 5262 |
 //! | `contact::stance_rh::chi` | 252 | 203 |
 //! | `contact::stance_rh::chidot_v` | 492 | 465 |
-//! | `contact::stance_rh::chidot` | 622 | 583 |
 //! | `contact::stance_rh::contact_terms` | 531 | 470 |
+//! | `contact::stance_rh::tick_terms` | 5236 | 4626 |
 //! | `contact::stance_lf_rh::chi` | 454 | 380 |
 //! | `contact::stance_lf_rh::chidot_v` | 894 | 851 |
-//! | `contact::stance_lf_rh::chidot` | 1154 | 1087 |
 //! | `contact::stance_lf_rh::contact_terms` | 953 | 861 |
+//! | `contact::stance_lf_rh::tick_terms` | 5574 | 4945 |
 //! | `contact::stance_rf_rh::chi` | 453 | 380 |
 //! | `contact::stance_rf_rh::chidot_v` | 886 | 845 |
-//! | `contact::stance_rf_rh::chidot` | 1153 | 1087 |
 //! | `contact::stance_rf_rh::contact_terms` | 945 | 855 |
+//! | `contact::stance_rf_rh::tick_terms` | 5573 | 4944 |
 //! | `contact::stance_lf_rf_rh::chi` | 650 | 557 |
 //! | `contact::stance_lf_rf_rh::chidot_v` | 1277 | 1225 |
-//! | `contact::stance_lf_rf_rh::chidot` | 1680 | 1591 |
 //! | `contact::stance_lf_rf_rh::contact_terms` | 1356 | 1240 |
+//! | `contact::stance_lf_rf_rh::tick_terms` | 5910 | 5262 |
 //! | `contact::stance_lh_rh::chi` | 453 | 380 |
 //! | `contact::stance_lh_rh::chidot_v` | 887 | 845 |
-//! | `contact::stance_lh_rh::chidot` | 1153 | 1087 |
 //! | `contact::stance_lh_rh::contact_terms` | 946 | 855 |
+//! | `contact::stance_lh_rh::tick_terms` | 5573 | 4944 |
 //! | `contact::stance_lf_lh_rh::chi` | 654 | 557 |
 //! | `contact::stance_lf_lh_rh::chidot_v` | 1281 | 1225 |
-//! | `contact::stance_lf_lh_rh::chidot` | 1684 | 1591 |
 //! | `contact::stance_lf_lh_rh::contact_terms` | 1360 | 1240 |
+//! | `contact::stance_lf_lh_rh::tick_terms` | 5910 | 5262 |
 //! | `contact::stance_rf_lh_rh::chi` | 654 | 557 |
 //! | `contact::stance_rf_lh_rh::chidot_v` | 1281 | 1225 |
-//! | `contact::stance_rf_lh_rh::chidot` | 1684 | 1591 |
 //! | `contact::stance_rf_lh_rh::contact_terms` | 1360 | 1240 |
+//! | `contact::stance_rf_lh_rh::tick_terms` | 5910 | 5262 |
 //! | `contact::stance_lf_rf_lh_rh::chi` | 850 | 734 |
 //! | `contact::stance_lf_rf_lh_rh::chidot_v` | 1664 | 1599 |
-//! | `contact::stance_lf_rf_lh_rh::chidot` | 2210 | 2095 |
 //! | `contact::stance_lf_rf_lh_rh::contact_terms` | 1763 | 1619 |
+//! | `contact::stance_lf_rf_lh_rh::tick_terms` | 6246 | 5579 |
 #![forbid(unsafe_code)]
 #![allow(
     clippy::approx_constant,
@@ -125,8 +125,8 @@ pub static FUNCTIONS: RobotFunctions = RobotFunctions {
     all_terms,
     chi: contact::chi,
     chidot_v: contact::chidot_v,
-    chidot: contact::chidot,
     contact_terms: contact::contact_terms,
+    tick_terms: contact::tick_terms,
 };
 
 /// Name of the model the code was generated from.
@@ -139,6 +139,6 @@ pub const MODEL_SHA256: &str = "5f8ecd21603e7853997b5694de491257c5ae616f9d477f8c
 /// chosen by name alone.
 pub const MODEL_TEXT: &str = include_str!("../model.toml");
 /// Version of the IR the emitter read.
-pub const IR_VERSION: u32 = 2;
+pub const IR_VERSION: u32 = 3;
 /// Tools of the symbolic derivation.
 pub const GENERATOR: &[&str] = &["casadi 3.8.2", "python 3.11.7"];

@@ -24,68 +24,68 @@
 //! | `kinematics::leg_jacobian_determinants` | 121 | 102 |
 //! | `contact::flight::chi` | 19 | 0 |
 //! | `contact::flight::chidot_v` | 0 | 0 |
-//! | `contact::flight::chidot` | 0 | 0 |
 //! | `contact::flight::contact_terms` | 19 | 0 |
+//! | `contact::flight::tick_terms` | 4616 | 4070 |
 //! | `contact::stance_lf::chi` | 230 | 181 |
 //! | `contact::stance_lf::chidot_v` | 446 | 422 |
-//! | `contact::stance_lf::chidot` | 573 | 534 |
 //! | `contact::stance_lf::contact_terms` | 488 | 430 |
+//! | `contact::stance_lf::tick_terms` | 4918 | 4353 |
 //! | `contact::stance_rf::chi` | 228 | 179 |
 //! | `contact::stance_rf::chidot_v` | 446 | 422 |
-//! | `contact::stance_rf::chidot` | 573 | 534 |
 //! | `contact::stance_rf::contact_terms` | 486 | 428 |
+//! | `contact::stance_rf::tick_terms` | 4916 | 4351 |
 //! | `contact::stance_lf_rf::chi` | 403 | 334 |
 //! | `contact::stance_lf_rf::chidot_v` | 790 | 758 |
-//! | `contact::stance_lf_rf::chidot` | 1051 | 989 |
 //! | `contact::stance_lf_rf::contact_terms` | 853 | 772 |
+//! | `contact::stance_lf_rf::tick_terms` | 5208 | 4625 |
 //! | `contact::stance_lh::chi` | 230 | 181 |
 //! | `contact::stance_lh::chidot_v` | 446 | 422 |
-//! | `contact::stance_lh::chidot` | 573 | 534 |
 //! | `contact::stance_lh::contact_terms` | 488 | 430 |
+//! | `contact::stance_lh::tick_terms` | 4918 | 4353 |
 //! | `contact::stance_lf_lh::chi` | 404 | 336 |
 //! | `contact::stance_lf_lh::chidot_v` | 789 | 758 |
-//! | `contact::stance_lf_lh::chidot` | 1050 | 989 |
 //! | `contact::stance_lf_lh::contact_terms` | 854 | 774 |
+//! | `contact::stance_lf_lh::tick_terms` | 5210 | 4627 |
 //! | `contact::stance_rf_lh::chi` | 404 | 334 |
 //! | `contact::stance_rf_lh::chidot_v` | 797 | 764 |
-//! | `contact::stance_rf_lh::chidot` | 1052 | 989 |
 //! | `contact::stance_rf_lh::contact_terms` | 860 | 778 |
+//! | `contact::stance_rf_lh::tick_terms` | 5209 | 4626 |
 //! | `contact::stance_lf_rf_lh::chi` | 577 | 489 |
 //! | `contact::stance_lf_rf_lh::chidot_v` | 1133 | 1094 |
-//! | `contact::stance_lf_rf_lh::chidot` | 1528 | 1444 |
 //! | `contact::stance_lf_rf_lh::contact_terms` | 1219 | 1116 |
+//! | `contact::stance_lf_rf_lh::tick_terms` | 5500 | 4899 |
 //! | `contact::stance_rh::chi` | 228 | 179 |
 //! | `contact::stance_rh::chidot_v` | 446 | 422 |
-//! | `contact::stance_rh::chidot` | 573 | 534 |
 //! | `contact::stance_rh::contact_terms` | 486 | 428 |
+//! | `contact::stance_rh::tick_terms` | 4916 | 4351 |
 //! | `contact::stance_lf_rh::chi` | 404 | 334 |
 //! | `contact::stance_lf_rh::chidot_v` | 797 | 764 |
-//! | `contact::stance_lf_rh::chidot` | 1052 | 989 |
 //! | `contact::stance_lf_rh::contact_terms` | 860 | 778 |
+//! | `contact::stance_lf_rh::tick_terms` | 5209 | 4626 |
 //! | `contact::stance_rf_rh::chi` | 400 | 332 |
 //! | `contact::stance_rf_rh::chidot_v` | 789 | 758 |
-//! | `contact::stance_rf_rh::chidot` | 1050 | 989 |
 //! | `contact::stance_rf_rh::contact_terms` | 850 | 770 |
+//! | `contact::stance_rf_rh::tick_terms` | 5206 | 4623 |
 //! | `contact::stance_lf_rf_rh::chi` | 575 | 487 |
 //! | `contact::stance_lf_rf_rh::chidot_v` | 1133 | 1094 |
-//! | `contact::stance_lf_rf_rh::chidot` | 1528 | 1444 |
 //! | `contact::stance_lf_rf_rh::contact_terms` | 1217 | 1114 |
+//! | `contact::stance_lf_rf_rh::tick_terms` | 5498 | 4897 |
 //! | `contact::stance_lh_rh::chi` | 403 | 334 |
 //! | `contact::stance_lh_rh::chidot_v` | 790 | 758 |
-//! | `contact::stance_lh_rh::chidot` | 1051 | 989 |
 //! | `contact::stance_lh_rh::contact_terms` | 853 | 772 |
+//! | `contact::stance_lh_rh::tick_terms` | 5208 | 4625 |
 //! | `contact::stance_lf_lh_rh::chi` | 577 | 489 |
 //! | `contact::stance_lf_lh_rh::chidot_v` | 1133 | 1094 |
-//! | `contact::stance_lf_lh_rh::chidot` | 1528 | 1444 |
 //! | `contact::stance_lf_lh_rh::contact_terms` | 1219 | 1116 |
+//! | `contact::stance_lf_lh_rh::tick_terms` | 5500 | 4899 |
 //! | `contact::stance_rf_lh_rh::chi` | 575 | 487 |
 //! | `contact::stance_rf_lh_rh::chidot_v` | 1133 | 1094 |
-//! | `contact::stance_rf_lh_rh::chidot` | 1528 | 1444 |
 //! | `contact::stance_rf_lh_rh::contact_terms` | 1217 | 1114 |
+//! | `contact::stance_rf_lh_rh::tick_terms` | 5498 | 4897 |
 //! | `contact::stance_lf_rf_lh_rh::chi` | 748 | 642 |
 //! | `contact::stance_lf_rf_lh_rh::chidot_v` | 1469 | 1424 |
-//! | `contact::stance_lf_rf_lh_rh::chidot` | 2004 | 1899 |
 //! | `contact::stance_lf_rf_lh_rh::contact_terms` | 1576 | 1452 |
+//! | `contact::stance_lf_rf_lh_rh::tick_terms` | 5789 | 5170 |
 #![forbid(unsafe_code)]
 #![allow(
     clippy::approx_constant,
@@ -125,8 +125,8 @@ pub static FUNCTIONS: RobotFunctions = RobotFunctions {
     all_terms,
     chi: contact::chi,
     chidot_v: contact::chidot_v,
-    chidot: contact::chidot,
     contact_terms: contact::contact_terms,
+    tick_terms: contact::tick_terms,
 };
 
 /// Name of the model the code was generated from.
@@ -139,6 +139,6 @@ pub const MODEL_SHA256: &str = "3a46dc77688a141c900500a98fc9675eafd28dabe22f94b3
 /// chosen by name alone.
 pub const MODEL_TEXT: &str = include_str!("../model.toml");
 /// Version of the IR the emitter read.
-pub const IR_VERSION: u32 = 2;
+pub const IR_VERSION: u32 = 3;
 /// Tools of the symbolic derivation.
 pub const GENERATOR: &[&str] = &["casadi 3.8.2", "python 3.11.7"];

@@ -24,68 +24,68 @@
 //! | `kinematics::leg_jacobian_determinants` | 69 | 56 |
 //! | `contact::flight::chi` | 19 | 0 |
 //! | `contact::flight::chidot_v` | 0 | 0 |
-//! | `contact::flight::chidot` | 0 | 0 |
 //! | `contact::flight::contact_terms` | 19 | 0 |
+//! | `contact::flight::tick_terms` | 4162 | 3700 |
 //! | `contact::stance_lf::chi` | 236 | 191 |
 //! | `contact::stance_lf::chidot_v` | 466 | 443 |
-//! | `contact::stance_lf::chidot` | 588 | 553 |
 //! | `contact::stance_lf::contact_terms` | 504 | 447 |
+//! | `contact::stance_lf::tick_terms` | 4498 | 4016 |
 //! | `contact::stance_rf::chi` | 236 | 191 |
 //! | `contact::stance_rf::chidot_v` | 466 | 443 |
-//! | `contact::stance_rf::chidot` | 588 | 553 |
 //! | `contact::stance_rf::contact_terms` | 504 | 447 |
+//! | `contact::stance_rf::tick_terms` | 4498 | 4016 |
 //! | `contact::stance_lf_rf::chi` | 421 | 356 |
 //! | `contact::stance_lf_rf::chidot_v` | 835 | 801 |
-//! | `contact::stance_lf_rf::chidot` | 1085 | 1027 |
 //! | `contact::stance_lf_rf::contact_terms` | 892 | 809 |
+//! | `contact::stance_lf_rf::tick_terms` | 4824 | 4323 |
 //! | `contact::stance_lh::chi` | 236 | 191 |
 //! | `contact::stance_lh::chidot_v` | 466 | 443 |
-//! | `contact::stance_lh::chidot` | 588 | 553 |
 //! | `contact::stance_lh::contact_terms` | 504 | 447 |
+//! | `contact::stance_lh::tick_terms` | 4498 | 4016 |
 //! | `contact::stance_lf_lh::chi` | 420 | 356 |
 //! | `contact::stance_lf_lh::chidot_v` | 830 | 800 |
-//! | `contact::stance_lf_lh::chidot` | 1084 | 1027 |
 //! | `contact::stance_lf_lh::contact_terms` | 887 | 808 |
+//! | `contact::stance_lf_lh::tick_terms` | 4823 | 4323 |
 //! | `contact::stance_rf_lh::chi` | 422 | 356 |
 //! | `contact::stance_rf_lh::chidot_v` | 842 | 807 |
-//! | `contact::stance_rf_lh::chidot` | 1086 | 1027 |
 //! | `contact::stance_rf_lh::contact_terms` | 899 | 815 |
+//! | `contact::stance_rf_lh::tick_terms` | 4825 | 4324 |
 //! | `contact::stance_lf_rf_lh::chi` | 605 | 521 |
 //! | `contact::stance_lf_rf_lh::chidot_v` | 1199 | 1158 |
-//! | `contact::stance_lf_rf_lh::chidot` | 1581 | 1501 |
 //! | `contact::stance_lf_rf_lh::contact_terms` | 1275 | 1170 |
+//! | `contact::stance_lf_rf_lh::tick_terms` | 5149 | 4630 |
 //! | `contact::stance_rh::chi` | 236 | 191 |
 //! | `contact::stance_rh::chidot_v` | 466 | 443 |
-//! | `contact::stance_rh::chidot` | 588 | 553 |
 //! | `contact::stance_rh::contact_terms` | 504 | 447 |
+//! | `contact::stance_rh::tick_terms` | 4498 | 4016 |
 //! | `contact::stance_lf_rh::chi` | 422 | 356 |
 //! | `contact::stance_lf_rh::chidot_v` | 842 | 807 |
-//! | `contact::stance_lf_rh::chidot` | 1086 | 1027 |
 //! | `contact::stance_lf_rh::contact_terms` | 899 | 815 |
+//! | `contact::stance_lf_rh::tick_terms` | 4825 | 4324 |
 //! | `contact::stance_rf_rh::chi` | 420 | 356 |
 //! | `contact::stance_rf_rh::chidot_v` | 830 | 800 |
-//! | `contact::stance_rf_rh::chidot` | 1084 | 1027 |
 //! | `contact::stance_rf_rh::contact_terms` | 887 | 808 |
+//! | `contact::stance_rf_rh::tick_terms` | 4823 | 4323 |
 //! | `contact::stance_lf_rf_rh::chi` | 605 | 521 |
 //! | `contact::stance_lf_rf_rh::chidot_v` | 1199 | 1158 |
-//! | `contact::stance_lf_rf_rh::chidot` | 1581 | 1501 |
 //! | `contact::stance_lf_rf_rh::contact_terms` | 1275 | 1170 |
+//! | `contact::stance_lf_rf_rh::tick_terms` | 5149 | 4630 |
 //! | `contact::stance_lh_rh::chi` | 421 | 356 |
 //! | `contact::stance_lh_rh::chidot_v` | 835 | 801 |
-//! | `contact::stance_lh_rh::chidot` | 1085 | 1027 |
 //! | `contact::stance_lh_rh::contact_terms` | 892 | 809 |
+//! | `contact::stance_lh_rh::tick_terms` | 4824 | 4323 |
 //! | `contact::stance_lf_lh_rh::chi` | 605 | 521 |
 //! | `contact::stance_lf_lh_rh::chidot_v` | 1199 | 1158 |
-//! | `contact::stance_lf_lh_rh::chidot` | 1581 | 1501 |
 //! | `contact::stance_lf_lh_rh::contact_terms` | 1275 | 1170 |
+//! | `contact::stance_lf_lh_rh::tick_terms` | 5149 | 4630 |
 //! | `contact::stance_rf_lh_rh::chi` | 605 | 521 |
 //! | `contact::stance_rf_lh_rh::chidot_v` | 1199 | 1158 |
-//! | `contact::stance_rf_lh_rh::chidot` | 1581 | 1501 |
 //! | `contact::stance_rf_lh_rh::contact_terms` | 1275 | 1170 |
+//! | `contact::stance_rf_lh_rh::tick_terms` | 5149 | 4630 |
 //! | `contact::stance_lf_rf_lh_rh::chi` | 788 | 686 |
 //! | `contact::stance_lf_rf_lh_rh::chidot_v` | 1556 | 1509 |
-//! | `contact::stance_lf_rf_lh_rh::chidot` | 2076 | 1975 |
 //! | `contact::stance_lf_rf_lh_rh::contact_terms` | 1651 | 1525 |
+//! | `contact::stance_lf_rf_lh_rh::tick_terms` | 5473 | 4936 |
 #![forbid(unsafe_code)]
 #![allow(
     clippy::approx_constant,
@@ -125,8 +125,8 @@ pub static FUNCTIONS: RobotFunctions = RobotFunctions {
     all_terms,
     chi: contact::chi,
     chidot_v: contact::chidot_v,
-    chidot: contact::chidot,
     contact_terms: contact::contact_terms,
+    tick_terms: contact::tick_terms,
 };
 
 /// Name of the model the code was generated from.
@@ -139,6 +139,6 @@ pub const MODEL_SHA256: &str = "017b91978b49f82f3528a94ebdee8fc4f9a9c85c2b1fe19d
 /// chosen by name alone.
 pub const MODEL_TEXT: &str = include_str!("../model.toml");
 /// Version of the IR the emitter read.
-pub const IR_VERSION: u32 = 2;
+pub const IR_VERSION: u32 = 3;
 /// Tools of the symbolic derivation.
 pub const GENERATOR: &[&str] = &["casadi 3.8.2", "python 3.11.7"];

@@ -24,68 +24,68 @@
 //! | `kinematics::leg_jacobian_determinants` | 70 | 56 |
 //! | `contact::flight::chi` | 19 | 0 |
 //! | `contact::flight::chidot_v` | 0 | 0 |
-//! | `contact::flight::chidot` | 0 | 0 |
 //! | `contact::flight::contact_terms` | 19 | 0 |
+//! | `contact::flight::tick_terms` | 3044 | 2646 |
 //! | `contact::stance_lf::chi` | 210 | 165 |
 //! | `contact::stance_lf::chidot_v` | 405 | 385 |
-//! | `contact::stance_lf::chidot` | 539 | 504 |
 //! | `contact::stance_lf::contact_terms` | 444 | 390 |
+//! | `contact::stance_lf::tick_terms` | 3319 | 2902 |
 //! | `contact::stance_rf::chi` | 210 | 165 |
 //! | `contact::stance_rf::chidot_v` | 405 | 385 |
-//! | `contact::stance_rf::chidot` | 539 | 504 |
 //! | `contact::stance_rf::contact_terms` | 444 | 390 |
+//! | `contact::stance_rf::tick_terms` | 3319 | 2902 |
 //! | `contact::stance_lf_rf::chi` | 368 | 304 |
 //! | `contact::stance_lf_rf::chidot_v` | 712 | 685 |
-//! | `contact::stance_lf_rf::chidot` | 986 | 929 |
 //! | `contact::stance_lf_rf::contact_terms` | 771 | 695 |
+//! | `contact::stance_lf_rf::tick_terms` | 3584 | 3149 |
 //! | `contact::stance_lh::chi` | 210 | 165 |
 //! | `contact::stance_lh::chidot_v` | 405 | 385 |
-//! | `contact::stance_lh::chidot` | 539 | 504 |
 //! | `contact::stance_lh::contact_terms` | 444 | 390 |
+//! | `contact::stance_lh::tick_terms` | 3319 | 2902 |
 //! | `contact::stance_lf_lh::chi` | 368 | 304 |
 //! | `contact::stance_lf_lh::chidot_v` | 712 | 685 |
-//! | `contact::stance_lf_lh::chidot` | 986 | 929 |
 //! | `contact::stance_lf_lh::contact_terms` | 771 | 695 |
+//! | `contact::stance_lf_lh::tick_terms` | 3584 | 3149 |
 //! | `contact::stance_rf_lh::chi` | 369 | 304 |
 //! | `contact::stance_rf_lh::chidot_v` | 719 | 691 |
-//! | `contact::stance_rf_lh::chidot` | 987 | 929 |
 //! | `contact::stance_rf_lh::contact_terms` | 778 | 701 |
+//! | `contact::stance_rf_lh::tick_terms` | 3585 | 3150 |
 //! | `contact::stance_lf_rf_lh::chi` | 526 | 443 |
 //! | `contact::stance_lf_rf_lh::chidot_v` | 1019 | 985 |
-//! | `contact::stance_lf_rf_lh::chidot` | 1433 | 1354 |
 //! | `contact::stance_lf_rf_lh::contact_terms` | 1098 | 1000 |
+//! | `contact::stance_lf_rf_lh::tick_terms` | 3849 | 3396 |
 //! | `contact::stance_rh::chi` | 210 | 165 |
 //! | `contact::stance_rh::chidot_v` | 405 | 385 |
-//! | `contact::stance_rh::chidot` | 539 | 504 |
 //! | `contact::stance_rh::contact_terms` | 444 | 390 |
+//! | `contact::stance_rh::tick_terms` | 3319 | 2902 |
 //! | `contact::stance_lf_rh::chi` | 369 | 304 |
 //! | `contact::stance_lf_rh::chidot_v` | 719 | 691 |
-//! | `contact::stance_lf_rh::chidot` | 987 | 929 |
 //! | `contact::stance_lf_rh::contact_terms` | 778 | 701 |
+//! | `contact::stance_lf_rh::tick_terms` | 3585 | 3150 |
 //! | `contact::stance_rf_rh::chi` | 368 | 304 |
 //! | `contact::stance_rf_rh::chidot_v` | 712 | 685 |
-//! | `contact::stance_rf_rh::chidot` | 986 | 929 |
 //! | `contact::stance_rf_rh::contact_terms` | 771 | 695 |
+//! | `contact::stance_rf_rh::tick_terms` | 3584 | 3149 |
 //! | `contact::stance_lf_rf_rh::chi` | 526 | 443 |
 //! | `contact::stance_lf_rf_rh::chidot_v` | 1019 | 985 |
-//! | `contact::stance_lf_rf_rh::chidot` | 1433 | 1354 |
 //! | `contact::stance_lf_rf_rh::contact_terms` | 1098 | 1000 |
+//! | `contact::stance_lf_rf_rh::tick_terms` | 3849 | 3396 |
 //! | `contact::stance_lh_rh::chi` | 368 | 304 |
 //! | `contact::stance_lh_rh::chidot_v` | 712 | 685 |
-//! | `contact::stance_lh_rh::chidot` | 986 | 929 |
 //! | `contact::stance_lh_rh::contact_terms` | 771 | 695 |
+//! | `contact::stance_lh_rh::tick_terms` | 3584 | 3149 |
 //! | `contact::stance_lf_lh_rh::chi` | 526 | 443 |
 //! | `contact::stance_lf_lh_rh::chidot_v` | 1019 | 985 |
-//! | `contact::stance_lf_lh_rh::chidot` | 1433 | 1354 |
 //! | `contact::stance_lf_lh_rh::contact_terms` | 1098 | 1000 |
+//! | `contact::stance_lf_lh_rh::tick_terms` | 3849 | 3396 |
 //! | `contact::stance_rf_lh_rh::chi` | 526 | 443 |
 //! | `contact::stance_rf_lh_rh::chidot_v` | 1019 | 985 |
-//! | `contact::stance_rf_lh_rh::chidot` | 1433 | 1354 |
 //! | `contact::stance_rf_lh_rh::contact_terms` | 1098 | 1000 |
+//! | `contact::stance_rf_lh_rh::tick_terms` | 3849 | 3396 |
 //! | `contact::stance_lf_rf_lh_rh::chi` | 683 | 582 |
 //! | `contact::stance_lf_rf_lh_rh::chidot_v` | 1319 | 1279 |
-//! | `contact::stance_lf_rf_lh_rh::chidot` | 1879 | 1779 |
 //! | `contact::stance_lf_rf_lh_rh::contact_terms` | 1418 | 1299 |
+//! | `contact::stance_lf_rf_lh_rh::tick_terms` | 4113 | 3642 |
 #![forbid(unsafe_code)]
 #![allow(
     clippy::approx_constant,
@@ -125,8 +125,8 @@ pub static FUNCTIONS: RobotFunctions = RobotFunctions {
     all_terms,
     chi: contact::chi,
     chidot_v: contact::chidot_v,
-    chidot: contact::chidot,
     contact_terms: contact::contact_terms,
+    tick_terms: contact::tick_terms,
 };
 
 /// Name of the model the code was generated from.
@@ -139,6 +139,6 @@ pub const MODEL_SHA256: &str = "0126ae3dbfe96880398418444f9630eed0c080f010f81d5d
 /// chosen by name alone.
 pub const MODEL_TEXT: &str = include_str!("../model.toml");
 /// Version of the IR the emitter read.
-pub const IR_VERSION: u32 = 2;
+pub const IR_VERSION: u32 = 3;
 /// Tools of the symbolic derivation.
 pub const GENERATOR: &[&str] = &["casadi 3.8.2", "python 3.11.7"];

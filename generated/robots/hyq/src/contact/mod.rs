@@ -21,7 +21,7 @@ pub mod stance_rf_lh_rh;
 pub mod stance_rf_rh;
 pub mod stance_rh;
 
-use crate::{ContactSet, NQ, NV};
+use crate::{ContactSet, NQ, NV, N_LEGS};
 /// Writes chi(q) (NV x n_ind) into the first NV * n_ind entries of `chi` and zeroes the rest,
 /// for the contact set `set` (column-major).
 pub fn chi(set: ContactSet, q: &[f64; NQ], chi: &mut [f64; NV * NV]) {
@@ -67,31 +67,6 @@ pub fn chidot_v(set: ContactSet, q: &[f64; NQ], v_ind: &[f64; NV], chidot_v: &mu
         13 => stance_lf_lh_rh::chidot_v(q, as_array(&v_ind[..set.n_ind()]), chidot_v),
         14 => stance_rf_lh_rh::chidot_v(q, as_array(&v_ind[..set.n_ind()]), chidot_v),
         15 => stance_lf_rf_lh_rh::chidot_v(q, as_array(&v_ind[..set.n_ind()]), chidot_v),
-        _ => unreachable!("a ContactSet never has bits above its legs"),
-    }
-}
-/// Writes chidot(q, chi v_ind) (NV x n_ind) into the first NV * n_ind entries and zeroes the rest,
-/// for the contact set `set` (column-major). Reads the first n_ind entries of `v_ind`.
-pub fn chidot(set: ContactSet, q: &[f64; NQ], v_ind: &[f64; NV], chidot: &mut [f64; NV * NV]) {
-    let (chidot, chidot_rest) = chidot.split_at_mut(NV * set.n_ind());
-    chidot_rest.fill(0.0);
-    match set.bits() {
-        0 => flight::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(chidot)),
-        1 => stance_lf::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(chidot)),
-        2 => stance_rf::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(chidot)),
-        3 => stance_lf_rf::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(chidot)),
-        4 => stance_lh::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(chidot)),
-        5 => stance_lf_lh::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(chidot)),
-        6 => stance_rf_lh::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(chidot)),
-        7 => stance_lf_rf_lh::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(chidot)),
-        8 => stance_rh::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(chidot)),
-        9 => stance_lf_rh::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(chidot)),
-        10 => stance_rf_rh::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(chidot)),
-        11 => stance_lf_rf_rh::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(chidot)),
-        12 => stance_lh_rh::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(chidot)),
-        13 => stance_lf_lh_rh::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(chidot)),
-        14 => stance_rf_lh_rh::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(chidot)),
-        15 => stance_lf_rf_lh_rh::chidot(q, as_array(&v_ind[..set.n_ind()]), as_array_mut(chidot)),
         _ => unreachable!("a ContactSet never has bits above its legs"),
     }
 }
@@ -204,6 +179,45 @@ pub fn contact_terms(
             as_array_mut(chi),
             chidot_v,
         ),
+        _ => unreachable!("a ContactSet never has bits above its legs"),
+    }
+}
+/// Writes M(q), h(q, v), the foot positions and Jacobians and det J_L (as `all_terms`), chi(q)
+/// (NV x n_ind) into the first NV * n_ind entries of `chi`, zeroing the rest, and
+/// chidot(q, chi v_ind) v_ind into `chidot_v` with v_ind taken from v (as `contact_terms`),
+/// in one call that shares their common work,
+/// for the contact set `set` (column-major).
+pub fn tick_terms(
+    set: ContactSet,
+    q: &[f64; NQ],
+    v: &[f64; NV],
+    m: &mut [f64; NV * NV],
+    h: &mut [f64; NV],
+    p: &mut [f64; 3 * N_LEGS],
+    j: &mut [f64; 3 * N_LEGS * NV],
+    det: &mut [f64; N_LEGS],
+    chi: &mut [f64; NV * NV],
+    chidot_v: &mut [f64; NV],
+) {
+    let (chi, chi_rest) = chi.split_at_mut(NV * set.n_ind());
+    chi_rest.fill(0.0);
+    match set.bits() {
+        0 => flight::tick_terms(q, v, m, h, p, j, det, as_array_mut(chi), chidot_v),
+        1 => stance_lf::tick_terms(q, v, m, h, p, j, det, as_array_mut(chi), chidot_v),
+        2 => stance_rf::tick_terms(q, v, m, h, p, j, det, as_array_mut(chi), chidot_v),
+        3 => stance_lf_rf::tick_terms(q, v, m, h, p, j, det, as_array_mut(chi), chidot_v),
+        4 => stance_lh::tick_terms(q, v, m, h, p, j, det, as_array_mut(chi), chidot_v),
+        5 => stance_lf_lh::tick_terms(q, v, m, h, p, j, det, as_array_mut(chi), chidot_v),
+        6 => stance_rf_lh::tick_terms(q, v, m, h, p, j, det, as_array_mut(chi), chidot_v),
+        7 => stance_lf_rf_lh::tick_terms(q, v, m, h, p, j, det, as_array_mut(chi), chidot_v),
+        8 => stance_rh::tick_terms(q, v, m, h, p, j, det, as_array_mut(chi), chidot_v),
+        9 => stance_lf_rh::tick_terms(q, v, m, h, p, j, det, as_array_mut(chi), chidot_v),
+        10 => stance_rf_rh::tick_terms(q, v, m, h, p, j, det, as_array_mut(chi), chidot_v),
+        11 => stance_lf_rf_rh::tick_terms(q, v, m, h, p, j, det, as_array_mut(chi), chidot_v),
+        12 => stance_lh_rh::tick_terms(q, v, m, h, p, j, det, as_array_mut(chi), chidot_v),
+        13 => stance_lf_lh_rh::tick_terms(q, v, m, h, p, j, det, as_array_mut(chi), chidot_v),
+        14 => stance_rf_lh_rh::tick_terms(q, v, m, h, p, j, det, as_array_mut(chi), chidot_v),
+        15 => stance_lf_rf_lh_rh::tick_terms(q, v, m, h, p, j, det, as_array_mut(chi), chidot_v),
         _ => unreachable!("a ContactSet never has bits above its legs"),
     }
 }
