@@ -15,7 +15,7 @@ use askama::Template;
 use quadbal_model::{JOINTS_PER_LEG, JOINT_NAMES, LEG_NAMES, NQ, N_BASE, N_LEGS};
 
 use crate::functions::{function_path, DISPATCH};
-use crate::render::{rendered, wrapped, RenderedFile, TYPES_CRATE};
+use crate::render::{rendered, wrapped, RenderedFile, FN_CALL_WIDTH, MAX_WIDTH, TYPES_CRATE};
 use crate::robot_file::IndexedRobot;
 use crate::EmitError;
 
@@ -36,8 +36,39 @@ struct MetadataView {
 struct RobotDispatchView {
     doc: &'static str,
     signature: Vec<String>,
-    path: &'static str,
-    args: String,
+    /// One match arm per robot.
+    arms: Vec<ArmView>,
+}
+
+struct ArmView {
+    /// The robot's module, also its feature.
+    module: String,
+    /// The arm's lines, relative to the arms' indentation ([`ARM_INDENT`]).
+    lines: Vec<String>,
+}
+
+/// Indentation of the dispatch's match arms in `impl Robot`.
+const ARM_INDENT: usize = 12;
+
+/// The arm `Robot::<variant> => <module>::<path>(<args>),` laid out as rustfmt lays it out:
+/// on one line if it fits the line width, else the call in a block of its own (the arguments
+/// one per line if even that does not fit).
+fn dispatch_arm(robot: &RobotView, path: &str, args: &str) -> Vec<String> {
+    let head = format!("Robot::{} => ", robot.variant);
+    let call = format!("{}::{path}", robot.module);
+    let line = format!("{head}{call}({args}),");
+    if ARM_INDENT + line.len() <= MAX_WIDTH {
+        return vec![line];
+    }
+    let items: Vec<String> = args.split(", ").map(str::to_owned).collect();
+    let mut lines = vec![format!("{head}{{")];
+    lines.extend(
+        wrapped(ARM_INDENT + 4, &call, &items, "", FN_CALL_WIDTH)
+            .into_iter()
+            .map(|l| format!("    {l}")),
+    );
+    lines.push("}".to_owned());
+    lines
 }
 
 #[derive(Template)]
@@ -216,8 +247,13 @@ pub fn render_index(out: &Path, robots: &[IndexedRobot]) -> Result<Vec<RenderedF
                 RobotDispatchView {
                     doc,
                     signature: wrapped(4, &format!("pub fn {name}"), &items, " {", usize::MAX),
-                    path: function_path(name),
-                    args: (*args).to_owned(),
+                    arms: views
+                        .iter()
+                        .map(|r| ArmView {
+                            module: r.module.clone(),
+                            lines: dispatch_arm(r, function_path(name), args),
+                        })
+                        .collect(),
                 }
             })
             .collect(),

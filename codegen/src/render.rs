@@ -291,8 +291,8 @@ fn function_view(
 /// rustfmt's default maximum line width and its `fn_call_width` (the widest argument list it
 /// keeps on one line): the generated code is laid out as rustfmt would lay it out, which
 /// `make codegen-check` verifies.
-const MAX_WIDTH: usize = 100;
-const FN_CALL_WIDTH: usize = 60;
+pub(crate) const MAX_WIDTH: usize = 100;
+pub(crate) const FN_CALL_WIDTH: usize = 60;
 /// Indentation of the dispatch functions' match arms.
 const ARM_INDENT: usize = 8;
 

@@ -132,9 +132,11 @@ impl Robot {
     {{ line }}
 {%- endfor %}
         match self {
-{%- for r in robots %}
-            #[cfg(feature = "{{ r.module }}")]
-            Robot::{{ r.variant }} => {{ r.module }}::{{ d.path }}({{ d.args }}),
+{%- for arm in d.arms %}
+            #[cfg(feature = "{{ arm.module }}")]
+{%- for line in arm.lines %}
+            {{ line }}
+{%- endfor %}
 {%- endfor %}
         }
     }
