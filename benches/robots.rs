@@ -1,6 +1,7 @@
-//! Per robot: the terms one control tick needs with four feet in stance (`all_terms` then
-//! `contact_terms(ContactSet::ALL, ..)`), for every model in `models/`, the generated code
-//! against the numeric RNEA/CRBA; the whole control tick on random states and on the robot's
+//! Per robot: the terms one control tick needs with four feet in stance, for every model in
+//! `models/`: the fused generated `tick_terms(ContactSet::ALL, ..)` the tick calls (`fused`),
+//! and the two calls it replaced (`all_terms` then `contact_terms(ContactSet::ALL, ..)`), the
+//! generated code against the numeric RNEA/CRBA; the whole control tick on random states and on the robot's
 //! standing-push trajectory; and the compliant plant's scenario runs (the real-time factor). `scripts/bench_robots.py` puts the medians beside Pinocchio's
 //! (`scripts/bench_pinocchio.sh`) on the same robots; `make bench-robots` runs all three.
 //!
@@ -66,6 +67,28 @@ fn bench(c: &mut Criterion) {
                 (q, v, v_ind)
             })
             .collect();
+        // The tick's one call since `tick_terms` (the generated function of the set; the
+        // numeric reference's is its default, the two calls below).
+        for (name, d) in [("fused", &gen as &dyn Dynamics)] {
+            let (mut terms, mut chi, mut chidot_v) =
+                (AllTerms::default(), MatrixV::zeros(), VectorQ::zeros());
+            let mut next = 0;
+            g.bench_function(BenchmarkId::new(name, &model.name), |b| {
+                b.iter(|| {
+                    let (q, v, _) = &inputs[next];
+                    next = (next + 1) & (N_STATES - 1);
+                    d.tick_terms(
+                        ContactSet::ALL,
+                        black_box(q),
+                        black_box(v),
+                        &mut terms,
+                        &mut chi,
+                        &mut chidot_v,
+                    );
+                })
+            });
+        }
+        // The two calls the tick made before (`all_terms`, then `contact_terms` of the set).
         for (name, d) in impls {
             let (mut terms, mut chi, mut chidot_v) =
                 (AllTerms::default(), MatrixV::zeros(), VectorQ::zeros());

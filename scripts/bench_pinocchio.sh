@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Pinocchio's C++ tick set (benches/pinocchio/tick_set.cpp) on the original URDFs of the
-# imported robots, with the Pinocchio of the venv (`make venv`): prints the median ns per tick
+# imported robots and on the paper's robot built from its model file, with the Pinocchio of the venv (`make venv`): prints the median ns per tick
 # set of each robot and keeps that output in target/bench-pinocchio/results.txt.
 #
-#     scripts/bench_pinocchio.sh [ROBOT...]     (from the repository root; default: every recipe)
+#     scripts/bench_pinocchio.sh [ROBOT...]     (from the repository root; default: every model)
 #
 # Flags: -O3 -DNDEBUG and no -march, as the Rust side builds for the baseline x86-64 too. The
 # Pinocchio algorithms run from the wheel's libpinocchio_default (explicit instantiations, as
@@ -33,10 +33,13 @@ done
 
 robots=("$@")
 if [ ${#robots[@]} -eq 0 ]; then
-  for r in models/import/*.toml; do robots+=("$(basename "$r" .toml)"); done
+  for r in models/*.toml; do robots+=("$(basename "$r" .toml)"); done
 fi
 
 mkdir -p "$OUT"
+# The paper's robot has no URDF: its Pinocchio model comes from the model file, validated by
+# the Rust validator as `make codegen` does it.
+cargo build --quiet --release -p quadbal-codegen
 PYTHONPATH=codegen/python "$PY" benches/pinocchio/robots.py "$OUT" "${robots[@]}"
 
 # The defines are those of Pinocchio's exported CMake targets (lib/cmake/pinocchio).

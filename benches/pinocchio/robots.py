@@ -1,8 +1,11 @@
-"""Builds each imported robot's Pinocchio model for benches/pinocchio/tick_set.cpp, as
+"""Builds each robot's Pinocchio model for benches/pinocchio/tick_set.cpp, as
 codegen/python/tests/test_generated_vs_pinocchio_urdf.py does (the original URDF, a composite
 PX, PY, PZ, RZ, RY, RX root so that Pinocchio's first six q and v are quadbal's, the four
 foot-sphere centres as OP_FRAMEs on the links that hold the spheres), and saves it with Boost
 serialization: the wheel ships no urdfdom headers, so C++ cannot include Pinocchio's URDF parser.
+A robot without an import recipe (the paper's, written by hand) is built from its model file
+instead, as codegen/python/tests/test_pinocchio.py builds it (needs `quadbal-codegen` built:
+`make codegen` or `cargo build --release -p quadbal-codegen`).
 
     python benches/pinocchio/robots.py OUT_DIR ROBOT...
 
@@ -10,6 +13,7 @@ Writes OUT_DIR/<robot>.bin and OUT_DIR/robots.txt: per robot the model file, whe
 coordinate is in Pinocchio's q, the feet's frame ids and quadbal's nominal configuration.
 """
 
+import subprocess
 import sys
 import tomllib
 from pathlib import Path
@@ -24,7 +28,10 @@ LEGS = ("LF", "RF", "LH", "RH")
 
 
 def describe(robot, out):
-    imported, _ = import_model(load_recipe(str(ROOT / "models" / "import" / f"{robot}.toml")))
+    recipe = ROOT / "models" / "import" / f"{robot}.toml"
+    if not recipe.exists():
+        return describe_model_file(robot, out)
+    imported, _ = import_model(load_recipe(str(recipe)))
     if not imported.root_in_body.is_identity():
         sys.exit(f"{robot}: a floating root on the URDF root would not move quadbal's body frame")
     root = pin.JointModelComposite()
@@ -53,6 +60,31 @@ def describe(robot, out):
     nominal += [a for leg in LEGS for a in model["legs"][leg]["nominal_angles"]]
     return "".join([f"robot {robot}\n", f"model {path}\n",
                     "index " + " ".join(map(str, index)) + "\n",
+                    "feet " + " ".join(map(str, feet)) + "\n",
+                    "nominal " + " ".join(repr(float(x)) for x in nominal) + "\n"])
+
+
+def describe_model_file(robot, out):
+    """A robot without a URDF (the paper's): Pinocchio's model built from the model file as
+    codegen/python/tests/test_pinocchio.py builds it (the same root chain, joints, inertias and
+    foot points, so Pinocchio's coordinates are quadbal's)."""
+    sys.path.insert(0, str(ROOT / "codegen" / "python" / "tests"))
+    from test_pinocchio import build_pinocchio
+
+    from quadbal_codegen.model import load_model_json
+
+    model_json = out / f"{robot}.model.json"
+    subprocess.run([str(ROOT / "target" / "release" / "quadbal-codegen"), "model-json",
+                    "--model", f"models/{robot}.toml", "--out", str(model_json)],
+                   cwd=ROOT, check=True, capture_output=True)
+    pm, feet = build_pinocchio(load_model_json(model_json))
+    path = out / f"{robot}.bin"
+    pm.saveToBinary(str(path))
+    model = tomllib.loads((ROOT / "models" / f"{robot}.toml").read_text())
+    nominal = [0.0, 0.0, model["nominal"]["base_height"], 0.0, 0.0, 0.0]
+    nominal += [a for leg in LEGS for a in model["legs"][leg]["nominal_angles"]]
+    return "".join([f"robot {robot}\n", f"model {path}\n",
+                    "index " + " ".join(map(str, range(18))) + "\n",
                     "feet " + " ".join(map(str, feet)) + "\n",
                     "nominal " + " ".join(repr(float(x)) for x in nominal) + "\n"])
 

@@ -12,14 +12,15 @@ differentiating a Lagrangian:
 * ``M(q)``: the composite rigid body algorithm (CRBA) over the legs, with the root chain's rows
   in closed form from the body's composite inertia (or the plain CRBA over all 18 joints);
 * ``h(q, v) = V + G``: the recursive Newton-Euler algorithm (RNEA) with qdd = 0, gravity as an
-  upward acceleration of the root;
+  upward acceleration of the root, each link's wrench in spatial form about its joint frame or
+  by Newton and Euler about its centre of mass (the smaller);
 * ``G(q)``: the RNEA with v = 0, whose backward pass then only accumulates subtree masses and
   first moments (``rnea_static``); x, y and yaw rows come out structurally zero;
 * foot positions and world-frame foot Jacobians: forward kinematics of each leg relative to
   the body (levers from the tip inwards), rotated into the world once;
 * ``Jdot v``: spatial velocity/acceleration recursion to the foot (forward AD of J v is the
   alternative; the smaller is kept);
-* per contact set (SPEC section 3), ``chi``, ``chidot v_ind`` and ``chidot``. A stance leg's
+* per contact set (SPEC section 3), ``chi``, ``chidot v_ind`` and (``with_chidot``) ``chidot``. A stance leg's
   3 x 3 Jacobian is inverted through its adjugate and determinant in one of the leg's own
   frames, where it is sparse (J_L,world = R_f J_f, so J_L,world^-1 = adj(J_f) R_f^T / det);
   ``chidot_v`` = -J_L^-1 Jdot qd uses the foot acceleration in that frame (the foot does not
@@ -28,8 +29,12 @@ differentiating a Lagrangian:
 * fused functions, several of the above on one expression graph (one CasADi Function with
   several outputs, ``casadi.cse`` over all of them) so that a caller pays for the shared work
   once: ``all_terms`` (M, h, foot positions, foot Jacobians, det J_L) and, per contact set,
-  ``contact_terms`` (chi, chidot v_ind). Each part keeps the formulation its own function
-  chose (for this model also the smallest fused combination).
+  ``contact_terms`` (chi, chidot v_ind) and ``tick_terms`` (all of them from q and v, what a
+  control tick needs). Each part keeps the formulation its own function chose (for this model
+  also the smallest fused combination).
+
+The joint frames are first slid along their axes so that no origin has a component along its
+own joint's axis (``axial_origins``): the same robot, fewer non-zero constants.
 
 Where formulations compete, ``Derivation`` builds each and keeps the one with the fewest
 instructions (``choices``). Each joint's sine and cosine are computed once per function; model
@@ -70,6 +75,9 @@ class Joint:
     origin: tuple  # joint frame origin in the parent frame at q = 0
     inertia: Inertia  # spatial inertia of the link the joint moves, about the joint frame
     leg: int | None = None
+    #: the same link's mass, centre of mass and rotational inertia about it (the model's
+    #: numbers, for ``rnea``'s Newton-Euler form); None for a massless link
+    com_inertial: tuple | None = None
 
 
 def build_tree(model: Model) -> list[Joint]:
@@ -77,18 +85,20 @@ def build_tree(model: Model) -> list[Joint]:
     tree = []
     for i, name in enumerate(BASE_NAMES):
         axis = E[i % 3] if i < 3 else E[2 - (i - 3)]
-        inertia = sp.ZERO_INERTIA
+        inertia, com_inertial = sp.ZERO_INERTIA, None
         if name == "RX":
             b = model.body.inertial
             inertia = Inertia.from_com(b.mass, b.com, b.inertia)
-        tree.append(Joint(name, i - 1, i >= 3, axis, sp.ZERO3, inertia))
+            com_inertial = _com_inertial(b)
+        tree.append(Joint(name, i - 1, i >= 3, axis, sp.ZERO3, inertia, None, com_inertial))
     for l, leg in enumerate(model.legs):
         for j in range(JOINTS_PER_LEG):
             link = leg.links[j]
             parent = N_BASE - 1 if j == 0 else len(tree) - 1
             inertia = Inertia.from_com(link.mass, link.com, link.inertia)
+            com_inertial = _com_inertial(link)
             if link.mass == 0.0:
-                inertia = sp.ZERO_INERTIA
+                inertia, com_inertial = sp.ZERO_INERTIA, None
             tree.append(
                 Joint(
                     f"{leg.name}_{JOINT_NAMES[j]}",
@@ -98,9 +108,53 @@ def build_tree(model: Model) -> list[Joint]:
                     tuple(float(x) for x in leg.origins[j]),
                     inertia,
                     l,
+                    com_inertial,
                 )
             )
     return tree
+
+
+def _com_inertial(inertial) -> tuple:
+    """(mass, centre of mass, rotational inertia about it) as floats."""
+    return (float(inertial.mass), tuple(float(x) for x in inertial.com),
+            tuple(tuple(float(x) for x in row) for row in inertial.inertia))
+
+
+def axial_origins(model: Model) -> Model:
+    """The same robot with each leg joint's frame slid along its (axis-aligned) axis so that its
+    origin has no component along the axis, in the parent frame.
+
+    A revolute joint's frame may sit anywhere on its axis: moving it by s along the axis a moves
+    no point of the robot, only the joint frame's origin (by s a in the parent frame) and so the
+    coordinates of what hangs from it (the link's centre of mass, the next joint's origin, the
+    foot: by -s a, since the rotation about a leaves a unchanged). The joint angles, foot points,
+    M, h and the Jacobians are the same functions of q and v. The imported robots' origins have
+    no zeros (ANYmal's HFE sits 0.1 m along its own axis from the HAA frame), and every non-zero
+    component of an origin costs products in each transform through that joint (v - p x w,
+    n + p x f, the composite inertias); one zero per joint is free. Applied before anything is
+    derived, so every function sees the same frames.
+    """
+    import dataclasses
+
+    legs = []
+    for leg in model.legs:
+        origins = [list(o) for o in leg.origins]
+        foot = list(leg.foot)
+        links = list(leg.links)
+        for j in range(JOINTS_PER_LEG):
+            k, _ = aligned_axis(leg.axes[j])
+            if k is None or origins[j][k] == 0.0:
+                continue
+            s = origins[j][k]
+            origins[j][k] = 0.0
+            child = origins[j + 1] if j + 1 < JOINTS_PER_LEG else foot
+            child[k] = child[k] + s
+            com = list(links[j].com)
+            com[k] = com[k] + s
+            links[j] = dataclasses.replace(links[j], com=tuple(com))
+        legs.append(dataclasses.replace(
+            leg, origins=tuple(tuple(o) for o in origins), foot=tuple(foot), links=tuple(links)))
+    return dataclasses.replace(model, legs=tuple(legs))
 
 
 def aligned_axis(axis) -> tuple:
@@ -303,10 +357,13 @@ class LegKinematics:
 # ------------------------------------------------------------------------------- the algorithms
 
 
-def rnea(kin: Kinematics, v: list, gravity: float) -> list:
+def rnea(kin: Kinematics, v: list, gravity: float, com_form: bool = False) -> list:
     """Inverse dynamics with qdd = 0: tau = V(q, v) + G(q).
 
-    Gravity enters as an upward acceleration of the root.
+    Gravity enters as an upward acceleration of the root. ``com_form``: each link's wrench by
+    Newton and Euler about its centre of mass (``newton_euler_com``) instead of the spatial
+    ``I a + v x* I v`` about the joint frame's origin; the same wrench, fewer operations when
+    the centre of mass is off every axis.
     """
     tree = kin.tree
     n = len(tree)
@@ -323,6 +380,8 @@ def rnea(kin: Kinematics, v: list, gravity: float) -> list:
         I = jt.inertia
         if I.is_zero():
             f[i] = sp.ZERO_FORCE
+        elif com_form:
+            f[i] = newton_euler_com(jt.com_inertial, vel[i], acc[i])
         else:
             f[i] = I.apply(acc[i]) + vel[i].cross_force(I.apply(vel[i]))
     tau = [None] * n
@@ -332,6 +391,22 @@ def rnea(kin: Kinematics, v: list, gravity: float) -> list:
         if jt.parent >= 0:
             f[jt.parent] = f[jt.parent] + kin.X[i].force_to_parent(f[i])
     return tau
+
+
+def newton_euler_com(com_inertial: tuple, vel: Motion, acc: Motion) -> Force:
+    """The wrench ``I a + v x* I v`` of a link with spatial velocity ``vel`` and acceleration
+    ``acc`` (at the frame origin O), about O, from its mass m, centre of mass c and rotational
+    inertia I_c about c: with cdot = v_O + w x c the velocity of the centre of mass, its
+    classical acceleration is a_O + alpha x c + w x cdot, so F = m (a_O + alpha x c + w x cdot),
+    N_c = I_c alpha + w x I_c w and n_O = N_c + c x F. About 20 operations fewer per link than
+    the spatial form about O with a centre of mass off every axis (its I_O and h both dense).
+    """
+    m, c, Ic = com_inertial
+    w, alpha = vel.w, acc.w
+    cdot = sp.vadd(vel.v, sp.cross(w, c))
+    F = sp.vscale(m, sp.vadd(sp.vadd(acc.v, sp.cross(alpha, c)), sp.cross(w, cdot)))
+    N = sp.vadd(sp.matvec(Ic, alpha), sp.cross(w, sp.matvec(Ic, w)))
+    return Force(sp.vadd(N, sp.cross(c, F)), F)
 
 
 def rnea_static(kin: Kinematics, gravity: float) -> list:
@@ -575,8 +650,8 @@ class Derivation:
     """
 
     def __init__(self, model: Model, use_cse: bool = True, with_chidot: bool = False):
-        self.model = model
-        self.tree = build_tree(model)
+        self.model = axial_origins(model)
+        self.tree = build_tree(self.model)
         self.use_cse = use_cse
         self.with_chidot = with_chidot
         self.specs: list[FunctionSpec] = []
@@ -654,14 +729,15 @@ class Derivation:
                          "mass_matrix", {"crba": make(crba), "crba_floating": make(crba_floating)})
 
     def nonlinear_effects(self):
-        def make(a):
-            return [("h", vector(rnea(a.kin, a.vl, self.model.gravity)))]
+        def make(com_form):
+            return lambda a: [("h", vector(rnea(a.kin, a.vl, self.model.gravity, com_form)))]
 
         return self._add(
             "nonlinear_effects", "dynamics",
             "Nonlinear effects h(q, v) = V(q, v) + G(q) (18): Coriolis, centrifugal and gravity "
             "generalized forces, the inverse dynamics at zero acceleration.",
-            "nonlinear_effects", {"rnea": make}, ("v", NV))
+            "nonlinear_effects",
+            {"rnea": make(False), "rnea about the centres of mass": make(True)}, ("v", NV))
 
     def gravity(self):
         def static(a):
