@@ -188,6 +188,31 @@ fn bench(c: &mut Criterion) {
         }
         g.finish();
     }
+    // The same terms by the one call the controller's tick makes (`Dynamics::tick_terms`: one
+    // generated function per contact set; the numeric side's default is the two calls above).
+    for set in [four, three] {
+        let mut g = c.benchmark_group("tick_terms_one_call");
+        for (name, d) in impls {
+            let (mut terms, mut out) = (AllTerms::default(), Tick::default());
+            g.bench_with_input(
+                BenchmarkId::new(name, format!("{}-feet", set.n_stance())),
+                &set,
+                |b, &set| {
+                    b.iter(|| {
+                        d.tick_terms(
+                            set,
+                            black_box(&q),
+                            black_box(&v),
+                            &mut terms,
+                            &mut out.chi,
+                            &mut out.chidot_v,
+                        )
+                    })
+                },
+            );
+        }
+        g.finish();
+    }
 }
 
 criterion_group!(benches, bench);

@@ -1,15 +1,16 @@
 #!/usr/bin/env python3
 """Prints the tick set of every robot as a Markdown table (standard library only): the generated
-code and the numeric RNEA/CRBA (criterion, benches/robots.rs) beside Pinocchio's C++
-(scripts/bench_pinocchio.sh), with each model's total mass and the CasADi instructions of the
-two generated calls the tick set makes.
+code's one call the tick makes (`tick_terms`) and the two it made before (`all_terms` +
+`contact_terms`) and the numeric RNEA/CRBA (criterion, benches/robots.rs) beside Pinocchio's
+C++ (scripts/bench_pinocchio.sh), with each model's total mass and the CasADi instructions of
+the generated tick function.
 
     make bench-robots
     python3 scripts/bench_robots.py [target/criterion] [target/bench-pinocchio/results.txt]
 
-The tick set is all_terms + contact_terms with four feet in stance; Pinocchio's has no chi and
-chidot v, so it does less than quadbal's. A robot without a Pinocchio time (the paper's robot,
-which has no URDF) shows a dash.
+The tick set is M, h, the feet's positions and Jacobians, det J_L, chi and chidot v with four
+feet in stance; Pinocchio's has no chi and chidot v, so it does less than quadbal's. A robot
+without a Pinocchio time shows a dash.
 """
 
 import json
@@ -22,7 +23,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 LINKS = ("hip", "thigh", "shank")
 # The generated functions the tick set calls, as named in each module's doc table.
-TICK_FUNCTIONS = ("dynamics::all_terms", "contact::stance_lf_rf_lh_rh::contact_terms")
+TICK_FUNCTIONS = ("contact::stance_lf_rf_lh_rh::tick_terms",)
 
 
 def total_mass(model):
@@ -68,24 +69,31 @@ def cpu():
     return "unknown CPU"
 
 
+def load():
+    return " ".join(Path("/proc/loadavg").read_text().split()[:3])
+
+
 def main():
     base = Path(sys.argv[1] if len(sys.argv) > 1 else "target/criterion")
     pin_path = Path(sys.argv[2] if len(sys.argv) > 2 else "target/bench-pinocchio/results.txt")
     pinocchio, notes = pinocchio_medians(pin_path)
-    print(f"Machine: {cpu()}, {os.cpu_count()} cores. Medians: criterion (generated, numeric); "
-          f"Pinocchio: {'; '.join(notes[:2])}.\n")
-    print("| robot | total mass | generated | numeric RNEA/CRBA | Pinocchio C++ "
-          "| generated vs Pinocchio | CasADi instructions (all_terms + contact_terms) |")
-    print("|---|---:|---:|---:|---:|---:|---:|")
+    print(f"Machine: {cpu()}, {os.cpu_count()} cores, load average {load()}. Medians: "
+          f"criterion (generated, numeric); Pinocchio: {'; '.join(notes[:2])}.\n")
+    print("| robot | total mass | generated `tick_terms` | generated `all_terms` + "
+          "`contact_terms` | numeric RNEA/CRBA | Pinocchio C++ | `tick_terms` vs Pinocchio "
+          "| CasADi instructions (`tick_terms`) |")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|")
     for path in sorted((ROOT / "models").glob("*.toml")):
         robot = path.stem
         model = tomllib.loads(path.read_text())
+        fused = criterion_median(base, "fused", model["name"])
         gen = criterion_median(base, "generated", model["name"])
         num = criterion_median(base, "numeric", model["name"])
         pin = pinocchio.get(robot)
-        pin_cols = f"{pin / 1000:.2f} µs | {pin / gen:.1f}x" if pin else "– | –"
-        print(f"| {robot} | {total_mass(model):.2f} kg | {gen / 1000:.2f} µs "
-              f"| {num / 1000:.2f} µs | {pin_cols} | {casadi_instructions(robot)} |")
+        pin_cols = f"{pin / 1000:.2f} µs | {pin / fused:.1f}x" if pin else "– | –"
+        print(f"| {robot} | {total_mass(model):.2f} kg | {fused / 1000:.2f} µs "
+              f"| {gen / 1000:.2f} µs | {num / 1000:.2f} µs | {pin_cols} "
+              f"| {casadi_instructions(robot)} |")
     # The controller and the compliant plant, per robot (benches/robots.rs's other groups).
     print("\n| robot | control tick, random states | control tick, standing-push trajectory "
           "| standing push, compliant plant | walking push, compliant plant |")
