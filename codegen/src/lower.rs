@@ -2,7 +2,8 @@
 //!
 //! CasADi reuses work slots; every assignment here gets a fresh name instead, so the Rust is a
 //! straight sequence of `let` bindings the compiler can schedule freely. Instructions whose
-//! value reaches no output are dropped, and a joint angle's sine and cosine get readable names.
+//! value reaches no output are dropped, and a joint angle's sine and cosine get readable names
+//! and come from one `sin_cos` call (the shared crate's) for both.
 
 use crate::ir::{Function, Ir};
 use crate::EmitError;
@@ -191,6 +192,11 @@ pub fn lower(ir: &Ir, f: &Function) -> Result<Body, EmitError> {
     let mut lines = Vec::new();
     let mut n_ops = 0;
     let mut inputs_used = vec![false; f.inputs.len()];
+    // The sine-cosine pairs of inputs (by the name of the sine): the line that binds them, the
+    // cosine's name and the argument; and the names the kept instructions bind.
+    let mut pair_lines: std::collections::BTreeMap<String, (usize, String, String)> =
+        std::collections::BTreeMap::new();
+    let mut needed = std::collections::BTreeSet::new();
     let mut fresh = 0usize;
     let mut tmp = || {
         fresh += 1;
@@ -231,13 +237,39 @@ pub fn lower(ir: &Ir, f: &Function) -> Result<Body, EmitError> {
                     v.render(false)
                 ));
             }
+            Op::Unary(pattern @ ("{a}.sin()" | "{a}.cos()")) => {
+                // Sine and cosine come in pairs from `sin_cos` (one argument reduction, the
+                // same bits on any CPU): the first of the two that is needed binds both.
+                let a = operand(f, k, 0, &slots)?;
+                let is_sin = pattern == "{a}.sin()";
+                let (name, pair) = match &a {
+                    Value::Name(q) if is_input_name(f, q) => {
+                        let pair = (format!("sin_{q}"), format!("cos_{q}"));
+                        (if is_sin { &pair.0 } else { &pair.1 }.clone(), Some(pair))
+                    }
+                    _ => (tmp(), None),
+                };
+                needed.insert(name.clone());
+                match pair {
+                    Some((s, c)) if !pair_lines.contains_key(&s) => {
+                        pair_lines.insert(s.clone(), (lines.len(), c.clone(), a.render(false)));
+                        lines.push(String::new()); // written below, once it is known which are read
+                    }
+                    Some(_) => {}
+                    None => {
+                        let part = if is_sin { 0 } else { 1 };
+                        lines.push(format!(
+                            "let {name} = crate::sin_cos({}).{part};",
+                            a.render(false)
+                        ));
+                    }
+                }
+                n_ops += 1;
+                slots[index(f, k, out, 0)?] = Some(Value::Name(name));
+            }
             Op::Unary(pattern) => {
                 let a = operand(f, k, 0, &slots)?;
-                let name = match (&a, pattern) {
-                    (Value::Name(q), "{a}.sin()") if is_input_name(f, q) => format!("sin_{q}"),
-                    (Value::Name(q), "{a}.cos()") if is_input_name(f, q) => format!("cos_{q}"),
-                    _ => tmp(),
-                };
+                let name = tmp();
                 let receiver = pattern.starts_with("{a}.");
                 let expr = pattern.replace("{a}", &a.render(receiver));
                 lines.push(format!("let {name} = {expr};"));
@@ -257,6 +289,14 @@ pub fn lower(ir: &Ir, f: &Function) -> Result<Body, EmitError> {
                 slots[index(f, k, out, 0)?] = Some(Value::Name(name));
             }
         }
+    }
+    // A pair binds both only where both are read (an unread binding would be a warning).
+    for (sin, (at, cos, arg)) in &pair_lines {
+        lines[*at] = match (needed.contains(sin), needed.contains(cos)) {
+            (true, true) => format!("let ({sin}, {cos}) = crate::sin_cos({arg});"),
+            (true, false) => format!("let {sin} = crate::sin_cos({arg}).0;"),
+            _ => format!("let {cos} = crate::sin_cos({arg}).1;"),
+        };
     }
     // Structural zeros: every output element is written, so callers never see stale data.
     for (o, port) in f.outputs.iter().enumerate() {

@@ -36,6 +36,8 @@ pub use {{ r.module }}::{ {{- r.names -}} };
 // The modules spell their array lengths and the contact set as `crate::...`: the shared
 // definitions, one type for every robot, so that a `ContactSet` passes to any robot's code.
 pub use quadbal_generated_types::{ContactSet, RobotFunctions, NQ, NV, N_BASE, N_LEGS};
+// Every joint's sine and cosine, one call for both (the same bits on any CPU).
+use quadbal_generated_types::sin_cos;
 
 /// This robot's functions as one table, the type every robot's is (`RobotFunctions`).
 pub static FUNCTIONS: RobotFunctions = RobotFunctions {

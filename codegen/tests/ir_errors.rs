@@ -70,11 +70,38 @@ fn a_valid_stream_lowers_to_ssa_with_structural_zeros() {
     let body = lower(&ir, &f).unwrap();
     assert_eq!(body.n_ops, 2);
     assert_eq!(body.lines[0], "let q0 = q[0];");
-    assert_eq!(body.lines[1], "let sin_q0 = q0.sin();");
+    // only the sine is read: the pair call binds it alone
+    assert_eq!(body.lines[1], "let sin_q0 = crate::sin_cos(q0).0;");
     assert_eq!(body.lines[2], "let t0 = sin_q0 * 2.5;");
     assert_eq!(body.lines[3], "g[0] = t0;");
     assert_eq!(body.lines.len(), 4 + 17, "17 structural zeros written");
     assert!(body.lines[4..].iter().all(|l| l.ends_with("= 0.0;")));
+}
+
+#[test]
+fn a_sine_and_cosine_of_one_input_come_from_one_sin_cos_call() {
+    // g[0] = cos(q0) * sin(q0): the first of the two binds both, the second adds no line.
+    let mut v = ir();
+    v["op_names"]["6"] = json!("OP_COS");
+    v["functions"][0]["n_instructions"] = json!(5);
+    v["functions"][0]["instruction_id"] = json!([1, 6, 4, 5, 2]);
+    v["functions"][0]["instruction_input"] = json!([[0, 0], [0], [0], [1, 2], [3]]);
+    v["functions"][0]["instruction_output"] = json!([[0], [1], [2], [3], [0, 0]]);
+    v["functions"][0]["instruction_constant"] = json!([0.0, 0.0, 0.0, 0.0, 0.0]);
+    let ir = parse(&v).unwrap();
+    let mut f = ir.functions[0].clone();
+    f.inputs[0].name = "q".into();
+    let body = lower(&ir, &f).unwrap();
+    assert_eq!(body.n_ops, 3, "sin, cos and the product, as CasADi counts them");
+    assert_eq!(
+        &body.lines[..4],
+        [
+            "let q0 = q[0];",
+            "let (sin_q0, cos_q0) = crate::sin_cos(q0);",
+            "let t0 = cos_q0 * sin_q0;",
+            "g[0] = t0;",
+        ]
+    );
 }
 
 #[test]
@@ -86,7 +113,7 @@ fn several_outputs_lower_into_their_own_arrays_named_from_the_ir() {
         &body.lines[..6],
         [
             "let q0 = q[0];",
-            "let sin_q0 = q0.sin();",
+            "let sin_q0 = crate::sin_cos(q0).0;",
             "let t0 = sin_q0 * 2.5;",
             "chi[0] = t0;",
             "let v_ind0 = v_ind[0];",

@@ -47,7 +47,8 @@ pub use quadbal_generated_solo12 as solo12;
 pub use quadbal_generated_starleth as starleth;
 
 pub use quadbal_generated_types::{
-    ContactSet, Joint, Leg, RobotFunctions, UnknownLeg, JOINTS_PER_LEG, NQ, NV, N_BASE, N_LEGS,
+    sin_cos, ContactSet, Joint, Leg, RobotFunctions, UnknownLeg, JOINTS_PER_LEG, NQ, NV, N_BASE,
+    N_LEGS,
 };
 
 /// The robots of this build (their features on), in the order of their names, as tables of

@@ -8,4 +8,5 @@ mod generated_fused_vs_separate;
 mod generated_properties;
 mod generated_vs_numeric;
 mod numeric_dynamics;
+mod sin_cos;
 mod support;

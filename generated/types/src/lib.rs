@@ -314,3 +314,106 @@ pub struct RobotFunctions {
         &mut [f64; NV],
     ),
 }
+
+/// sin x and cos x, as the generated code takes every joint's: both from one argument
+/// reduction, so a pair costs about half of `f64::sin` and `f64::cos` (15 pairs a tick), and by
+/// plain IEEE-754 arithmetic alone, so the same bits on every CPU (the C library's `sin` picks
+/// its code by the CPU's features). FreeBSD's msun (fdlibm) algorithm, as musl's
+/// `__rem_pio2`, `__sin` and `__cos`: for |x| < 1e5 the Cody-Waite reduction by pi/2 in up to
+/// three steps and the minimax polynomials on [-pi/4, pi/4], each result within 1 ulp of the
+/// exact value; beyond (and NaN, infinities) `f64::sin` and `f64::cos`.
+#[inline]
+pub fn sin_cos(x: f64) -> (f64, f64) {
+    let ax = x.abs();
+    if ax < 1.4901161193847656e-8 {
+        // |x| < 2^-26: sin x is x to the last bit (and keeps -0)
+        return (x, kernel_cos(x, 0.0));
+    }
+    if ax < 0.7853981633974483 {
+        return (kernel_sin(x, 0.0, false), kernel_cos(x, 0.0));
+    }
+    if !(ax < 1.0e5) {
+        return (x.sin(), x.cos());
+    }
+    let (n, y0, y1) = rem_pio2(x);
+    let (s, c) = (kernel_sin(y0, y1, true), kernel_cos(y0, y1));
+    match n & 3 {
+        0 => (s, c),
+        1 => (c, -s),
+        2 => (-s, -c),
+        _ => (-c, s),
+    }
+}
+
+/// x = n pi/2 + (y0 + y1) for 2^-26 <= |x| < 1e5 (musl's `__rem_pio2`, its medium case).
+#[inline]
+fn rem_pio2(x: f64) -> (i32, f64, f64) {
+    const TO_INT: f64 = 6755399441055744.0; // 1.5 / f64::EPSILON: rounds to an integer
+    const INV_PIO2: f64 = 0.6366197723675814;
+    const PIO2_1: f64 = 1.5707963267341256; // the first 33 bits of pi/2
+    const PIO2_1T: f64 = 6.077100506506192e-11; // pi/2 - PIO2_1
+    const PIO2_2: f64 = 6.077100506303966e-11; // the next 33 bits
+    const PIO2_2T: f64 = 2.0222662487959506e-21;
+    const PIO2_3: f64 = 2.0222662487111665e-21; // the next 33 bits
+    const PIO2_3T: f64 = 8.4784276603689e-32;
+    let exponent = |v: f64| ((v.to_bits() >> 52) & 0x7ff) as i32;
+    let f = (x * INV_PIO2 + TO_INT) - TO_INT;
+    let n = f as i32;
+    let mut r = x - f * PIO2_1;
+    let mut w = f * PIO2_1T;
+    let mut y0 = r - w;
+    let ex = exponent(x);
+    if ex - exponent(y0) > 16 {
+        // cancellation: a second step with 33 more bits of pi/2
+        let t = r;
+        w = f * PIO2_2;
+        r = t - w;
+        w = f * PIO2_2T - ((t - r) - w);
+        y0 = r - w;
+        if ex - exponent(y0) > 49 {
+            let t = r;
+            w = f * PIO2_3;
+            r = t - w;
+            w = f * PIO2_3T - ((t - r) - w);
+            y0 = r - w;
+        }
+    }
+    (n, y0, (r - y0) - w)
+}
+
+/// sin(x + y) for |x + y| <= pi/4, y the tail of x (musl's `__sin`).
+#[inline]
+fn kernel_sin(x: f64, y: f64, has_tail: bool) -> f64 {
+    const S1: f64 = -0.16666666666666632;
+    const S2: f64 = 0.00833333333332249;
+    const S3: f64 = -0.0001984126982985795;
+    const S4: f64 = 2.7557313707070068e-6;
+    const S5: f64 = -2.5050760253406863e-8;
+    const S6: f64 = 1.58969099521155e-10;
+    let z = x * x;
+    let w = z * z;
+    let r = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
+    let v = z * x;
+    if has_tail {
+        x - ((z * (0.5 * y - v * r) - y) - v * S1)
+    } else {
+        x + v * (S1 + z * r)
+    }
+}
+
+/// cos(x + y) for |x + y| <= pi/4, y the tail of x (musl's `__cos`).
+#[inline]
+fn kernel_cos(x: f64, y: f64) -> f64 {
+    const C1: f64 = 0.0416666666666666;
+    const C2: f64 = -0.001388888888887411;
+    const C3: f64 = 2.480158728947673e-5;
+    const C4: f64 = -2.7557314351390663e-7;
+    const C5: f64 = 2.087572321298175e-9;
+    const C6: f64 = -1.1359647557788195e-11;
+    let z = x * x;
+    let w = z * z;
+    let r = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
+    let hz = 0.5 * z;
+    let w = 1.0 - hz;
+    w + (((1.0 - w) - hz) + (z * r - x * y))
+}

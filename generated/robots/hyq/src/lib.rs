@@ -108,6 +108,8 @@ pub use kinematics::{foot_jacobians, foot_jdot_v, foot_positions, leg_jacobian_d
 // The modules spell their array lengths and the contact set as `crate::...`: the shared
 // definitions, one type for every robot, so that a `ContactSet` passes to any robot's code.
 pub use quadbal_generated_types::{ContactSet, RobotFunctions, NQ, NV, N_BASE, N_LEGS};
+// Every joint's sine and cosine, one call for both (the same bits on any CPU).
+use quadbal_generated_types::sin_cos;
 
 /// This robot's functions as one table, the type every robot's is (`RobotFunctions`).
 pub static FUNCTIONS: RobotFunctions = RobotFunctions {
