@@ -265,8 +265,9 @@ pub struct RobotFunctions {
 /// its code by the CPU's features). FreeBSD's msun (fdlibm) algorithm, as musl's
 /// `__rem_pio2`, `__sin` and `__cos`: for |x| < 1e5 the Cody-Waite reduction by pi/2 in up to
 /// three steps and the minimax polynomials on [-pi/4, pi/4], each result within 1 ulp of the
-/// exact value; beyond (and NaN, infinities) `f64::sin` and `f64::cos`.
-#[inline]
+/// exact value; beyond (and NaN, infinities) `f64::sin` and `f64::cos`. Not inlined: a generated
+/// function is larger than the instruction cache already, and 15 copies would make it more so.
+#[inline(never)]
 pub fn sin_cos(x: f64) -> (f64, f64) {
     let ax = x.abs();
     if ax < 1.4901161193847656e-8 {
