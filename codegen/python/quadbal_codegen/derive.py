@@ -20,9 +20,9 @@ differentiating a Lagrangian:
   the body (levers from the tip inwards), rotated into the world once;
 * ``Jdot v``: spatial velocity/acceleration recursion to the foot (forward AD of J v is the
   alternative; the smaller is kept);
-* per contact set (SPEC section 3), ``chi``, ``chidot v_ind`` and (``with_chidot``) ``chidot``. A stance leg's
-  3 x 3 Jacobian is inverted through its adjugate and determinant in one of the leg's own
-  frames, where it is sparse (J_L,world = R_f J_f, so J_L,world^-1 = adj(J_f) R_f^T / det);
+* per contact set (SPEC section 3), ``chi``, ``chidot v_ind`` and (``with_chidot``) ``chidot``.
+  A stance leg's 3 x 3 Jacobian is inverted through its adjugate and determinant in one of the
+  leg's own frames, where it is sparse (J_L,world = R_f J_f, so J_L,world^-1 = adj(J_f) R_f^T / det);
   ``chidot_v`` = -J_L^-1 Jdot qd uses the foot acceleration in that frame (the foot does not
   move, so the omega x v_foot term is zero and left out); ``chidot`` = -J_L^-1 (d/dt [G_f|J_f])
   [1; F] in that frame, or forward AD of chi, whichever is smaller;
