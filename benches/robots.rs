@@ -69,15 +69,15 @@ fn bench(c: &mut Criterion) {
             .collect();
         // The tick's one call since `tick_terms` (the generated function of the set; the
         // numeric reference's is its default, the two calls below).
-        for (name, d) in [("fused", &gen as &dyn Dynamics)] {
+        {
             let (mut terms, mut chi, mut chidot_v) =
                 (AllTerms::default(), MatrixV::zeros(), VectorQ::zeros());
             let mut next = 0;
-            g.bench_function(BenchmarkId::new(name, &model.name), |b| {
+            g.bench_function(BenchmarkId::new("fused", &model.name), |b| {
                 b.iter(|| {
                     let (q, v, _) = &inputs[next];
                     next = (next + 1) & (N_STATES - 1);
-                    d.tick_terms(
+                    gen.tick_terms(
                         ContactSet::ALL,
                         black_box(q),
                         black_box(v),

@@ -92,7 +92,10 @@ fn a_sine_and_cosine_of_one_input_come_from_one_sin_cos_call() {
     let mut f = ir.functions[0].clone();
     f.inputs[0].name = "q".into();
     let body = lower(&ir, &f).unwrap();
-    assert_eq!(body.n_ops, 3, "sin, cos and the product, as CasADi counts them");
+    assert_eq!(
+        body.n_ops, 3,
+        "sin, cos and the product, as CasADi counts them"
+    );
     assert_eq!(
         &body.lines[..4],
         [

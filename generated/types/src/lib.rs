@@ -330,10 +330,10 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
         // |x| < 2^-26: sin x is x to the last bit (and keeps -0)
         return (x, kernel_cos(x, 0.0));
     }
-    if ax < 0.7853981633974483 {
+    if ax < core::f64::consts::FRAC_PI_4 {
         return (kernel_sin(x, 0.0, false), kernel_cos(x, 0.0));
     }
-    if !(ax < 1.0e5) {
+    if ax.is_nan() || ax >= 1.0e5 {
         return (x.sin(), x.cos());
     }
     let (n, y0, y1) = rem_pio2(x);
@@ -350,7 +350,7 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
 #[inline]
 fn rem_pio2(x: f64) -> (i32, f64, f64) {
     const TO_INT: f64 = 6755399441055744.0; // 1.5 / f64::EPSILON: rounds to an integer
-    const INV_PIO2: f64 = 0.6366197723675814;
+    const INV_PIO2: f64 = core::f64::consts::FRAC_2_PI;
     const PIO2_1: f64 = 1.5707963267341256; // the first 33 bits of pi/2
     const PIO2_1T: f64 = 6.077100506506192e-11; // pi/2 - PIO2_1
     const PIO2_2: f64 = 6.077100506303966e-11; // the next 33 bits
