@@ -14,78 +14,78 @@
 //!
 //! | function | CasADi instructions | operations emitted |
 //! |---|---|---|
-//! | `dynamics::mass_matrix` | 1716 | 1315 |
-//! | `dynamics::nonlinear_effects` | 2720 | 2546 |
-//! | `dynamics::gravity` | 339 | 274 |
-//! | `dynamics::all_terms` | 4871 | 4299 |
-//! | `kinematics::foot_positions` | 256 | 208 |
-//! | `kinematics::foot_jacobians` | 601 | 484 |
-//! | `kinematics::foot_jdot_v` | 1010 | 941 |
+//! | `dynamics::mass_matrix` | 1494 | 1127 |
+//! | `dynamics::nonlinear_effects` | 2267 | 2063 |
+//! | `dynamics::gravity` | 333 | 270 |
+//! | `dynamics::all_terms` | 4264 | 3624 |
+//! | `kinematics::foot_positions` | 250 | 204 |
+//! | `kinematics::foot_jacobians` | 595 | 480 |
+//! | `kinematics::foot_jdot_v` | 914 | 853 |
 //! | `kinematics::leg_jacobian_determinants` | 114 | 92 |
 //! | `contact::flight::chi` | 19 | 0 |
 //! | `contact::flight::chidot_v` | 0 | 0 |
-//! | `contact::flight::chidot` | 0 | 0 |
 //! | `contact::flight::contact_terms` | 19 | 0 |
-//! | `contact::stance_lf::chi` | 252 | 203 |
-//! | `contact::stance_lf::chidot_v` | 492 | 465 |
-//! | `contact::stance_lf::chidot` | 622 | 583 |
-//! | `contact::stance_lf::contact_terms` | 531 | 470 |
-//! | `contact::stance_rf::chi` | 252 | 203 |
-//! | `contact::stance_rf::chidot_v` | 492 | 465 |
-//! | `contact::stance_rf::chidot` | 622 | 583 |
-//! | `contact::stance_rf::contact_terms` | 531 | 470 |
-//! | `contact::stance_lf_rf::chi` | 449 | 380 |
-//! | `contact::stance_lf_rf::chidot_v` | 883 | 845 |
-//! | `contact::stance_lf_rf::chidot` | 1149 | 1087 |
-//! | `contact::stance_lf_rf::contact_terms` | 942 | 855 |
-//! | `contact::stance_lh::chi` | 252 | 203 |
-//! | `contact::stance_lh::chidot_v` | 492 | 465 |
-//! | `contact::stance_lh::chidot` | 622 | 583 |
-//! | `contact::stance_lh::contact_terms` | 531 | 470 |
-//! | `contact::stance_lf_lh::chi` | 453 | 380 |
-//! | `contact::stance_lf_lh::chidot_v` | 886 | 845 |
-//! | `contact::stance_lf_lh::chidot` | 1153 | 1087 |
-//! | `contact::stance_lf_lh::contact_terms` | 945 | 855 |
-//! | `contact::stance_rf_lh::chi` | 454 | 380 |
-//! | `contact::stance_rf_lh::chidot_v` | 894 | 851 |
-//! | `contact::stance_rf_lh::chidot` | 1154 | 1087 |
-//! | `contact::stance_rf_lh::contact_terms` | 953 | 861 |
-//! | `contact::stance_lf_rf_lh::chi` | 650 | 557 |
-//! | `contact::stance_lf_rf_lh::chidot_v` | 1277 | 1225 |
-//! | `contact::stance_lf_rf_lh::chidot` | 1680 | 1591 |
-//! | `contact::stance_lf_rf_lh::contact_terms` | 1356 | 1240 |
-//! | `contact::stance_rh::chi` | 252 | 203 |
-//! | `contact::stance_rh::chidot_v` | 492 | 465 |
-//! | `contact::stance_rh::chidot` | 622 | 583 |
-//! | `contact::stance_rh::contact_terms` | 531 | 470 |
-//! | `contact::stance_lf_rh::chi` | 454 | 380 |
-//! | `contact::stance_lf_rh::chidot_v` | 894 | 851 |
-//! | `contact::stance_lf_rh::chidot` | 1154 | 1087 |
-//! | `contact::stance_lf_rh::contact_terms` | 953 | 861 |
-//! | `contact::stance_rf_rh::chi` | 453 | 380 |
-//! | `contact::stance_rf_rh::chidot_v` | 886 | 845 |
-//! | `contact::stance_rf_rh::chidot` | 1153 | 1087 |
-//! | `contact::stance_rf_rh::contact_terms` | 945 | 855 |
-//! | `contact::stance_lf_rf_rh::chi` | 650 | 557 |
-//! | `contact::stance_lf_rf_rh::chidot_v` | 1277 | 1225 |
-//! | `contact::stance_lf_rf_rh::chidot` | 1680 | 1591 |
-//! | `contact::stance_lf_rf_rh::contact_terms` | 1356 | 1240 |
-//! | `contact::stance_lh_rh::chi` | 453 | 380 |
-//! | `contact::stance_lh_rh::chidot_v` | 887 | 845 |
-//! | `contact::stance_lh_rh::chidot` | 1153 | 1087 |
-//! | `contact::stance_lh_rh::contact_terms` | 946 | 855 |
-//! | `contact::stance_lf_lh_rh::chi` | 654 | 557 |
-//! | `contact::stance_lf_lh_rh::chidot_v` | 1281 | 1225 |
-//! | `contact::stance_lf_lh_rh::chidot` | 1684 | 1591 |
-//! | `contact::stance_lf_lh_rh::contact_terms` | 1360 | 1240 |
-//! | `contact::stance_rf_lh_rh::chi` | 654 | 557 |
-//! | `contact::stance_rf_lh_rh::chidot_v` | 1281 | 1225 |
-//! | `contact::stance_rf_lh_rh::chidot` | 1684 | 1591 |
-//! | `contact::stance_rf_lh_rh::contact_terms` | 1360 | 1240 |
-//! | `contact::stance_lf_rf_lh_rh::chi` | 850 | 734 |
-//! | `contact::stance_lf_rf_lh_rh::chidot_v` | 1664 | 1599 |
-//! | `contact::stance_lf_rf_lh_rh::chidot` | 2210 | 2095 |
-//! | `contact::stance_lf_rf_lh_rh::contact_terms` | 1763 | 1619 |
+//! | `contact::flight::tick_terms` | 4282 | 3624 |
+//! | `contact::stance_lf::chi` | 250 | 202 |
+//! | `contact::stance_lf::chidot_v` | 463 | 440 |
+//! | `contact::stance_lf::contact_terms` | 502 | 445 |
+//! | `contact::stance_lf::tick_terms` | 4606 | 3929 |
+//! | `contact::stance_rf::chi` | 250 | 202 |
+//! | `contact::stance_rf::chidot_v` | 463 | 440 |
+//! | `contact::stance_rf::contact_terms` | 502 | 445 |
+//! | `contact::stance_rf::tick_terms` | 4606 | 3929 |
+//! | `contact::stance_lf_rf::chi` | 446 | 378 |
+//! | `contact::stance_lf_rf::chidot_v` | 832 | 801 |
+//! | `contact::stance_lf_rf::contact_terms` | 891 | 811 |
+//! | `contact::stance_lf_rf::tick_terms` | 4921 | 4226 |
+//! | `contact::stance_lh::chi` | 250 | 202 |
+//! | `contact::stance_lh::chidot_v` | 463 | 440 |
+//! | `contact::stance_lh::contact_terms` | 502 | 445 |
+//! | `contact::stance_lh::tick_terms` | 4606 | 3929 |
+//! | `contact::stance_lf_lh::chi` | 449 | 378 |
+//! | `contact::stance_lf_lh::chidot_v` | 827 | 793 |
+//! | `contact::stance_lf_lh::contact_terms` | 886 | 803 |
+//! | `contact::stance_lf_lh::tick_terms` | 4919 | 4224 |
+//! | `contact::stance_rf_lh::chi` | 450 | 378 |
+//! | `contact::stance_rf_lh::chidot_v` | 836 | 801 |
+//! | `contact::stance_rf_lh::contact_terms` | 895 | 811 |
+//! | `contact::stance_rf_lh::tick_terms` | 4921 | 4226 |
+//! | `contact::stance_lf_rf_lh::chi` | 645 | 554 |
+//! | `contact::stance_lf_rf_lh::chidot_v` | 1196 | 1154 |
+//! | `contact::stance_lf_rf_lh::contact_terms` | 1275 | 1169 |
+//! | `contact::stance_lf_rf_lh::tick_terms` | 5234 | 4521 |
+//! | `contact::stance_rh::chi` | 250 | 202 |
+//! | `contact::stance_rh::chidot_v` | 463 | 440 |
+//! | `contact::stance_rh::contact_terms` | 502 | 445 |
+//! | `contact::stance_rh::tick_terms` | 4606 | 3929 |
+//! | `contact::stance_lf_rh::chi` | 450 | 378 |
+//! | `contact::stance_lf_rh::chidot_v` | 836 | 801 |
+//! | `contact::stance_lf_rh::contact_terms` | 895 | 811 |
+//! | `contact::stance_lf_rh::tick_terms` | 4921 | 4226 |
+//! | `contact::stance_rf_rh::chi` | 449 | 378 |
+//! | `contact::stance_rf_rh::chidot_v` | 827 | 793 |
+//! | `contact::stance_rf_rh::contact_terms` | 886 | 803 |
+//! | `contact::stance_rf_rh::tick_terms` | 4919 | 4224 |
+//! | `contact::stance_lf_rf_rh::chi` | 645 | 554 |
+//! | `contact::stance_lf_rf_rh::chidot_v` | 1196 | 1154 |
+//! | `contact::stance_lf_rf_rh::contact_terms` | 1275 | 1169 |
+//! | `contact::stance_lf_rf_rh::tick_terms` | 5234 | 4521 |
+//! | `contact::stance_lh_rh::chi` | 450 | 378 |
+//! | `contact::stance_lh_rh::chidot_v` | 836 | 801 |
+//! | `contact::stance_lh_rh::contact_terms` | 895 | 811 |
+//! | `contact::stance_lh_rh::tick_terms` | 4921 | 4226 |
+//! | `contact::stance_lf_lh_rh::chi` | 649 | 554 |
+//! | `contact::stance_lf_lh_rh::chidot_v` | 1200 | 1154 |
+//! | `contact::stance_lf_lh_rh::contact_terms` | 1279 | 1169 |
+//! | `contact::stance_lf_lh_rh::tick_terms` | 5234 | 4521 |
+//! | `contact::stance_rf_lh_rh::chi` | 649 | 554 |
+//! | `contact::stance_rf_lh_rh::chidot_v` | 1200 | 1154 |
+//! | `contact::stance_rf_lh_rh::contact_terms` | 1279 | 1169 |
+//! | `contact::stance_rf_lh_rh::tick_terms` | 5234 | 4521 |
+//! | `contact::stance_lf_rf_lh_rh::chi` | 844 | 730 |
+//! | `contact::stance_lf_rf_lh_rh::chidot_v` | 1560 | 1507 |
+//! | `contact::stance_lf_rf_lh_rh::contact_terms` | 1659 | 1527 |
+//! | `contact::stance_lf_rf_lh_rh::tick_terms` | 5547 | 4816 |
 #![forbid(unsafe_code)]
 #![allow(
     clippy::approx_constant,
@@ -108,6 +108,8 @@ pub use kinematics::{foot_jacobians, foot_jdot_v, foot_positions, leg_jacobian_d
 // The modules spell their array lengths and the contact set as `crate::...`: the shared
 // definitions, one type for every robot, so that a `ContactSet` passes to any robot's code.
 pub use quadbal_generated_types::{ContactSet, RobotFunctions, NQ, NV, N_BASE, N_LEGS};
+// Every joint's sine and cosine, one call for both (the same bits on any CPU).
+use quadbal_generated_types::sin_cos;
 
 /// This robot's functions as one table, the type every robot's is (`RobotFunctions`).
 pub static FUNCTIONS: RobotFunctions = RobotFunctions {
@@ -125,8 +127,8 @@ pub static FUNCTIONS: RobotFunctions = RobotFunctions {
     all_terms,
     chi: contact::chi,
     chidot_v: contact::chidot_v,
-    chidot: contact::chidot,
     contact_terms: contact::contact_terms,
+    tick_terms: contact::tick_terms,
 };
 
 /// Name of the model the code was generated from.
@@ -139,6 +141,6 @@ pub const MODEL_SHA256: &str = "5f8ecd21603e7853997b5694de491257c5ae616f9d477f8c
 /// chosen by name alone.
 pub const MODEL_TEXT: &str = include_str!("../model.toml");
 /// Version of the IR the emitter read.
-pub const IR_VERSION: u32 = 2;
+pub const IR_VERSION: u32 = 3;
 /// Tools of the symbolic derivation.
 pub const GENERATOR: &[&str] = &["casadi 3.8.2", "python 3.11.7"];

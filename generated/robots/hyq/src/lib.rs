@@ -14,78 +14,78 @@
 //!
 //! | function | CasADi instructions | operations emitted |
 //! |---|---|---|
-//! | `dynamics::mass_matrix` | 1648 | 1271 |
-//! | `dynamics::nonlinear_effects` | 2523 | 2367 |
+//! | `dynamics::mass_matrix` | 1616 | 1237 |
+//! | `dynamics::nonlinear_effects` | 2245 | 2060 |
 //! | `dynamics::gravity` | 344 | 280 |
-//! | `dynamics::all_terms` | 4598 | 4070 |
+//! | `dynamics::all_terms` | 4329 | 3729 |
 //! | `kinematics::foot_positions` | 237 | 196 |
 //! | `kinematics::foot_jacobians` | 583 | 476 |
-//! | `kinematics::foot_jdot_v` | 930 | 874 |
+//! | `kinematics::foot_jdot_v` | 938 | 882 |
 //! | `kinematics::leg_jacobian_determinants` | 121 | 102 |
 //! | `contact::flight::chi` | 19 | 0 |
 //! | `contact::flight::chidot_v` | 0 | 0 |
-//! | `contact::flight::chidot` | 0 | 0 |
 //! | `contact::flight::contact_terms` | 19 | 0 |
+//! | `contact::flight::tick_terms` | 4347 | 3729 |
 //! | `contact::stance_lf::chi` | 230 | 181 |
-//! | `contact::stance_lf::chidot_v` | 446 | 422 |
-//! | `contact::stance_lf::chidot` | 573 | 534 |
-//! | `contact::stance_lf::contact_terms` | 488 | 430 |
+//! | `contact::stance_lf::chidot_v` | 444 | 420 |
+//! | `contact::stance_lf::contact_terms` | 486 | 428 |
+//! | `contact::stance_lf::tick_terms` | 4651 | 4014 |
 //! | `contact::stance_rf::chi` | 228 | 179 |
-//! | `contact::stance_rf::chidot_v` | 446 | 422 |
-//! | `contact::stance_rf::chidot` | 573 | 534 |
-//! | `contact::stance_rf::contact_terms` | 486 | 428 |
+//! | `contact::stance_rf::chidot_v` | 444 | 420 |
+//! | `contact::stance_rf::contact_terms` | 484 | 426 |
+//! | `contact::stance_rf::tick_terms` | 4649 | 4012 |
 //! | `contact::stance_lf_rf::chi` | 403 | 334 |
-//! | `contact::stance_lf_rf::chidot_v` | 790 | 758 |
-//! | `contact::stance_lf_rf::chidot` | 1051 | 989 |
-//! | `contact::stance_lf_rf::contact_terms` | 853 | 772 |
+//! | `contact::stance_lf_rf::chidot_v` | 792 | 760 |
+//! | `contact::stance_lf_rf::contact_terms` | 855 | 774 |
+//! | `contact::stance_lf_rf::tick_terms` | 4944 | 4289 |
 //! | `contact::stance_lh::chi` | 230 | 181 |
-//! | `contact::stance_lh::chidot_v` | 446 | 422 |
-//! | `contact::stance_lh::chidot` | 573 | 534 |
-//! | `contact::stance_lh::contact_terms` | 488 | 430 |
+//! | `contact::stance_lh::chidot_v` | 444 | 420 |
+//! | `contact::stance_lh::contact_terms` | 486 | 428 |
+//! | `contact::stance_lh::tick_terms` | 4651 | 4014 |
 //! | `contact::stance_lf_lh::chi` | 404 | 336 |
-//! | `contact::stance_lf_lh::chidot_v` | 789 | 758 |
-//! | `contact::stance_lf_lh::chidot` | 1050 | 989 |
-//! | `contact::stance_lf_lh::contact_terms` | 854 | 774 |
+//! | `contact::stance_lf_lh::chidot_v` | 783 | 752 |
+//! | `contact::stance_lf_lh::contact_terms` | 848 | 768 |
+//! | `contact::stance_lf_lh::tick_terms` | 4944 | 4289 |
 //! | `contact::stance_rf_lh::chi` | 404 | 334 |
-//! | `contact::stance_rf_lh::chidot_v` | 797 | 764 |
-//! | `contact::stance_rf_lh::chidot` | 1052 | 989 |
-//! | `contact::stance_rf_lh::contact_terms` | 860 | 778 |
+//! | `contact::stance_rf_lh::chidot_v` | 793 | 760 |
+//! | `contact::stance_rf_lh::contact_terms` | 856 | 774 |
+//! | `contact::stance_rf_lh::tick_terms` | 4944 | 4289 |
 //! | `contact::stance_lf_rf_lh::chi` | 577 | 489 |
-//! | `contact::stance_lf_rf_lh::chidot_v` | 1133 | 1094 |
-//! | `contact::stance_lf_rf_lh::chidot` | 1528 | 1444 |
-//! | `contact::stance_lf_rf_lh::contact_terms` | 1219 | 1116 |
+//! | `contact::stance_lf_rf_lh::chidot_v` | 1131 | 1092 |
+//! | `contact::stance_lf_rf_lh::contact_terms` | 1217 | 1114 |
+//! | `contact::stance_lf_rf_lh::tick_terms` | 5237 | 4564 |
 //! | `contact::stance_rh::chi` | 228 | 179 |
-//! | `contact::stance_rh::chidot_v` | 446 | 422 |
-//! | `contact::stance_rh::chidot` | 573 | 534 |
-//! | `contact::stance_rh::contact_terms` | 486 | 428 |
+//! | `contact::stance_rh::chidot_v` | 444 | 420 |
+//! | `contact::stance_rh::contact_terms` | 484 | 426 |
+//! | `contact::stance_rh::tick_terms` | 4649 | 4012 |
 //! | `contact::stance_lf_rh::chi` | 404 | 334 |
-//! | `contact::stance_lf_rh::chidot_v` | 797 | 764 |
-//! | `contact::stance_lf_rh::chidot` | 1052 | 989 |
-//! | `contact::stance_lf_rh::contact_terms` | 860 | 778 |
+//! | `contact::stance_lf_rh::chidot_v` | 793 | 760 |
+//! | `contact::stance_lf_rh::contact_terms` | 856 | 774 |
+//! | `contact::stance_lf_rh::tick_terms` | 4944 | 4289 |
 //! | `contact::stance_rf_rh::chi` | 400 | 332 |
-//! | `contact::stance_rf_rh::chidot_v` | 789 | 758 |
-//! | `contact::stance_rf_rh::chidot` | 1050 | 989 |
-//! | `contact::stance_rf_rh::contact_terms` | 850 | 770 |
+//! | `contact::stance_rf_rh::chidot_v` | 783 | 752 |
+//! | `contact::stance_rf_rh::contact_terms` | 844 | 764 |
+//! | `contact::stance_rf_rh::tick_terms` | 4940 | 4285 |
 //! | `contact::stance_lf_rf_rh::chi` | 575 | 487 |
-//! | `contact::stance_lf_rf_rh::chidot_v` | 1133 | 1094 |
-//! | `contact::stance_lf_rf_rh::chidot` | 1528 | 1444 |
-//! | `contact::stance_lf_rf_rh::contact_terms` | 1217 | 1114 |
+//! | `contact::stance_lf_rf_rh::chidot_v` | 1131 | 1092 |
+//! | `contact::stance_lf_rf_rh::contact_terms` | 1215 | 1112 |
+//! | `contact::stance_lf_rf_rh::tick_terms` | 5235 | 4562 |
 //! | `contact::stance_lh_rh::chi` | 403 | 334 |
-//! | `contact::stance_lh_rh::chidot_v` | 790 | 758 |
-//! | `contact::stance_lh_rh::chidot` | 1051 | 989 |
-//! | `contact::stance_lh_rh::contact_terms` | 853 | 772 |
+//! | `contact::stance_lh_rh::chidot_v` | 792 | 760 |
+//! | `contact::stance_lh_rh::contact_terms` | 855 | 774 |
+//! | `contact::stance_lh_rh::tick_terms` | 4944 | 4289 |
 //! | `contact::stance_lf_lh_rh::chi` | 577 | 489 |
-//! | `contact::stance_lf_lh_rh::chidot_v` | 1133 | 1094 |
-//! | `contact::stance_lf_lh_rh::chidot` | 1528 | 1444 |
-//! | `contact::stance_lf_lh_rh::contact_terms` | 1219 | 1116 |
+//! | `contact::stance_lf_lh_rh::chidot_v` | 1131 | 1092 |
+//! | `contact::stance_lf_lh_rh::contact_terms` | 1217 | 1114 |
+//! | `contact::stance_lf_lh_rh::tick_terms` | 5237 | 4564 |
 //! | `contact::stance_rf_lh_rh::chi` | 575 | 487 |
-//! | `contact::stance_rf_lh_rh::chidot_v` | 1133 | 1094 |
-//! | `contact::stance_rf_lh_rh::chidot` | 1528 | 1444 |
-//! | `contact::stance_rf_lh_rh::contact_terms` | 1217 | 1114 |
+//! | `contact::stance_rf_lh_rh::chidot_v` | 1131 | 1092 |
+//! | `contact::stance_rf_lh_rh::contact_terms` | 1215 | 1112 |
+//! | `contact::stance_rf_lh_rh::tick_terms` | 5235 | 4562 |
 //! | `contact::stance_lf_rf_lh_rh::chi` | 748 | 642 |
 //! | `contact::stance_lf_rf_lh_rh::chidot_v` | 1469 | 1424 |
-//! | `contact::stance_lf_rf_lh_rh::chidot` | 2004 | 1899 |
 //! | `contact::stance_lf_rf_lh_rh::contact_terms` | 1576 | 1452 |
+//! | `contact::stance_lf_rf_lh_rh::tick_terms` | 5528 | 4837 |
 #![forbid(unsafe_code)]
 #![allow(
     clippy::approx_constant,
@@ -108,6 +108,8 @@ pub use kinematics::{foot_jacobians, foot_jdot_v, foot_positions, leg_jacobian_d
 // The modules spell their array lengths and the contact set as `crate::...`: the shared
 // definitions, one type for every robot, so that a `ContactSet` passes to any robot's code.
 pub use quadbal_generated_types::{ContactSet, RobotFunctions, NQ, NV, N_BASE, N_LEGS};
+// Every joint's sine and cosine, one call for both (the same bits on any CPU).
+use quadbal_generated_types::sin_cos;
 
 /// This robot's functions as one table, the type every robot's is (`RobotFunctions`).
 pub static FUNCTIONS: RobotFunctions = RobotFunctions {
@@ -125,8 +127,8 @@ pub static FUNCTIONS: RobotFunctions = RobotFunctions {
     all_terms,
     chi: contact::chi,
     chidot_v: contact::chidot_v,
-    chidot: contact::chidot,
     contact_terms: contact::contact_terms,
+    tick_terms: contact::tick_terms,
 };
 
 /// Name of the model the code was generated from.
@@ -139,6 +141,6 @@ pub const MODEL_SHA256: &str = "3a46dc77688a141c900500a98fc9675eafd28dabe22f94b3
 /// chosen by name alone.
 pub const MODEL_TEXT: &str = include_str!("../model.toml");
 /// Version of the IR the emitter read.
-pub const IR_VERSION: u32 = 2;
+pub const IR_VERSION: u32 = 3;
 /// Tools of the symbolic derivation.
 pub const GENERATOR: &[&str] = &["casadi 3.8.2", "python 3.11.7"];

@@ -14,78 +14,78 @@
 //!
 //! | function | CasADi instructions | operations emitted |
 //! |---|---|---|
-//! | `dynamics::mass_matrix` | 1456 | 1165 |
-//! | `dynamics::nonlinear_effects` | 2243 | 2145 |
-//! | `dynamics::gravity` | 270 | 227 |
-//! | `dynamics::all_terms` | 4144 | 3700 |
+//! | `dynamics::mass_matrix` | 1321 | 1041 |
+//! | `dynamics::nonlinear_effects` | 1798 | 1700 |
+//! | `dynamics::gravity` | 271 | 227 |
+//! | `dynamics::all_terms` | 3582 | 3131 |
 //! | `kinematics::foot_positions` | 225 | 188 |
 //! | `kinematics::foot_jacobians` | 543 | 440 |
-//! | `kinematics::foot_jdot_v` | 927 | 871 |
+//! | `kinematics::foot_jdot_v` | 869 | 817 |
 //! | `kinematics::leg_jacobian_determinants` | 69 | 56 |
 //! | `contact::flight::chi` | 19 | 0 |
 //! | `contact::flight::chidot_v` | 0 | 0 |
-//! | `contact::flight::chidot` | 0 | 0 |
 //! | `contact::flight::contact_terms` | 19 | 0 |
+//! | `contact::flight::tick_terms` | 3600 | 3131 |
 //! | `contact::stance_lf::chi` | 236 | 191 |
-//! | `contact::stance_lf::chidot_v` | 466 | 443 |
-//! | `contact::stance_lf::chidot` | 588 | 553 |
-//! | `contact::stance_lf::contact_terms` | 504 | 447 |
+//! | `contact::stance_lf::chidot_v` | 445 | 425 |
+//! | `contact::stance_lf::contact_terms` | 483 | 429 |
+//! | `contact::stance_lf::tick_terms` | 3918 | 3430 |
 //! | `contact::stance_rf::chi` | 236 | 191 |
-//! | `contact::stance_rf::chidot_v` | 466 | 443 |
-//! | `contact::stance_rf::chidot` | 588 | 553 |
-//! | `contact::stance_rf::contact_terms` | 504 | 447 |
+//! | `contact::stance_rf::chidot_v` | 445 | 425 |
+//! | `contact::stance_rf::contact_terms` | 483 | 429 |
+//! | `contact::stance_rf::tick_terms` | 3918 | 3430 |
 //! | `contact::stance_lf_rf::chi` | 421 | 356 |
-//! | `contact::stance_lf_rf::chidot_v` | 835 | 801 |
-//! | `contact::stance_lf_rf::chidot` | 1085 | 1027 |
-//! | `contact::stance_lf_rf::contact_terms` | 892 | 809 |
+//! | `contact::stance_lf_rf::chidot_v` | 799 | 771 |
+//! | `contact::stance_lf_rf::contact_terms` | 856 | 779 |
+//! | `contact::stance_lf_rf::tick_terms` | 4227 | 3721 |
 //! | `contact::stance_lh::chi` | 236 | 191 |
-//! | `contact::stance_lh::chidot_v` | 466 | 443 |
-//! | `contact::stance_lh::chidot` | 588 | 553 |
-//! | `contact::stance_lh::contact_terms` | 504 | 447 |
+//! | `contact::stance_lh::chidot_v` | 445 | 425 |
+//! | `contact::stance_lh::contact_terms` | 483 | 429 |
+//! | `contact::stance_lh::tick_terms` | 3918 | 3430 |
 //! | `contact::stance_lf_lh::chi` | 420 | 356 |
-//! | `contact::stance_lf_lh::chidot_v` | 830 | 800 |
-//! | `contact::stance_lf_lh::chidot` | 1084 | 1027 |
-//! | `contact::stance_lf_lh::contact_terms` | 887 | 808 |
+//! | `contact::stance_lf_lh::chidot_v` | 790 | 763 |
+//! | `contact::stance_lf_lh::contact_terms` | 847 | 771 |
+//! | `contact::stance_lf_lh::tick_terms` | 4225 | 3719 |
 //! | `contact::stance_rf_lh::chi` | 422 | 356 |
-//! | `contact::stance_rf_lh::chidot_v` | 842 | 807 |
-//! | `contact::stance_rf_lh::chidot` | 1086 | 1027 |
-//! | `contact::stance_rf_lh::contact_terms` | 899 | 815 |
+//! | `contact::stance_rf_lh::chidot_v` | 800 | 771 |
+//! | `contact::stance_rf_lh::contact_terms` | 857 | 779 |
+//! | `contact::stance_rf_lh::tick_terms` | 4227 | 3721 |
 //! | `contact::stance_lf_rf_lh::chi` | 605 | 521 |
-//! | `contact::stance_lf_rf_lh::chidot_v` | 1199 | 1158 |
-//! | `contact::stance_lf_rf_lh::chidot` | 1581 | 1501 |
-//! | `contact::stance_lf_rf_lh::contact_terms` | 1275 | 1170 |
+//! | `contact::stance_lf_rf_lh::chidot_v` | 1144 | 1109 |
+//! | `contact::stance_lf_rf_lh::contact_terms` | 1220 | 1121 |
+//! | `contact::stance_lf_rf_lh::tick_terms` | 4534 | 4010 |
 //! | `contact::stance_rh::chi` | 236 | 191 |
-//! | `contact::stance_rh::chidot_v` | 466 | 443 |
-//! | `contact::stance_rh::chidot` | 588 | 553 |
-//! | `contact::stance_rh::contact_terms` | 504 | 447 |
+//! | `contact::stance_rh::chidot_v` | 445 | 425 |
+//! | `contact::stance_rh::contact_terms` | 483 | 429 |
+//! | `contact::stance_rh::tick_terms` | 3918 | 3430 |
 //! | `contact::stance_lf_rh::chi` | 422 | 356 |
-//! | `contact::stance_lf_rh::chidot_v` | 842 | 807 |
-//! | `contact::stance_lf_rh::chidot` | 1086 | 1027 |
-//! | `contact::stance_lf_rh::contact_terms` | 899 | 815 |
+//! | `contact::stance_lf_rh::chidot_v` | 800 | 771 |
+//! | `contact::stance_lf_rh::contact_terms` | 857 | 779 |
+//! | `contact::stance_lf_rh::tick_terms` | 4227 | 3721 |
 //! | `contact::stance_rf_rh::chi` | 420 | 356 |
-//! | `contact::stance_rf_rh::chidot_v` | 830 | 800 |
-//! | `contact::stance_rf_rh::chidot` | 1084 | 1027 |
-//! | `contact::stance_rf_rh::contact_terms` | 887 | 808 |
+//! | `contact::stance_rf_rh::chidot_v` | 790 | 763 |
+//! | `contact::stance_rf_rh::contact_terms` | 847 | 771 |
+//! | `contact::stance_rf_rh::tick_terms` | 4225 | 3719 |
 //! | `contact::stance_lf_rf_rh::chi` | 605 | 521 |
-//! | `contact::stance_lf_rf_rh::chidot_v` | 1199 | 1158 |
-//! | `contact::stance_lf_rf_rh::chidot` | 1581 | 1501 |
-//! | `contact::stance_lf_rf_rh::contact_terms` | 1275 | 1170 |
+//! | `contact::stance_lf_rf_rh::chidot_v` | 1144 | 1109 |
+//! | `contact::stance_lf_rf_rh::contact_terms` | 1220 | 1121 |
+//! | `contact::stance_lf_rf_rh::tick_terms` | 4534 | 4010 |
 //! | `contact::stance_lh_rh::chi` | 421 | 356 |
-//! | `contact::stance_lh_rh::chidot_v` | 835 | 801 |
-//! | `contact::stance_lh_rh::chidot` | 1085 | 1027 |
-//! | `contact::stance_lh_rh::contact_terms` | 892 | 809 |
+//! | `contact::stance_lh_rh::chidot_v` | 799 | 771 |
+//! | `contact::stance_lh_rh::contact_terms` | 856 | 779 |
+//! | `contact::stance_lh_rh::tick_terms` | 4227 | 3721 |
 //! | `contact::stance_lf_lh_rh::chi` | 605 | 521 |
-//! | `contact::stance_lf_lh_rh::chidot_v` | 1199 | 1158 |
-//! | `contact::stance_lf_lh_rh::chidot` | 1581 | 1501 |
-//! | `contact::stance_lf_lh_rh::contact_terms` | 1275 | 1170 |
+//! | `contact::stance_lf_lh_rh::chidot_v` | 1144 | 1109 |
+//! | `contact::stance_lf_lh_rh::contact_terms` | 1220 | 1121 |
+//! | `contact::stance_lf_lh_rh::tick_terms` | 4534 | 4010 |
 //! | `contact::stance_rf_lh_rh::chi` | 605 | 521 |
-//! | `contact::stance_rf_lh_rh::chidot_v` | 1199 | 1158 |
-//! | `contact::stance_rf_lh_rh::chidot` | 1581 | 1501 |
-//! | `contact::stance_rf_lh_rh::contact_terms` | 1275 | 1170 |
+//! | `contact::stance_rf_lh_rh::chidot_v` | 1144 | 1109 |
+//! | `contact::stance_rf_lh_rh::contact_terms` | 1220 | 1121 |
+//! | `contact::stance_rf_lh_rh::tick_terms` | 4534 | 4010 |
 //! | `contact::stance_lf_rf_lh_rh::chi` | 788 | 686 |
-//! | `contact::stance_lf_rf_lh_rh::chidot_v` | 1556 | 1509 |
-//! | `contact::stance_lf_rf_lh_rh::chidot` | 2076 | 1975 |
-//! | `contact::stance_lf_rf_lh_rh::contact_terms` | 1651 | 1525 |
+//! | `contact::stance_lf_rf_lh_rh::chidot_v` | 1488 | 1447 |
+//! | `contact::stance_lf_rf_lh_rh::contact_terms` | 1583 | 1463 |
+//! | `contact::stance_lf_rf_lh_rh::tick_terms` | 4841 | 4299 |
 #![forbid(unsafe_code)]
 #![allow(
     clippy::approx_constant,
@@ -108,6 +108,8 @@ pub use kinematics::{foot_jacobians, foot_jdot_v, foot_positions, leg_jacobian_d
 // The modules spell their array lengths and the contact set as `crate::...`: the shared
 // definitions, one type for every robot, so that a `ContactSet` passes to any robot's code.
 pub use quadbal_generated_types::{ContactSet, RobotFunctions, NQ, NV, N_BASE, N_LEGS};
+// Every joint's sine and cosine, one call for both (the same bits on any CPU).
+use quadbal_generated_types::sin_cos;
 
 /// This robot's functions as one table, the type every robot's is (`RobotFunctions`).
 pub static FUNCTIONS: RobotFunctions = RobotFunctions {
@@ -125,8 +127,8 @@ pub static FUNCTIONS: RobotFunctions = RobotFunctions {
     all_terms,
     chi: contact::chi,
     chidot_v: contact::chidot_v,
-    chidot: contact::chidot,
     contact_terms: contact::contact_terms,
+    tick_terms: contact::tick_terms,
 };
 
 /// Name of the model the code was generated from.
@@ -139,6 +141,6 @@ pub const MODEL_SHA256: &str = "017b91978b49f82f3528a94ebdee8fc4f9a9c85c2b1fe19d
 /// chosen by name alone.
 pub const MODEL_TEXT: &str = include_str!("../model.toml");
 /// Version of the IR the emitter read.
-pub const IR_VERSION: u32 = 2;
+pub const IR_VERSION: u32 = 3;
 /// Tools of the symbolic derivation.
 pub const GENERATOR: &[&str] = &["casadi 3.8.2", "python 3.11.7"];

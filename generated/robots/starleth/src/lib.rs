@@ -14,78 +14,78 @@
 //!
 //! | function | CasADi instructions | operations emitted |
 //! |---|---|---|
-//! | `dynamics::mass_matrix` | 1126 | 886 |
-//! | `dynamics::nonlinear_effects` | 1444 | 1378 |
+//! | `dynamics::mass_matrix` | 1099 | 862 |
+//! | `dynamics::nonlinear_effects` | 1292 | 1223 |
 //! | `dynamics::gravity` | 236 | 199 |
-//! | `dynamics::all_terms` | 3026 | 2646 |
+//! | `dynamics::all_terms` | 2848 | 2467 |
 //! | `kinematics::foot_positions` | 208 | 172 |
 //! | `kinematics::foot_jacobians` | 534 | 432 |
-//! | `kinematics::foot_jdot_v` | 812 | 761 |
+//! | `kinematics::foot_jdot_v` | 820 | 769 |
 //! | `kinematics::leg_jacobian_determinants` | 70 | 56 |
 //! | `contact::flight::chi` | 19 | 0 |
 //! | `contact::flight::chidot_v` | 0 | 0 |
-//! | `contact::flight::chidot` | 0 | 0 |
 //! | `contact::flight::contact_terms` | 19 | 0 |
+//! | `contact::flight::tick_terms` | 2866 | 2467 |
 //! | `contact::stance_lf::chi` | 210 | 165 |
-//! | `contact::stance_lf::chidot_v` | 405 | 385 |
-//! | `contact::stance_lf::chidot` | 539 | 504 |
-//! | `contact::stance_lf::contact_terms` | 444 | 390 |
+//! | `contact::stance_lf::chidot_v` | 403 | 383 |
+//! | `contact::stance_lf::contact_terms` | 442 | 388 |
+//! | `contact::stance_lf::tick_terms` | 3143 | 2725 |
 //! | `contact::stance_rf::chi` | 210 | 165 |
-//! | `contact::stance_rf::chidot_v` | 405 | 385 |
-//! | `contact::stance_rf::chidot` | 539 | 504 |
-//! | `contact::stance_rf::contact_terms` | 444 | 390 |
+//! | `contact::stance_rf::chidot_v` | 403 | 383 |
+//! | `contact::stance_rf::contact_terms` | 442 | 388 |
+//! | `contact::stance_rf::tick_terms` | 3143 | 2725 |
 //! | `contact::stance_lf_rf::chi` | 368 | 304 |
-//! | `contact::stance_lf_rf::chidot_v` | 712 | 685 |
-//! | `contact::stance_lf_rf::chidot` | 986 | 929 |
-//! | `contact::stance_lf_rf::contact_terms` | 771 | 695 |
+//! | `contact::stance_lf_rf::chidot_v` | 714 | 687 |
+//! | `contact::stance_lf_rf::contact_terms` | 773 | 697 |
+//! | `contact::stance_lf_rf::tick_terms` | 3411 | 2975 |
 //! | `contact::stance_lh::chi` | 210 | 165 |
-//! | `contact::stance_lh::chidot_v` | 405 | 385 |
-//! | `contact::stance_lh::chidot` | 539 | 504 |
-//! | `contact::stance_lh::contact_terms` | 444 | 390 |
+//! | `contact::stance_lh::chidot_v` | 403 | 383 |
+//! | `contact::stance_lh::contact_terms` | 442 | 388 |
+//! | `contact::stance_lh::tick_terms` | 3143 | 2725 |
 //! | `contact::stance_lf_lh::chi` | 368 | 304 |
-//! | `contact::stance_lf_lh::chidot_v` | 712 | 685 |
-//! | `contact::stance_lf_lh::chidot` | 986 | 929 |
-//! | `contact::stance_lf_lh::contact_terms` | 771 | 695 |
+//! | `contact::stance_lf_lh::chidot_v` | 706 | 679 |
+//! | `contact::stance_lf_lh::contact_terms` | 765 | 689 |
+//! | `contact::stance_lf_lh::tick_terms` | 3409 | 2973 |
 //! | `contact::stance_rf_lh::chi` | 369 | 304 |
-//! | `contact::stance_rf_lh::chidot_v` | 719 | 691 |
-//! | `contact::stance_rf_lh::chidot` | 987 | 929 |
-//! | `contact::stance_rf_lh::contact_terms` | 778 | 701 |
+//! | `contact::stance_rf_lh::chidot_v` | 715 | 687 |
+//! | `contact::stance_rf_lh::contact_terms` | 774 | 697 |
+//! | `contact::stance_rf_lh::tick_terms` | 3411 | 2975 |
 //! | `contact::stance_lf_rf_lh::chi` | 526 | 443 |
-//! | `contact::stance_lf_rf_lh::chidot_v` | 1019 | 985 |
-//! | `contact::stance_lf_rf_lh::chidot` | 1433 | 1354 |
-//! | `contact::stance_lf_rf_lh::contact_terms` | 1098 | 1000 |
+//! | `contact::stance_lf_rf_lh::chidot_v` | 1017 | 983 |
+//! | `contact::stance_lf_rf_lh::contact_terms` | 1096 | 998 |
+//! | `contact::stance_lf_rf_lh::tick_terms` | 3677 | 3223 |
 //! | `contact::stance_rh::chi` | 210 | 165 |
-//! | `contact::stance_rh::chidot_v` | 405 | 385 |
-//! | `contact::stance_rh::chidot` | 539 | 504 |
-//! | `contact::stance_rh::contact_terms` | 444 | 390 |
+//! | `contact::stance_rh::chidot_v` | 403 | 383 |
+//! | `contact::stance_rh::contact_terms` | 442 | 388 |
+//! | `contact::stance_rh::tick_terms` | 3143 | 2725 |
 //! | `contact::stance_lf_rh::chi` | 369 | 304 |
-//! | `contact::stance_lf_rh::chidot_v` | 719 | 691 |
-//! | `contact::stance_lf_rh::chidot` | 987 | 929 |
-//! | `contact::stance_lf_rh::contact_terms` | 778 | 701 |
+//! | `contact::stance_lf_rh::chidot_v` | 715 | 687 |
+//! | `contact::stance_lf_rh::contact_terms` | 774 | 697 |
+//! | `contact::stance_lf_rh::tick_terms` | 3411 | 2975 |
 //! | `contact::stance_rf_rh::chi` | 368 | 304 |
-//! | `contact::stance_rf_rh::chidot_v` | 712 | 685 |
-//! | `contact::stance_rf_rh::chidot` | 986 | 929 |
-//! | `contact::stance_rf_rh::contact_terms` | 771 | 695 |
+//! | `contact::stance_rf_rh::chidot_v` | 706 | 679 |
+//! | `contact::stance_rf_rh::contact_terms` | 765 | 689 |
+//! | `contact::stance_rf_rh::tick_terms` | 3409 | 2973 |
 //! | `contact::stance_lf_rf_rh::chi` | 526 | 443 |
-//! | `contact::stance_lf_rf_rh::chidot_v` | 1019 | 985 |
-//! | `contact::stance_lf_rf_rh::chidot` | 1433 | 1354 |
-//! | `contact::stance_lf_rf_rh::contact_terms` | 1098 | 1000 |
+//! | `contact::stance_lf_rf_rh::chidot_v` | 1017 | 983 |
+//! | `contact::stance_lf_rf_rh::contact_terms` | 1096 | 998 |
+//! | `contact::stance_lf_rf_rh::tick_terms` | 3677 | 3223 |
 //! | `contact::stance_lh_rh::chi` | 368 | 304 |
-//! | `contact::stance_lh_rh::chidot_v` | 712 | 685 |
-//! | `contact::stance_lh_rh::chidot` | 986 | 929 |
-//! | `contact::stance_lh_rh::contact_terms` | 771 | 695 |
+//! | `contact::stance_lh_rh::chidot_v` | 714 | 687 |
+//! | `contact::stance_lh_rh::contact_terms` | 773 | 697 |
+//! | `contact::stance_lh_rh::tick_terms` | 3411 | 2975 |
 //! | `contact::stance_lf_lh_rh::chi` | 526 | 443 |
-//! | `contact::stance_lf_lh_rh::chidot_v` | 1019 | 985 |
-//! | `contact::stance_lf_lh_rh::chidot` | 1433 | 1354 |
-//! | `contact::stance_lf_lh_rh::contact_terms` | 1098 | 1000 |
+//! | `contact::stance_lf_lh_rh::chidot_v` | 1017 | 983 |
+//! | `contact::stance_lf_lh_rh::contact_terms` | 1096 | 998 |
+//! | `contact::stance_lf_lh_rh::tick_terms` | 3677 | 3223 |
 //! | `contact::stance_rf_lh_rh::chi` | 526 | 443 |
-//! | `contact::stance_rf_lh_rh::chidot_v` | 1019 | 985 |
-//! | `contact::stance_rf_lh_rh::chidot` | 1433 | 1354 |
-//! | `contact::stance_rf_lh_rh::contact_terms` | 1098 | 1000 |
+//! | `contact::stance_rf_lh_rh::chidot_v` | 1017 | 983 |
+//! | `contact::stance_rf_lh_rh::contact_terms` | 1096 | 998 |
+//! | `contact::stance_rf_lh_rh::tick_terms` | 3677 | 3223 |
 //! | `contact::stance_lf_rf_lh_rh::chi` | 683 | 582 |
 //! | `contact::stance_lf_rf_lh_rh::chidot_v` | 1319 | 1279 |
-//! | `contact::stance_lf_rf_lh_rh::chidot` | 1879 | 1779 |
 //! | `contact::stance_lf_rf_lh_rh::contact_terms` | 1418 | 1299 |
+//! | `contact::stance_lf_rf_lh_rh::tick_terms` | 3943 | 3471 |
 #![forbid(unsafe_code)]
 #![allow(
     clippy::approx_constant,
@@ -108,6 +108,8 @@ pub use kinematics::{foot_jacobians, foot_jdot_v, foot_positions, leg_jacobian_d
 // The modules spell their array lengths and the contact set as `crate::...`: the shared
 // definitions, one type for every robot, so that a `ContactSet` passes to any robot's code.
 pub use quadbal_generated_types::{ContactSet, RobotFunctions, NQ, NV, N_BASE, N_LEGS};
+// Every joint's sine and cosine, one call for both (the same bits on any CPU).
+use quadbal_generated_types::sin_cos;
 
 /// This robot's functions as one table, the type every robot's is (`RobotFunctions`).
 pub static FUNCTIONS: RobotFunctions = RobotFunctions {
@@ -125,8 +127,8 @@ pub static FUNCTIONS: RobotFunctions = RobotFunctions {
     all_terms,
     chi: contact::chi,
     chidot_v: contact::chidot_v,
-    chidot: contact::chidot,
     contact_terms: contact::contact_terms,
+    tick_terms: contact::tick_terms,
 };
 
 /// Name of the model the code was generated from.
@@ -139,6 +141,6 @@ pub const MODEL_SHA256: &str = "0126ae3dbfe96880398418444f9630eed0c080f010f81d5d
 /// chosen by name alone.
 pub const MODEL_TEXT: &str = include_str!("../model.toml");
 /// Version of the IR the emitter read.
-pub const IR_VERSION: u32 = 2;
+pub const IR_VERSION: u32 = 3;
 /// Tools of the symbolic derivation.
 pub const GENERATOR: &[&str] = &["casadi 3.8.2", "python 3.11.7"];
