@@ -7,7 +7,8 @@
 //! is small.
 //!
 //! Flat, allocation-free functions of fixed-size arrays, column-major, in the coordinates of
-//! the quadbal SPEC: q = [x, y, z, yaw, pitch, roll, then per leg HAA, HFE, KFE], v = dq/dt.
+//! quadbal's docs/method.md, section 2: q = [x, y, z, yaw, pitch, roll, then per leg HAA, HFE,
+//! KFE], v = dq/dt.
 //! Every Jacobian is in the world frame.
 //!
 //! | robot | feature | model file | sha256 |

@@ -3,7 +3,7 @@
 //   models/go1.toml (sha256 79e0538f42f70fe02d24051328dffb9579d486cd9f326bb143390d7d65c55f07),
 //   models/hyq.toml (sha256 3a46dc77688a141c900500a98fc9675eafd28dabe22f94b321ebc0f6b727dc41),
 //   models/solo12.toml (sha256 017b91978b49f82f3528a94ebdee8fc4f9a9c85c2b1fe19de4e28ee106c9aaba),
-//   models/starleth.toml (sha256 0126ae3dbfe96880398418444f9630eed0c080f010f81d5d1bea112af5ceb724),
+//   models/starleth.toml (sha256 70f58214c99421770a45ade2e26b609e60b8a6ef836b75596973026eefafbe3f),
 // template codegen/templates/lib.rs.
 // DO NOT EDIT: change the model or the templates and run `make codegen`.
 //! Rigid-body dynamics of the quadbal robots, generated from their model files: one crate per
@@ -14,7 +14,8 @@
 //! is small.
 //!
 //! Flat, allocation-free functions of fixed-size arrays, column-major, in the coordinates of
-//! the quadbal SPEC: q = [x, y, z, yaw, pitch, roll, then per leg HAA, HFE, KFE], v = dq/dt.
+//! quadbal's docs/method.md, section 2: q = [x, y, z, yaw, pitch, roll, then per leg HAA, HFE,
+//! KFE], v = dq/dt.
 //! Every Jacobian is in the world frame.
 //!
 //! | robot | feature | model file | sha256 |
@@ -23,7 +24,7 @@
 //! | [`go1`] | `go1` | `models/go1.toml` | `79e0538f42f7...` |
 //! | [`hyq`] | `hyq` | `models/hyq.toml` | `3a46dc77688a...` |
 //! | [`solo12`] | `solo12` | `models/solo12.toml` | `017b91978b49...` |
-//! | [`starleth`] | `starleth` | `models/starleth.toml` | `0126ae3dbfe9...` |
+//! | [`starleth`] | `starleth` | `models/starleth.toml` | `70f58214c994...` |
 #![forbid(unsafe_code)]
 #![allow(
     clippy::approx_constant,

@@ -1,6 +1,6 @@
 """Symbolic derivation of the quadruped's dynamics, kinematics and contact maps (CasADi SX).
 
-The robot is the kinematic tree of SPEC section 2: a root chain of six joints (prismatic x, y, z
+The robot is the kinematic tree of docs/method.md, section 2: a root chain of six joints (prismatic x, y, z
 along the world axes, then revolute z, y, x: yaw, pitch, roll, so R = Rz Ry Rx) with massless
 links between them, the body on the last one (RX), and four 3-joint legs (LF, RF, LH, RH; HAA,
 HFE, KFE), each joint frame a translation ``origins[j]`` of its parent then a rotation about
@@ -20,7 +20,7 @@ differentiating a Lagrangian:
   the body (levers from the tip inwards), rotated into the world once;
 * ``Jdot v``: spatial velocity/acceleration recursion to the foot (forward AD of J v is the
   alternative; the smaller is kept);
-* per contact set (SPEC section 3), ``chi``, ``chidot v_ind`` and (``with_chidot``) ``chidot``.
+* per contact set (docs/method.md, section 3), ``chi``, ``chidot v_ind`` and (``with_chidot``) ``chidot``.
   A stance leg's 3 x 3 Jacobian is inverted through its adjugate and determinant in one of the
   leg's own frames, where it is sparse (J_L,world = R_f J_f, so J_L,world^-1 = adj(J_f) R_f^T / det);
   ``chidot_v`` = -J_L^-1 Jdot qd uses the foot acceleration in that frame (the foot does not

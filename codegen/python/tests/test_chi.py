@@ -1,4 +1,4 @@
-"""The contact maps: chi, chidot v_ind and chidot for all 16 contact sets (SPEC section 3, 6),
+"""The contact maps: chi, chidot v_ind and chidot for all 16 contact sets (docs/method.md, section 3),
 and the fused functions against the separate ones."""
 
 import numpy as np

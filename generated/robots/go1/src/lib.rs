@@ -8,9 +8,9 @@
 //! or adding a robot recompiles that robot's code only.
 //!
 //! Flat, allocation-free functions of fixed-size arrays, column-major, in the coordinates of
-//! the quadbal SPEC: q = [x, y, z, yaw, pitch, roll, then per leg HAA, HFE, KFE], v = dq/dt,
-//! with (x, y, z) the body frame's origin. Every Jacobian is in the world frame; the foot point
-//! is the centre of the foot's contact sphere.
+//! quadbal's docs/method.md, section 2: q = [x, y, z, yaw, pitch, roll, then per leg HAA, HFE,
+//! KFE], v = dq/dt, with (x, y, z) the body frame's origin. Every Jacobian is in the world
+//! frame; the foot point is the centre of the foot's contact sphere.
 //!
 //! | function | CasADi instructions | operations emitted |
 //! |---|---|---|
