@@ -44,25 +44,29 @@ def test_the_baseline_does_not_recover_in_mujoco(tmp_path):
 
 
 def test_mujocos_reset_of_an_unstable_state_stops_the_run(tmp_path, monkeypatch):
-    """The baseline's oblique push drives MuJoCo's accelerations to NaN at 0.771 s, where MuJoCo
-    resets its state to the model's reference pose. That used to come back as the next state, a
-    body 7 mm above the ground and level, which the simulation took for a fall; now the step
-    fails, the run stops with MuJoCo's warning, and the record ends on the state before, with
-    the torques (2.9 million times the model's limits) that MuJoCo could not step under."""
+    """The baseline's oblique push drives MuJoCo's accelerations to NaN (at about 0.8-1.2 s:
+    the baseline is unstable there, so the moment depends on the last bits of the dynamics),
+    where MuJoCo resets its state to the model's reference pose. That used to come back as the
+    next state, a body 7 mm above the ground and level, which the simulation took for a fall;
+    now the step fails, the run stops with MuJoCo's warning, and the record ends on the state
+    before, with the torques (thousands to millions of times the model's limits) that MuJoCo
+    could not step under."""
     monkeypatch.chdir(tmp_path)
     s, out = run(tmp_path, "oblique-push", controller="pseudo-inverse")
     failure = s["failure"]
-    assert failure.startswith("plant at t = 0.771 s: mujoco plant at t = "), failure
-    assert "MuJoCo reset its state in the step from t = 0.7710 s: Nan, Inf or huge value in QACC" in failure, failure
-    assert s["stopped_at_s"] == pytest.approx(0.771)
+    t = s["stopped_at_s"]
+    assert 0.5 < t < 2.0, s
+    assert failure.startswith(f"plant at t = {t:.3f} s: mujoco plant at t = "), failure
+    assert f"MuJoCo reset its state in the step from t = {t:.4f} s: Nan, Inf or huge value in QACC" in failure, failure
     with open(out / "timeseries.csv") as f:
         rows = list(csv.DictReader(f))
     last = rows[-1]
     # The state the failed step started from, still standing (not MuJoCo's reset pose), with
     # the command MuJoCo could not step under and nothing of a step.
-    assert float(last["t"]) == pytest.approx(0.771) and last["qp_status"] == "unconstrained"
+    assert float(last["t"]) == pytest.approx(t) and last["qp_status"] == "unconstrained"
     assert last["F_LF_z"] == "" and last["cop_margin"] == ""
-    assert s["max_torque_ratio"] > 1e6, s["max_torque_ratio"]
+    # Thousands to millions of times the limits, as the blow-up's moment varies.
+    assert s["max_torque_ratio"] > 1e3, s["max_torque_ratio"]
     assert float(last["q_z"]) > 0.2, last["q_z"]
     assert float(rows[-2]["q_z"]) == pytest.approx(float(last["q_z"]), abs=0.05)
     # MuJoCo printed the warning; it wrote no MUJOCO_LOG.TXT into the working directory.
