@@ -81,13 +81,11 @@ impl<D: Dynamics> BalanceController for PseudoInverseController<D> {
             self.settings.singular_leg_ratio,
         ) {
             Ok(()) => {}
-            Err(ControlError::SingularLeg { leg, det, ratio }) if !self.settings.strict => {
-                let hold = SingularHold { leg, det, ratio };
+            Err(e) => {
                 return self
                     .last
-                    .hold(&self.terms, contacts, &self.settings, hold, start);
+                    .hold_or_error(e, &self.terms, contacts, &self.settings, start)
             }
-            Err(e) => return Err(e),
         }
         desired_accelerations(
             &self.settings,

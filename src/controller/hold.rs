@@ -32,11 +32,31 @@ impl LastForces {
         self.last = Some((command.contacts, command.forces));
     }
 
+    /// What a controller's tick returns when its terms could not be computed: for a singular
+    /// stance leg the hold ([`hold`](Self::hold)), unless `settings.strict` makes it the error;
+    /// any other error as it is. Both controllers dispatch through here.
+    pub(crate) fn hold_or_error(
+        &self,
+        error: ControlError,
+        terms: &Terms,
+        contacts: ContactSet,
+        settings: &Settings,
+        start: std::time::Instant,
+    ) -> Result<Command, ControlError> {
+        match error {
+            ControlError::SingularLeg { leg, det, ratio } if !settings.strict => {
+                let hold = SingularHold { leg, det, ratio };
+                self.hold(terms, contacts, settings, hold, start)
+            }
+            e => Err(e),
+        }
+    }
+
     /// The hold command for a tick whose stance leg `leg` is singular. `terms.all` must hold
     /// the dynamics at the measured state (the singular-leg test runs after them). A state so
     /// far out that its dynamics are not finite (its det J_L is NaN, which the singular-leg test
     /// counts as singular) has no hold: that is [`ControlError::NonFiniteDynamics`].
-    pub(crate) fn hold(
+    fn hold(
         &self,
         terms: &Terms,
         contacts: ContactSet,

@@ -1,15 +1,5 @@
-//! The balance controller of docs/method.md section 4: PD law, the QP of eq. (36-37) with the dynamics
-//! rows eliminated analytically, and inverse-dynamics torques.
-//!
-//! # Elimination of the dynamics rows
-//!
-//! With qdd_ind = [a_b; a_s] (body, swing joints) and F the stance forces, the 6 rows (35)
-//! read A a_b + M_1 chi_s a_s + M_1 chidot qd_ind + h_1 = J_ua^T F with A = M_1 chi_b, the 6x6
-//! block of M_1 chi on the body columns. A = M_bb + M_bL F_1 (the stance legs move with the
-//! body) is the inertia the body feels with the stance feet held; it is not symmetric in
-//! general (it is M_bb, symmetric positive definite, only for massless legs), so it is factorised
-//! by LU with partial pivoting. Then a_b = G x + g0 with x = [a_s; F] is affine in the 12 QP
-//! variables, the equality rows hold exactly for any x, and the QP keeps only inequalities.
+//! The balance controller of docs/method.md section 4: PD law, the QP of eq. (36-37) with the
+//! dynamics rows eliminated analytically (`qp::formulation`), and inverse-dynamics torques.
 
 use std::time::Instant;
 
@@ -231,7 +221,8 @@ impl<D: Dynamics> QpController<D> {
             .map(|qp| qp.solve(data).1)
     }
 
-    /// Everything up to the QP data: checks, dynamics terms, PD law, elimination, scaling.
+    /// Everything up to the QP data: the checks, the dynamics terms (a singular stance leg is
+    /// an error here), the PD law, then the QP's data step by step (`qp::formulation`).
     fn prepare(
         &mut self,
         state: &State,
@@ -240,6 +231,7 @@ impl<D: Dynamics> QpController<D> {
     ) -> Result<SupportPolygon, ControlError> {
         check_inputs(state, reference)?;
         let sc = Scaling::new(contacts, self.total_mass, self.gravity);
+        let st = &self.settings;
         let ws = &mut self.ws;
         ws.terms.evaluate(
             &self.dynamics,
@@ -247,159 +239,21 @@ impl<D: Dynamics> QpController<D> {
             state,
             reference,
             &self.nominal_det,
-            self.settings.singular_leg_ratio,
+            st.singular_leg_ratio,
         )?;
-        desired_accelerations(
-            &self.settings,
-            contacts,
-            state,
-            reference,
-            &ws.terms,
-            &mut ws.desired,
-        );
+        desired_accelerations(st, contacts, state, reference, &ws.terms, &mut ws.desired);
         let t = &ws.terms;
-        let s = contacts.n_swing();
-
-        // Elimination: A a_b = J_ua^T F - M_1 chi_s a_s - (M_1 chidot v + h_1).
-        let m1 = t.all.mass_matrix.fixed_rows::<N_BASE>(0);
-        let m1chi: SMatrix<f64, N_BASE, { crate::NV }> = t.mass_rows_times_chi(contacts, 0);
-        let a: SMatrix<f64, N_BASE, N_BASE> = m1chi.fixed_columns::<N_BASE>(0).into_owned();
-        let mut rhs = SMatrix::<f64, N_BASE, { NX + 1 }>::zeros();
-        for k in 0..3 * s {
-            rhs.set_column(k, &(-m1chi.column(N_BASE + k)));
-        }
-        for (i, leg) in contacts.stance_legs().enumerate() {
-            for c in 0..3 {
-                let row = t
-                    .all
-                    .foot_jacobians
-                    .fixed_view::<1, N_BASE>(3 * leg.index() + c, 0);
-                rhs.set_column(3 * s + 3 * i + c, &row.transpose());
-            }
-        }
-        let b0 = m1 * t.chidot_v + t.all.nonlinear_effects.fixed_rows::<N_BASE>(0);
-        rhs.set_column(NX, &(-b0));
-        let lu = a.lu();
-        let u = lu.u();
-        let diag = u.diagonal().abs();
-        let rcond = diag.min() / diag.max();
-        // Also rejects NaN.
-        if rcond.is_nan() || rcond <= 1e-12 {
-            return Err(ControlError::SingularBaseInertia { rcond });
-        }
-        let sol = lu
-            .solve(&rhs)
-            .ok_or(ControlError::SingularBaseInertia { rcond })?;
-        ws.gx = sol.fixed_columns::<NX>(0).into_owned();
-        ws.g0 = sol.column(NX).into_owned();
-
-        // Scaled, normalised cost. x = D z; accelerations in units of g.
-        let mut d = SVector::<f64, NX>::zeros();
-        for k in 0..NX {
-            d[k] = if k < 3 * s { sc.accel } else { sc.force };
-        }
-        let mut gn = ws.gx;
-        for k in 0..NX {
-            let f = d[k] / sc.accel;
-            gn.column_mut(k).scale_mut(f);
-        }
-        let st = &self.settings;
-        let wb = SVector::<f64, N_BASE>::from_column_slice(&st.weight_body);
-        let rb = (ws.g0 - ws.desired.fixed_rows::<N_BASE>(0)) / sc.accel;
-        let wgn = SMatrix::<f64, N_BASE, NX>::from_fn(|r, c| wb[r] * gn[(r, c)]);
-        let mut hess = gn.tr_mul(&wgn);
-        let mut grad = wgn.tr_mul(&rb);
-        for k in 0..3 * s {
-            let w = st.weight_swing[k % 3];
-            hess[(k, k)] += w;
-            grad[k] -= w * ws.desired[N_BASE + k] / sc.accel;
-        }
-        // Normalise the cost by its largest curvature, then add the force regularisation
-        // eps ||z_F - z_F0||^2 relative to it. It pulls towards F_0, the smallest forces that
-        // produce the desired accelerations (the pseudo-inverse solution), rather than towards
-        // zero: it then fixes the internal forces (the null space of J_ua^T) and leaves the
-        // accelerations unbiased whenever F_0's wrench is admissible.
-        let norm = hess.diagonal().max();
-        let norm = if norm > 0.0 && norm.is_finite() {
-            norm
-        } else {
-            1.0
-        };
-        hess /= norm;
-        grad /= norm;
-        let qdd_d = t.full_acceleration(&ws.desired);
-        let b_d = m1 * qdd_d + t.all.nonlinear_effects.fixed_rows::<N_BASE>(0);
-        let f0 = min_norm_forces(contacts, &t.all.foot_jacobians, &b_d);
-        let eps = st.force_regularization;
-        for (i, leg) in contacts.stance_legs().enumerate() {
-            for c in 0..3 {
-                let k = 3 * s + 3 * i + c;
-                hess[(k, k)] += eps;
-                grad[k] -= eps * f0[(c, leg.index())] / sc.force;
-            }
-        }
-        ws.force_weight = eps * norm * sc.accel * sc.accel / (sc.force * sc.force);
-        ws.data.hessian = hess;
-        ws.data.gradient = grad;
-
-        // COP rows, each scaled to a largest coefficient of 1.
-        let support = SupportPolygon::new(
-            contacts,
-            &t.all.foot_positions,
-            st.margin(contacts.n_stance()),
-        );
-        ws.data.cop.fill(0.0);
-        for (k, edge) in support.edges().iter().enumerate() {
-            let mut big: f64 = 0.0;
-            for (i, leg) in contacts.stance_legs().enumerate() {
-                let c = cop_coefficient(edge, &t.all.foot_positions, leg);
-                ws.data.cop[(k, i)] = c;
-                big = big.max(c.abs());
-            }
-            if big > 0.0 {
-                for i in 0..N_LEGS {
-                    ws.data.cop[(k, i)] /= big;
-                }
-            }
-        }
-        ws.data.fz_min = st.min_normal_force / sc.force;
-        ws.data.friction_scale =
-            crate::controller::slip::friction_scales(st, contacts, &t.all.foot_jacobians, state);
-
-        // Torque rows: tau = M_2 chi qdd_ind + (M_2 chidot v + h_a) - J_a^T F, with qdd_ind
-        // = [gx x + g0; a_s], scaled by 1/tau_max and x = D z.
+        let e = formulation::eliminate_dynamics(t, contacts)?;
+        let d = formulation::variable_scaling(contacts, &sc);
+        ws.force_weight =
+            formulation::cost(st, t, contacts, &sc, &d, &ws.desired, &e, &mut ws.data);
+        let support = formulation::cop_rows(st, t, contacts, &mut ws.data);
+        formulation::friction_rows(st, t, contacts, state, &sc, &mut ws.data);
         if st.torque_limits {
-            let m2 = t.all.mass_matrix.fixed_rows::<N_JOINTS>(N_BASE);
-            let m2chi: SMatrix<f64, N_JOINTS, { crate::NV }> =
-                t.mass_rows_times_chi(contacts, N_BASE);
-            let m2b = m2chi.fixed_columns::<N_BASE>(0);
-            let mut tx: SMatrix<f64, N_JOINTS, NX> = m2b * ws.gx;
-            for k in 0..3 * s {
-                let col = m2chi.column(N_BASE + k).into_owned();
-                let mut dst = tx.column_mut(k);
-                dst += col;
-            }
-            for (i, leg) in contacts.stance_legs().enumerate() {
-                for c in 0..3 {
-                    let row = t
-                        .all
-                        .foot_jacobians
-                        .fixed_view::<1, N_JOINTS>(3 * leg.index() + c, N_BASE);
-                    let mut dst = tx.column_mut(3 * s + 3 * i + c);
-                    dst -= row.transpose();
-                }
-            }
-            let t0 = m2b * ws.g0
-                + m2 * t.chidot_v
-                + t.all.nonlinear_effects.fixed_rows::<N_JOINTS>(N_BASE);
-            for j in 0..N_JOINTS {
-                let lim = self.torque_limits[j];
-                for k in 0..NX {
-                    ws.data.tau_a[(j, k)] = tx[(j, k)] * d[k] / lim;
-                }
-                ws.data.tau_b[j] = t0[j] / lim;
-            }
+            formulation::torque_rows(t, contacts, &e, &d, &self.torque_limits, &mut ws.data);
         }
+        ws.gx = e.gx;
+        ws.g0 = e.g0;
         Ok(support)
     }
 
@@ -476,12 +330,10 @@ impl<D: Dynamics> BalanceController for QpController<D> {
         self.ws.last_contacts = None;
         let support = match self.prepare(state, reference, contacts) {
             Ok(support) => support,
-            Err(ControlError::SingularLeg { leg, det, ratio }) if !self.settings.strict => {
-                let hold = SingularHold { leg, det, ratio };
+            Err(e) => {
                 let t = &self.ws.terms;
-                return self.last.hold(t, contacts, &self.settings, hold, start);
+                return self.last.hold_or_error(e, t, contacts, &self.settings, start);
             }
-            Err(e) => return Err(e),
         };
         self.ws.last_contacts = Some(contacts);
         let s = contacts.n_swing();

@@ -6,6 +6,8 @@
 //! each tick's data into a [`QpData`]: dense, fixed-size, in scaled units. This module turns it
 //! into the QP of the contact set, primary or relaxed (with slacks), and solves it:
 //!
+//! - `formulation.rs`: the tick's data, step by step: the dynamics rows eliminated, the cost,
+//!   the COP, friction and torque rows.
 //! - `layout.rs`: the [`Layout`], which variables and rows the QP has and in which order (its
 //!   doc has the table of rows), and the scaling of the variables: accelerations in g, forces
 //!   in the nominal foot load, so that the data are O(1), the units the solver's and the
@@ -34,6 +36,7 @@ mod assembly;
 mod clarabel;
 mod dense;
 mod exact;
+pub(in crate::controller) mod formulation;
 mod layout;
 
 pub use assembly::QpData;
