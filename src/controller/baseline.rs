@@ -10,9 +10,7 @@ use crate::controller::forces::min_norm_forces;
 use crate::controller::hold::LastForces;
 use crate::controller::pd::desired_accelerations;
 use crate::controller::polygon::{centre_of_pressure, SupportPolygon};
-use crate::controller::reference::{
-    Command, Motion, QpRun, Reference, SingularHold, State, TickStatus,
-};
+use crate::controller::reference::{Command, Motion, QpRun, Reference, State, TickStatus};
 use crate::controller::settings::Settings;
 use crate::controller::terms::{check_inputs, Terms};
 use crate::controller::BalanceController;

@@ -7,17 +7,18 @@ use clarabel::solver::SolverStatus;
 use nalgebra::{SMatrix, SVector};
 
 use crate::controller::error::{ControlError, QpFailure};
-use crate::controller::forces::{clear_swing_forces, min_norm_forces, project_on_friction_set};
+use crate::controller::forces::{clear_swing_forces, project_on_friction_set};
 use crate::controller::hold::LastForces;
 use crate::controller::pd::desired_accelerations;
-use crate::controller::polygon::{centre_of_pressure, cop_coefficient, SupportPolygon};
+use crate::controller::polygon::{centre_of_pressure, SupportPolygon};
+use crate::controller::qp::formulation;
 use crate::controller::qp::{
     qp_status, usable, DenseProblem, ExactOutcome, ExactProblem, ExactQp, QpData, QpInstance,
     Scaling, NX,
 };
 use crate::controller::reference::{
-    Command, Fallback, FallbackReason, Motion, QpRun, QpSolvers, Reference, Relaxation,
-    SingularHold, State, TickStatus, N_JOINTS,
+    Command, Fallback, FallbackReason, Motion, QpRun, QpSolvers, Reference, Relaxation, State,
+    TickStatus, N_JOINTS,
 };
 use crate::controller::settings::{FrictionModel, Settings};
 use crate::controller::terms::{check_inputs, Terms};
@@ -332,7 +333,9 @@ impl<D: Dynamics> BalanceController for QpController<D> {
             Ok(support) => support,
             Err(e) => {
                 let t = &self.ws.terms;
-                return self.last.hold_or_error(e, t, contacts, &self.settings, start);
+                return self
+                    .last
+                    .hold_or_error(e, t, contacts, &self.settings, start);
             }
         };
         self.ws.last_contacts = Some(contacts);
