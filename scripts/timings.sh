@@ -62,9 +62,9 @@ venv_mb=$(du -sm .venv | cut -f1)
   echo "From \`make codegen ROBOT=...\` to a rebuilt release command line (\`scripts/bench_rebuild.sh\`,"
   echo "\`make bench-rebuild\`; docs/robots.md, *Rebuild time*):"
   echo
-  echo '\`\`\`'
+  echo '```'
   cat "$tmp/rebuild"
-  echo '\`\`\`'
+  echo '```'
   echo
   echo "The Python virtual environment \`make test\` builds (\`.venv\`: CasADi, Pinocchio, numpy,"
   echo "example-robot-data, MuJoCo, maturin, Playwright, the package itself) takes ${venv_mb} MB on disk."
