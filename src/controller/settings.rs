@@ -29,8 +29,8 @@ pub enum FrictionModel {
 /// verbosity, which are always off so the sparsity pattern stays fixed and the data can be
 /// updated in place.
 ///
-/// The defaults were chosen with `tests/controller/tuning.rs` (an ignored test that prints the
-/// table) against the accuracy tests: at `tol` 1e-8 the interior-point method takes a median of
+/// The defaults were chosen with `benches/clarabel_tuning.rs` (`cargo bench -p quadbal --bench
+/// clarabel_tuning` prints the table) against the accuracy tests: at `tol` 1e-8 the interior-point method takes a median of
 /// 9 iterations (4 feet) or 10 (3 feet) and the active-set polish succeeds on about 97% of
 /// states with binding rows (100% when nothing binds), making those solutions exact; the rest
 /// are accurate to about 1e-8 in the scaled units, inside the 1e-7 of the tests. 1e-7 and 1e-6

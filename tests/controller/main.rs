@@ -17,6 +17,4 @@ mod robots;
 mod robust_terms;
 mod settings_overlay;
 mod support;
-mod tick_time;
 mod torque_limits;
-mod tuning;

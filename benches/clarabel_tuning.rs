@@ -1,12 +1,15 @@
-//! The table behind the default Clarabel settings (run with `cargo test --release --test
-//! controller_tuning -- --ignored --nocapture`): for each variant, the median and 90th
+//! The table behind the default Clarabel settings (`cargo bench -p quadbal --bench
+//! clarabel_tuning`; a table, not a check, so a bench): for each variant, the median and 90th
 //! percentile of the QP solve alone, Clarabel's iterations, the worst friction and COP
 //! violations and how many of 300 solves the active-set polish made exact, on states with
 //! three times the velocities of the accuracy tests (so that rows bind).
 
-use crate::support::*;
+#[path = "../tests/controller/support.rs"]
+mod support;
+
 use quadbal::controller::{BalanceController, QpController, Settings};
 use std::time::Instant;
+use support::*;
 
 fn run(label: &str, s: Settings) {
     let mut ctrl = QpController::new(dynamics(), s.clone()).unwrap();
@@ -43,10 +46,11 @@ fn run(label: &str, s: Settings) {
     }
 }
 
-#[test]
-#[ignore = "a timing table, not a check; run explicitly"]
-fn tune() {
-    let base = settings();
+fn main() {
+    let mut base = settings();
+    // Clarabel's settings are the subject: the pyramid's QP on Clarabel, not the active-set
+    // solver.
+    base.solver.active_set = false;
     run("defaults (tol 1e-8, polish)", base.clone());
     let mut s = base.clone();
     s.solver.polish = false;

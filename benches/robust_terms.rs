@@ -1,16 +1,18 @@
 //! The control tick's wall time with the real-robot terms (issue 14: the minimum normal force
 //! rows, the slip reaction, the integral and the filter of the `Robust` wrapper) against the
-//! same controller without them: an ignored test that prints the table (`cargo test --release
-//! --test controller tick_time -- --ignored --nocapture`), as `tuning.rs` does; timing is not
-//! a check on a shared machine.
+//! same controller without them: `cargo bench -p quadbal --bench robust_terms` prints the table
+//! (timing is not a check, so a bench).
 
 use std::time::Instant;
 
-use crate::support::*;
+#[path = "../tests/controller/support.rs"]
+mod support;
+
 use quadbal::controller::{
     BalanceController, IntegralSettings, QpController, Robust, Settings, SlipSettings, State,
 };
 use quadbal::GeneratedDynamics;
+use support::*;
 
 fn median_us<C: BalanceController>(ctrl: &mut C, states: &[State]) -> f64 {
     let reference = at_rest();
@@ -29,9 +31,7 @@ fn median_us<C: BalanceController>(ctrl: &mut C, states: &[State]) -> f64 {
     times[times.len() / 2]
 }
 
-#[test]
-#[ignore = "a timing table, not a check; run explicitly"]
-fn tick_time() {
+fn main() {
     let mut rng = rng(5);
     let random: Vec<State> = (0..64).map(|_| random_state(&mut rng)).collect();
     // The bench's slow trajectory: the body swaying 1 cm at 1 Hz, ticks at 1 kHz.
