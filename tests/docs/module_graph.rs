@@ -80,6 +80,17 @@ fn the_checker_finds_a_circle_through_a_re_export() {
     let cycles = Graph::read(&dir).cycles();
     assert_eq!(cycles.len(), 1, "{cycles:?}");
     assert!(cycles[0].contains(&module("a::x")) && cycles[0].contains(&module("b")));
+    // A parent using its child by a relative path (`use y::Y`, no `self::`) while the child
+    // uses what the parent defines.
+    write("a/x.rs", "pub struct X;\n");
+    write(
+        "a/mod.rs",
+        "mod x;\nmod y;\npub use x::{X, Other};\nuse y::Y;\npub struct Z(Y);\n",
+    );
+    write("a/y.rs", "use super::Z;\npub struct Y(Box<Z>);\n");
+    let cycles = Graph::read(&dir).cycles();
+    assert_eq!(cycles.len(), 1, "{cycles:?}");
+    assert!(cycles[0].contains(&module("a")) && cycles[0].contains(&module("a::y")));
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -107,10 +118,14 @@ impl Graph {
         let code: BTreeMap<Module, String> = files
             .iter()
             .map(|(m, p)| {
-                (
-                    m.clone(),
-                    strip_comments(&std::fs::read_to_string(p).unwrap()),
-                )
+                let text = strip_comments(&std::fs::read_to_string(p).unwrap());
+                // A file's inline test module (`#[cfg(test)] mod tests { use super::*; ... }`)
+                // is a child of the file's own module, not an import of its parent.
+                let text = match text.find("#[cfg(test)]\nmod ") {
+                    Some(i) => text[..i].to_owned(),
+                    None => text,
+                };
+                (m.clone(), text)
             })
             .collect();
         // `pub use a::b::{C, D as E}` in module M: M::C is a::b::C (relative to M).
@@ -127,9 +142,14 @@ impl Graph {
         let mut edges = BTreeMap::new();
         for (m, text) in &code {
             let mut used = BTreeSet::new();
-            let mut paths: Vec<Vec<String>> = use_paths(text).into_iter().map(|l| l.path).collect();
-            paths.extend(inline_paths(text));
-            for path in paths {
+            // A `pub use` re-exports (followed above) rather than uses, when it names a child
+            // by a relative path.
+            let mut paths: Vec<(Vec<String>, bool)> = use_paths(text)
+                .into_iter()
+                .map(|l| (l.path, l.public))
+                .collect();
+            paths.extend(inline_paths(text).into_iter().map(|p| (p, false)));
+            for (path, public) in paths {
                 let absolute = match path.first().map(String::as_str) {
                     Some("crate") => path[1..].to_vec(),
                     Some("super") => {
@@ -147,6 +167,17 @@ impl Graph {
                     Some("self") => {
                         let mut base = m.clone();
                         base.extend(path[1..].iter().cloned());
+                        base
+                    }
+                    // A relative path into one of this module's children (`use draw::*` in
+                    // plots/mod.rs): edition 2018 paths need no `self::`.
+                    Some(first)
+                        if !public
+                            && files
+                                .contains_key(&[m.as_slice(), &[first.to_owned()]].concat()) =>
+                    {
+                        let mut base = m.clone();
+                        base.extend(path.iter().cloned());
                         base
                     }
                     _ => continue,

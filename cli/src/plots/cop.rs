@@ -1,7 +1,15 @@
 //! The COP figure: the path of the centre of pressure inside the support polygons (top view) and
 //! its margin over time.
 
-use super::*;
+use std::path::Path;
+
+use plotters::prelude::*;
+
+use quadbal::report::{RunInfo, Sample};
+use quadbal::{ContactSet, N_LEGS};
+
+use super::draw::*;
+use super::style::*;
 
 /// The colours of the support polygons, in order of their stance sets.
 pub(super) const POLYGON_COLORS: [RGBColor; 5] = [GREY_, GREEN_, PURPLE_, RED_, ORANGE_];
@@ -197,4 +205,27 @@ pub(super) fn shrunk_vertices(s: &Sample) -> Vec<(f64, f64)> {
             })
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_shrunk_support_polygon_has_a_legend_entry() {
+        let square = vec![(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)];
+        let small = vec![(0.1, 0.1), (0.9, 0.1), (0.9, 0.9), (0.1, 0.9)];
+        let polygons = vec![(ContactSet::ALL, 0.0, square, small)];
+        let labels: Vec<String> = cop_legend(&polygons).into_iter().map(|e| e.label).collect();
+        assert_eq!(
+            labels,
+            [
+                "support LF,RF,LH,RH from 0.00 s",
+                "each shrunk by the controller's margin",
+                "feet (start)",
+                "feet (end)",
+                "COP"
+            ]
+        );
+    }
 }

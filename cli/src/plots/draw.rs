@@ -1,8 +1,18 @@
 //! How a figure is drawn: its series and panels, legends, axes and the PNG it is written to.
 
-use super::*;
+use std::path::{Path, PathBuf};
+
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use quadbal::report::{RunInfo, Sample};
+
+use super::style::*;
 
 /// Points of a line in the plane.
+/// A plot error: the file and the message.
+pub type PlotError = (PathBuf, String);
+
 pub(super) type Polyline = Vec<(f64, f64)>;
 
 /// One line of a panel.
@@ -411,4 +421,71 @@ pub(super) fn draw_panel(area: &Area, panel: &Panel, info: &RunInfo) -> Result<(
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Draws with `f` on a white `w` x `h` image; returns its RGB bytes.
+    fn drawn(w: u32, h: u32, f: impl FnOnce(&Area) -> Result<(), String>) -> Vec<u8> {
+        register_font();
+        let mut rgb = vec![0u8; (w * h * 3) as usize];
+        {
+            let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
+            root.fill(&WHITE).unwrap();
+            f(&root).unwrap();
+            root.present().unwrap();
+        }
+        rgb
+    }
+
+    #[test]
+    fn tick_labels_have_no_negative_zero() {
+        assert_eq!(tick_label(-0.00001, 1.0), "0.0");
+        assert_eq!(tick_label(-0.0, 0.5), "0.00");
+        assert_eq!(tick_label(-0.004, 0.5), "0.00");
+        assert_eq!(tick_label(-0.04, 0.5), "-0.04");
+        assert_eq!(tick_label(0.2, 1.0), "0.2");
+        assert_eq!(no_negative_zero("-0".into()), "0");
+        assert_eq!(no_negative_zero("-10".into()), "-10");
+    }
+
+    #[test]
+    fn a_dashed_series_has_a_dashed_legend_key() {
+        let white_runs = |dashed: bool| {
+            let key = Key::Line {
+                color: RED_,
+                width: 2,
+                dashed,
+            };
+            let rgb = drawn(40, 12, |a| draw_key(a, key, (8, 6)));
+            let row: Vec<bool> = (8..8 + KEY_WIDTH as usize)
+                .map(|x| rgb[3 * (6 * 40 + x)..][..3] == [255, 255, 255])
+                .collect();
+            assert!(!row[0] && !row[row.len() - 3], "{row:?}");
+            row.windows(2).filter(|w| !w[0] && w[1]).count()
+        };
+        assert_eq!(white_runs(false), 0);
+        assert_eq!(white_runs(true), 2);
+    }
+
+    #[test]
+    fn the_legend_wraps_and_stays_above_the_plotting_area() {
+        let key = Key::Band(PUSH_BAND);
+        let entries: Vec<Entry> = (0..4)
+            .map(|k| Entry::new(format!("a rather long label {k}"), key))
+            .collect();
+        let mut body_top = 0;
+        drawn(400, 300, |a| {
+            let (_, rows) = legend_layout(a, &entries, LEGEND_FONT, 400 - 74 - 22);
+            assert_eq!(rows, 2);
+            let body = panel_head(a, "title", &entries)?;
+            body_top = body.get_base_pixel().1;
+            Ok(())
+        });
+        // The caption, then two legend rows, then the chart.
+        let row = LEGEND_FONT as i32 + 5;
+        assert!(body_top >= CAPTION_SIZE as i32 + 11 + 2 * row, "{body_top}");
+    }
 }

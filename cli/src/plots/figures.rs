@@ -1,7 +1,11 @@
 //! The time-series figures (body pose, accelerations, torques, contact forces, swing feet), each
 //! as its panels.
 
-use super::*;
+use quadbal::report::{RunInfo, Sample};
+use quadbal::Leg;
+
+use super::draw::*;
+use super::style::*;
 
 pub(super) const COORD: [&str; 6] = ["x", "y", "z", "yaw", "pitch", "roll"];
 pub(super) const UNIT: [&str; 6] = ["m", "m", "m", "rad", "rad", "rad"];

@@ -1,6 +1,9 @@
 //! The plots' style: the embedded font, the colours and the sizes of the layout.
 
-use super::*;
+use std::sync::Once;
+
+use plotters::prelude::*;
+use plotters::style::FontStyle;
 
 /// The embedded font (DejaVu Sans; licence in `assets/fonts/LICENSE-DejaVu.txt`).
 pub const FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
