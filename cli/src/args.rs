@@ -112,7 +112,7 @@ impl TypedValueParser for RobotParser {
     }
 }
 
-/// `--controller`: one of [`CONTROLLERS`] (listed by `--help`), as a [`ControllerKind`].
+/// `--controller`: one of `CONTROLLERS` (listed by `--help`), as a [`ControllerKind`].
 pub fn controller_parser() -> impl TypedValueParser<Value = ControllerKind> {
     possible_values(&CONTROLLERS).map(|name| {
         name.parse::<ControllerKind>()
@@ -120,7 +120,7 @@ pub fn controller_parser() -> impl TypedValueParser<Value = ControllerKind> {
     })
 }
 
-/// `--plant`: one of [`PLANTS`] (listed by `--help`), as a [`PlantKind`].
+/// `--plant`: one of `PLANTS` (listed by `--help`), as a [`PlantKind`].
 pub fn plant_parser() -> impl TypedValueParser<Value = PlantKind> {
     possible_values(&PLANTS).map(|name| {
         name.parse::<PlantKind>()

@@ -430,7 +430,7 @@ impl<P: Plant> Simulation<P> {
     }
 
     /// [`step`](Self::step) without the recording: the raw [`Tick`] (the controller's whole
-    /// [`Command`](crate::controller::Command), the plant's
+    /// [`Command`], the plant's
     /// [`StepReport`](crate::sim::StepReport)); [`Sample::from_tick`] makes its sample.
     pub fn advance(&mut self) -> Result<Tick, Stop> {
         self.running()?;

@@ -15,7 +15,7 @@
 //!
 //! Drawn with `plotters`' bitmap backend and an embedded font (DejaVu Sans, `assets/fonts`), so
 //! no system library or font is needed. Each figure is rendered into memory and written as a
-//! palette PNG ([`crate::indexed_png`]), to a temporary name and renamed.
+//! palette PNG (`crate::indexed_png`), to a temporary name and renamed.
 
 use std::path::Path;
 

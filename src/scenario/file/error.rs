@@ -14,12 +14,12 @@ pub enum ScenarioError {
         #[source]
         source: std::io::Error,
     },
-    /// A name that is neither a file nor a shipped scenario (see [`Scenario::resolve`]).
+    /// A name that is neither a file nor a shipped scenario (see [`Scenario::resolve`](super::Scenario::resolve)).
     #[error("no scenario `{name}`: not a file, not scenarios/{name}.toml, and not one of the shipped scenarios ({known})")]
     UnknownName {
         /// The name as given.
         name: String,
-        /// The names of the shipped scenarios ([`BUILTIN`]), comma-separated.
+        /// The names of the shipped scenarios ([`BUILTIN`](super::BUILTIN)), comma-separated.
         known: String,
     },
     /// Not TOML, a missing or unknown key, or a value of the wrong type.

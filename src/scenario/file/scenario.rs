@@ -44,11 +44,12 @@ pub struct Scenario {
     pub gait: GaitSpec,
     /// The thresholds of `recovered` in `summary.json`.
     pub recovery: RecoveryCriteria,
-    /// The `[controller_settings]` table, applied to [`Settings::for_model`] of the run's
+    /// The `[controller_settings]` table, applied to [`Settings::for_model`](crate::controller::Settings::for_model) of the run's
     /// robot when the run starts (keys and types checked when the file is read, and the
     /// bounds on the file's robot; [`SettingsOverlay::set`] adds a key).
     pub controller_settings: SettingsOverlay,
-    /// The `[ground]` table, applied to [`GroundParams::for_model`] when the run starts; used
+    /// The `[ground]` table, applied to
+    /// [`GroundParams::for_model`](crate::sim::GroundParams::for_model) when the run starts; used
     /// by the compliant plant only.
     pub ground: GroundOverrides,
     /// The `[perturbation]` table: how the plant differs from the controller's model
