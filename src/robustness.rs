@@ -1,8 +1,9 @@
 //! The robustness map beside the capability map: for each kind of model error or sensor
 //! imperfection, the largest one under which the paper's three pushes (standing, oblique,
-//! walking) all still recover by the recovery criteria (docs/method.md, section 6) on the compliant plant, found by bisection
-//! like the sweep's, for the controller with and without the terms issue 14 added (the
-//! integral action, the minimum normal force, the slip reaction, the velocity filter).
+//! walking) all still recover by the recovery criteria (docs/method.md, section 6) on the
+//! compliant plant, found by bisection like the sweep's, for the controller with and without
+//! its real-robot terms (the integral action, the minimum normal force, the slip reaction, the
+//! velocity filter).
 //!
 //! Each probe is three full scenario runs with the plant perturbed through the scenario's
 //! `[perturbation]` and `[sensors]` (seed 1), judged by the scenario's own criteria, so the map
@@ -126,8 +127,9 @@ impl Kind {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Variant {
-    /// The defaults before issue 14 (torque limits, the friction margin 0.1) without the new
-    /// terms: no integral, no minimum normal force, no slip reaction, no velocity filter.
+    /// The real-robot defaults without the terms against model errors (torque limits and the
+    /// friction margin 0.1 kept): no integral, no minimum normal force, no slip reaction, no
+    /// velocity filter.
     Without,
     /// The real-robot defaults ([`Settings::for_model`](crate::controller::Settings::for_model):
     /// the integral action, the minimum normal force, the slip reaction) with a 20 Hz velocity

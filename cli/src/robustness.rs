@@ -1,4 +1,4 @@
-//! `quadbal robustness`: the robustness map (issue 14) — for each kind of model error or sensor
+//! `quadbal robustness`: the robustness map — for each kind of model error or sensor
 //! imperfection, the largest under which the paper's three pushes still recover, with and
 //! without the new controller terms — as robustness.csv, robustness.json and robustness.png.
 

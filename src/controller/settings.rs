@@ -21,7 +21,7 @@ pub enum FrictionModel {
 /// with the pyramid (linear rows only) the primary QP is solved by quadbal-qp's dense dual
 /// active-set method (Goldfarb-Idnani; exact, certified by its KKT residual, a few
 /// microseconds), with Clarabel only as its fallback (`active_set`, default true, exists to
-/// compare the two: false solves the pyramid's QP with Clarabel as before issue 22). The exact
+/// compare the two: false solves the pyramid's QP with Clarabel and its polish). The exact
 /// cone (a second-order cone is not a linear row) and the relaxed QP of an infeasible tick are
 /// always Clarabel's.
 ///
