@@ -132,7 +132,10 @@ expect_failure "the installed package's python -m quadbal.mujoco --robot $robot"
 step "cargo build --release -p quadbal-cli"
 cargo build --release --quiet -p quadbal-cli
 step "quadbal simulate standing-push --robot $robot"
-verdict=$("$cli" simulate standing-push --robot $robot --no-plots --no-replay --out "$out/simulate" | head -1)
+# The whole output, then its first line: `| head -1` would close the pipe on a program still
+# printing (a BrokenPipeError, a failed pipeline).
+verdict=$("$cli" simulate standing-push --robot $robot --no-plots --no-replay --out "$out/simulate")
+verdict=${verdict%%$'\n'*}
 echo "$verdict"
 [[ $verdict == *"($robot)"*": recovered"* ]] || fail "quadbal simulate: $verdict"
 "$cli" dynamics --model "models/$robot.toml" --q 0,0,0.26,0,0,0,0,0.8,-1.5,0,0.8,-1.5,0,0.8,-1.5,0,0.8,-1.5 \
@@ -160,7 +163,8 @@ assert abs(tick.forces[:, 2].sum() - weight) < 1e-6 * weight, (tick.forces, weig
 print(f"Controller({model!r}).step: {tick.status}, sum F_z = {tick.forces[:, 2].sum():.2f} N")
 EOF
 verdict=$(PYTHONPATH=$site "$py" -m quadbal.mujoco standing-push --robot $robot --no-plots --no-replay \
-  --out "$out/mujoco" | head -1)
+  --out "$out/mujoco")
+verdict=${verdict%%$'\n'*}
 echo "$verdict"
 [[ $verdict == *"($robot) on mujoco with qp: recovered"* ]] || fail "python -m quadbal.mujoco: $verdict"
 
