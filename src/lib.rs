@@ -72,6 +72,7 @@ pub mod bounds;
 pub mod builtin;
 pub mod controller;
 pub mod dynamics;
+mod finite;
 pub mod rebuild;
 pub mod report;
 pub mod robustness;

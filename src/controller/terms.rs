@@ -8,6 +8,7 @@ use crate::controller::reference::{Reference, State, Torques, N_JOINTS};
 use crate::dynamics::{
     mass_rows_times_chi, AllTerms, Dynamics, FootPositions, FootVector, MatrixV, VectorQ,
 };
+use crate::finite::first_non_finite;
 use crate::{ContactSet, JOINTS_PER_LEG, NV, N_BASE, N_LEGS};
 
 /// The dynamics terms of one tick, preallocated.
@@ -36,10 +37,6 @@ impl Default for Terms {
             v_ind: VectorQ::zeros(),
         }
     }
-}
-
-fn first_non_finite(v: &[f64]) -> Option<(usize, f64)> {
-    v.iter().copied().enumerate().find(|(_, x)| !x.is_finite())
 }
 
 /// Whether every entry is finite, without branches: x * 0 is 0 for a finite x and NaN for an

@@ -1,6 +1,7 @@
 //! Why a plant step failed. A failed step leaves the plant's state as it was before the step.
 
 use crate::dynamics::VectorQ;
+use crate::finite::first_non_finite;
 use crate::{Joint, Leg};
 
 /// A simulation failure.
@@ -123,17 +124,6 @@ pub enum SimError {
         /// The bound it breaks, e.g. `must be positive`.
         reason: &'static str,
     },
-}
-
-/// The first NaN or infinite element of `values`: its index and value.
-pub(crate) fn first_non_finite<'a>(
-    values: impl IntoIterator<Item = &'a f64>,
-) -> Option<(usize, f64)> {
-    values
-        .into_iter()
-        .enumerate()
-        .find(|(_, x)| !x.is_finite())
-        .map(|(i, x)| (i, *x))
 }
 
 /// A plant's initial state: every element of q and v finite, or the first one that is not.

@@ -3,9 +3,9 @@
 
 use nalgebra::{SVector, Vector3};
 
-use super::error::first_non_finite;
 use super::{Push, SimError};
 use crate::dynamics::VectorQ;
+use crate::finite::first_non_finite;
 use crate::{ContactSet, Joint, Leg, JOINTS_PER_LEG, N_LEGS};
 
 /// Joint torques, in the order of q_L (LF, RF, LH, RH; HAA, HFE, KFE), N m.
